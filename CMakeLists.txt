@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(wingbeat VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(WINGBEAT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(WINGBEAT_FUZZ "Build the libFuzzer scene target (needs clang)" OFF)
+
+find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config lists /usr/include/opencv4 even without OpenCV
+# installed; keep only include folders that exist.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+find_package(TBB REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings are errors, for every target of the project.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+# GCC 12 reports -Wrestrict inside libstdc++'s own std::string at -O3, a known
+# false positive (GCC bug 105329); nothing in our code can fix it.
+add_compile_options(-Wno-restrict)
+add_compile_definitions(WINGBEAT_VERSION="${PROJECT_VERSION}")
+if(WINGBEAT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One library per module; files are picked up by folder so that a new file
+# needs no edit here.
+function(wingbeat_module name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(srcs)
+    add_library(wingbeat_${name} STATIC ${srcs})
+    target_include_directories(wingbeat_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(wingbeat_${name} PUBLIC ${ARGN})
+  else()  # a module with headers only (or not written yet)
+    add_library(wingbeat_${name} INTERFACE)
+    target_include_directories(wingbeat_${name} INTERFACE ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(wingbeat_${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+wingbeat_module(motion glm::glm)
+wingbeat_module(geometry wingbeat_motion)
+wingbeat_module(scene wingbeat_motion tomlplusplus::tomlplusplus)
+wingbeat_module(image wingbeat_motion OpenImageIO::OpenImageIO)
+wingbeat_module(render wingbeat_geometry wingbeat_image embree TBB::tbb Threads::Threads)
+wingbeat_module(app wingbeat_render wingbeat_scene wingbeat_image CLI11::CLI11)
+
+add_executable(wingbeat src/main.cpp)
+target_link_libraries(wingbeat PRIVATE wingbeat_app)
+
+if(WINGBEAT_FUZZ)
+  add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
+  target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_scene PRIVATE wingbeat_scene)
+endif()
+
+enable_testing()
+add_subdirectory(tests)

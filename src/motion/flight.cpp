@@ -1,0 +1,159 @@
+#include "motion/flight.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "motion/attitude.h"
+#include "motion/mode_choice.h"
+#include "motion/timing.h"
+
+namespace wingbeat::motion {
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kBankSmoothing = 0.25;  // s, half-width of the natural bank's moving average
+constexpr int kMaxBlendDepth = 16;
+
+struct ArmJoints {
+  glm::dquat arm1, arm2;  // left wing
+};
+
+ArmJoints pure_joints(Mode mode, double phi) {
+  const WingAngles a = wing_angles(mode, phi);
+  return {joint_rotation(a.arm1_flap, a.arm1_sweep, true),
+          joint_rotation(a.arm2_flap, a.arm2_sweep, true)};
+}
+
+// The pose of event e at blend weight alpha, recursively blending from the
+// pose that was shown when e began (spec §7: no jump on a change of target).
+ArmJoints blended_joints(const Flight& f, int e, double alpha, double phi, int depth = 0) {
+  const ArmJoints target = pure_joints(f.events[e].target, phi);
+  if (e == 0 || alpha >= 1) return target;
+  const double src_alpha = f.events[e].source_alpha;
+  const ArmJoints source = (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
+                               ? pure_joints(f.events[e - 1].target, phi)
+                               : blended_joints(f, e - 1, src_alpha, phi, depth + 1);
+  return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
+}
+
+// Mirror of a left-wing joint rotation for the right wing (reflection x → −x).
+glm::dquat mirror(const glm::dquat& q) { return {q.w, q.x, -q.y, -q.z}; }
+
+std::vector<double> smoothed_bank_table(const Flight& f, double t0, double t1, double step) {
+  const int n = static_cast<int>(std::ceil((t1 - t0) / step)) + 1;
+  std::vector<double> raw(n), out(n);
+  for (int i = 0; i < n; ++i)
+    raw[i] = coordinated_turn_bank(f, sample_route(f, t0 + i * step));
+  // Moving average by prefix sums: removes the jitter of curvature changes at
+  // segment joins without lagging the turn.
+  const int w = std::max(1, static_cast<int>(kBankSmoothing / step));
+  std::vector<double> prefix(n + 1, 0);
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + raw[i];
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
+    out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string_view model_name(Model model) {
+  switch (model) {
+    case Model::Paper: return "paper";
+    case Model::Natural: return "natural";
+    case Model::Keyframe: return "keyframe";
+  }
+  return "?";
+}
+
+std::optional<Model> parse_model(std::string_view name) {
+  for (Model m : {Model::Paper, Model::Natural, Model::Keyframe})
+    if (model_name(m) == name) return m;
+  return std::nullopt;
+}
+
+Flight plan(const FlightDesc& desc, const Clip& clip) {
+  Flight f;
+  f.desc = desc;
+  f.clip = clip;
+  f.route = Route::make(desc.route_kind, desc.route_points);
+  f.frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
+  f.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
+  f.events = choose_modes(f);
+  if (desc.model == Model::Natural) {
+    // One second either side covers any shutter interval.
+    f.bank_t0 = -1.0;
+    const double t1 = clip.duration() + 1.0;
+    f.bank_step = std::max(1.0 / 240.0, (t1 - f.bank_t0) / 2e5);
+    f.bank_table = smoothed_bank_table(f, f.bank_t0, t1, f.bank_step);
+  }
+  return f;
+}
+
+Pose pose(const Flight& f, double time) {
+  Pose p;
+  BirdState& s = p.state;
+  const Species& sp = f.desc.species;
+  const RouteSample r = sample_route(f, time);
+  s.time = time;
+  s.u = r.u;
+  s.position = r.position;
+  s.speed = r.speed;
+  s.heading = heading_at(f.route, r.u, r.direction);
+  s.climb = climb_of(r.direction);
+  switch (f.desc.model) {
+    case Model::Paper: s.bank = paper_bank(f.route, r.u); break;
+    case Model::Natural: {
+      const double x = std::clamp((time - f.bank_t0) / f.bank_step, 0.0,
+                                  static_cast<double>(f.bank_table.size() - 1));
+      const size_t i = std::min(static_cast<size_t>(x), f.bank_table.size() - 2);
+      const double w = x - static_cast<double>(i);
+      s.bank = f.bank_table[i] * (1 - w) + f.bank_table[i + 1] * w;
+      break;
+    }
+    case Model::Keyframe: s.bank = 0; break;
+  }
+
+  // Phase φ = 2π f τ + offset (spec §3).
+  s.phase = std::fmod(kTwoPi * f.frequency_hz * time + f.desc.phase_offset_rad, kTwoPi);
+  if (s.phase < 0) s.phase += kTwoPi;
+
+  // The blend timeline runs in frames for paper, seconds otherwise.
+  const double position = f.desc.model == Model::Paper ? time * f.clip.fps : time;
+  double alpha = 1;
+  const int e = event_at(f, position, alpha);
+  s.mode = f.events[e].target;
+  const ArmJoints joints = blended_joints(f, e, alpha, s.phase);
+  if (e > 0 && alpha < 1) {
+    s.from_mode = f.events[e - 1].target;
+    s.alpha = alpha;
+    decompose_joint(joints.arm1, s.left_wing.arm1_flap, s.left_wing.arm1_sweep);
+    decompose_joint(joints.arm2, s.left_wing.arm2_flap, s.left_wing.arm2_sweep);
+  } else {
+    s.left_wing = wing_angles(s.mode, s.phase);  // exact equation values
+  }
+
+  // Forward kinematics (spec §2): Body → Head, Tail, Arm1 → Arm2.
+  const Rig& rig = sp.rig;
+  const bool natural = f.desc.model == Model::Natural;
+  const glm::dquat offset = joint_rotation(natural ? sp.stroke_offset_rad : 0.0, 0, true);
+  const glm::dquat arm1_left = offset * joints.arm1;
+  auto& w = p.part_to_world;
+  w[index(Part::Body)] = {body_rotation(s.heading, s.climb, s.bank), s.position};
+  auto child = [&](Part part, const glm::dquat& q) {
+    w[index(part)] = w[index(part_parent(part))] * RigidTransform{q, rig.pivot[index(part)]};
+  };
+  child(Part::Head, {1, 0, 0, 0});
+  child(Part::Tail, {1, 0, 0, 0});
+  child(Part::LeftArm1, arm1_left);
+  child(Part::LeftArm2, joints.arm2);
+  child(Part::RightArm1, mirror(arm1_left));
+  child(Part::RightArm2, mirror(joints.arm2));
+  p.tip_left = w[index(Part::LeftArm2)].apply({rig.arm2_length, 0, 0});
+  p.tip_right = w[index(Part::RightArm2)].apply({-rig.arm2_length, 0, 0});
+  return p;
+}
+
+}  // namespace wingbeat::motion

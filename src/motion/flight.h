@@ -1,0 +1,84 @@
+// A bird's flight: route, timing, mode timeline, attitude and wing pose.
+// plan() precomputes once; pose() is a pure function of (Flight, time).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motion/rig.h"
+#include "motion/route.h"
+#include "motion/species.h"
+#include "motion/wingbeat.h"
+
+namespace wingbeat::motion {
+
+enum class Model { Paper, Natural, Keyframe };
+std::string_view model_name(Model model);
+std::optional<Model> parse_model(std::string_view name);
+
+// The clip: frames are numbered 1..frame_count, frame k shows time (k-1)/fps.
+struct Clip {
+  double fps = 24;
+  int frame_count = 120;
+  double time_of_frame(double frame) const { return (frame - 1) / fps; }
+  double duration() const { return (frame_count - 1) / fps; }
+};
+
+struct FlightDesc {
+  Species species;
+  Model model = Model::Natural;
+  RouteKind route_kind = RouteKind::Bezier;
+  std::vector<glm::dvec3> route_points;  // metres, world space
+  double speed_mps = 0;                  // natural/keyframe timing; 0 = species cruise
+  double phase_offset_rad = 0;
+  std::optional<double> frequency_hz;  // overrides the species' wing-beat frequency
+};
+
+// What the bird is doing at one instant (the per-frame record of spec §10).
+struct BirdState {
+  double time = 0;
+  double u = 0;  // route parameter
+  glm::dvec3 position{0};
+  double speed = 0;  // m/s along the route
+  double heading = 0, climb = 0, bank = 0;  // radians; bank > 0 = right wing down
+  Mode mode = Mode::Level;
+  std::optional<Mode> from_mode;  // set while a blend runs
+  double alpha = 0;
+  double phase = 0;   // radians in [0, 2π)
+  WingAngles left_wing;  // decomposed, before the stroke offset (spec §10)
+};
+
+struct Pose {
+  BirdState state;
+  std::array<RigidTransform, kPartCount> part_to_world;  // forward kinematics done
+  glm::dvec3 tip_left{0}, tip_right{0};
+};
+
+// One change of the chosen motion: from `start` the bird blends towards
+// `target`, starting from the pose shown then — the previous event's blend
+// frozen at `source_alpha` (1 when that blend had finished).
+struct ModeEvent {
+  double start = 0;  // seconds (natural) or frame index from 0 (paper)
+  Mode target = Mode::Level;
+  double source_alpha = 1;
+};
+
+struct Flight {
+  FlightDesc desc;
+  Clip clip;
+  Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
+  double frequency_hz = 0;
+  double speed_mps = 0;
+  std::vector<ModeEvent> events;   // events[0] is the initial mode at start 0
+  // natural: smoothed coordinated-turn bank sampled every bank_step seconds
+  // from bank_t0 on.
+  std::vector<double> bank_table;
+  double bank_t0 = 0, bank_step = 1;
+};
+
+Flight plan(const FlightDesc& desc, const Clip& clip);
+Pose pose(const Flight& flight, double time);
+
+}  // namespace wingbeat::motion

@@ -1,0 +1,89 @@
+#include "motion/mode_choice.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "motion/timing.h"
+
+namespace wingbeat::motion {
+
+Mode paper_mode(double a_y) {
+  // "0.05 < a_y < −0.05" in the paper is read as −0.05 ≤ a_y ≤ 0.05.
+  if (a_y > kModeThreshold) return Mode::Ascent;
+  if (a_y < -kModeThreshold) return Mode::Descent;
+  return Mode::Level;
+}
+
+Mode natural_mode(double u_y, Mode current) {
+  if (u_y > kModeThreshold) return Mode::Ascent;
+  if (u_y < -kModeThreshold) return Mode::Descent;
+  const double stay = kModeThreshold - kModeHysteresis;
+  if (current == Mode::Ascent && u_y > stay) return Mode::Ascent;
+  if (current == Mode::Descent && u_y < -stay) return Mode::Descent;
+  return Mode::Level;
+}
+
+double blend_rate(const Flight& flight, Mode target) {
+  // natural: the paper's per-frame increments per 1/60 s (its 60-frame loops).
+  const double per_frame = blend_rate_per_frame(target);
+  return flight.desc.model == Model::Natural ? per_frame * 60.0 : per_frame;
+}
+
+std::vector<ModeEvent> choose_modes(const Flight& flight) {
+  constexpr double kBeforeEverything = -std::numeric_limits<double>::max();
+  std::vector<ModeEvent> events;
+  if (flight.desc.model == Model::Keyframe) {
+    events.push_back({kBeforeEverything, Mode::Keyframe, 1});
+    return events;
+  }
+  auto push = [&](double start, Mode mode) {
+    if (events.empty()) {
+      events.push_back({kBeforeEverything, mode, 1});
+      return;
+    }
+    if (events.back().target == mode) return;
+    double alpha = 1;
+    if (events.size() > 1) {
+      const ModeEvent& prev = events.back();
+      alpha = std::min(1.0, blend_rate(flight, prev.target) * (start - prev.start));
+    }
+    events.push_back({start, mode, alpha});
+  };
+  if (flight.desc.model == Model::Paper) {
+    const int n = flight.clip.frame_count;
+    for (int k = 0; k < n; ++k) {
+      const double u = n > 1 ? double(k) / (n - 1) : 0.0;
+      push(k, paper_mode(flight.route.acceleration(u).y));
+    }
+  } else {
+    // Decisions on a fixed time grid, not per frame, so the timeline is the
+    // same at any frame rate. One second past the end covers the shutter.
+    const double end = flight.clip.duration() + 1.0;
+    const double step = std::max(kModeStep, end / 2e5);
+    Mode current = Mode::Level;
+    for (int i = 0; i * step <= end; ++i) {
+      const double t = i * step;
+      const RouteSample s = sample_route(flight, t);
+      current = natural_mode(s.direction.y, current);
+      push(t, current);
+    }
+  }
+  return events;
+}
+
+int event_at(const Flight& flight, double position, double& alpha) {
+  const auto& ev = flight.events;
+  const auto it = std::upper_bound(ev.begin(), ev.end(), position,
+                                   [](double p, const ModeEvent& e) { return p < e.start; });
+  const int e = std::max(0, static_cast<int>(it - ev.begin()) - 1);
+  alpha = 1;
+  if (e > 0) {
+    // paper: "the first frame of a blend already shows one step".
+    const double elapsed = position - ev[e].start + (flight.desc.model == Model::Paper ? 1 : 0);
+    alpha = std::clamp(blend_rate(flight, ev[e].target) * elapsed, 0.0, 1.0);
+  }
+  return e;
+}
+
+}  // namespace wingbeat::motion

@@ -1,0 +1,29 @@
+// Choosing the motion (paper §4.4.1, spec §5) and the blend timeline it makes.
+#pragma once
+
+#include <vector>
+
+#include "motion/flight.h"
+
+namespace wingbeat::motion {
+
+inline constexpr double kModeThreshold = 0.05;   // both rules (≈ 2.9° for the direction rule)
+inline constexpr double kModeHysteresis = 0.02;  // natural: leaving a mode needs this margin
+inline constexpr double kModeStep = 1.0 / 240.0;  // natural: seconds between decisions
+
+// paper: the acceleration rule on A(t).y of eq. 4.8, per frame.
+Mode paper_mode(double acceleration_y);
+// natural: the direction-of-travel rule, with hysteresis around `current`.
+Mode natural_mode(double direction_y, Mode current);
+
+// The whole clip's events: events[0] is the starting mode; every later one a
+// change of target with the α its predecessor had reached.
+std::vector<ModeEvent> choose_modes(const Flight& flight);
+
+// The index of the event in force at `position` (seconds or frames) and its α.
+int event_at(const Flight& flight, double position, double& alpha);
+
+// Blend rate per unit of the timeline (per frame or per second) for a target.
+double blend_rate(const Flight& flight, Mode target);
+
+}  // namespace wingbeat::motion

@@ -1,0 +1,139 @@
+#include "motion/route.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wingbeat::motion {
+namespace {
+
+constexpr int kArcSamplesPerSegment = 256;
+
+bool finite(const glm::dvec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+}  // namespace
+
+Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
+  // Arc length by 3-point Gauss–Legendre on each table interval: exact to
+  // well below the 0.5 % frame-distance tolerance of natural timing.
+  const int n = segment_count() * kArcSamplesPerSegment;
+  arc_.assign(n + 1, 0.0);
+  const double h = 1.0 / n;
+  const double g = std::sqrt(0.6) / 2;
+  for (int i = 0; i < n; ++i) {
+    const double a = i * h;
+    const double mid = a + h / 2;
+    const double len = h * (5 * glm::length(derivative(mid - g * h)) +
+                            8 * glm::length(derivative(mid)) +
+                            5 * glm::length(derivative(mid + g * h))) /
+                       18;
+    arc_[i + 1] = arc_[i] + len;
+  }
+}
+
+Route Route::from_control_points(std::vector<glm::dvec3> points) {
+  const size_t n = points.size();
+  if (n < 4 || (n - 1) % 3 != 0)
+    throw RouteError("needs 4 or 3n+1 points, got " + std::to_string(n));
+  for (size_t i = 0; i < n; ++i)
+    if (!finite(points[i])) throw RouteError("point " + std::to_string(i) + " is not finite");
+  if (std::all_of(points.begin(), points.end(), [&](const glm::dvec3& p) { return p == points[0]; }))
+    throw RouteError("all points are equal: the route has no length");
+  return Route(std::move(points));
+}
+
+Route Route::through_waypoints(const std::vector<glm::dvec3>& w) {
+  if (w.size() < 2) throw RouteError("needs at least 2 waypoints, got " + std::to_string(w.size()));
+  // Catmull–Rom through the waypoints as Bézier segments: the tangent at W_i
+  // is (W_{i+1} − W_{i−1})/2, so the inner control points lie a sixth of that
+  // span away; the ends reuse their own point as the missing neighbour.
+  std::vector<glm::dvec3> b{w[0]};
+  const size_t n = w.size();
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const glm::dvec3& prev = w[i == 0 ? 0 : i - 1];
+    const glm::dvec3& next2 = w[std::min(i + 2, n - 1)];
+    b.push_back(w[i] + (w[i + 1] - prev) / 6.0);
+    b.push_back(w[i + 1] - (next2 - w[i]) / 6.0);
+    b.push_back(w[i + 1]);
+  }
+  return from_control_points(std::move(b));
+}
+
+Route Route::make(RouteKind kind, std::vector<glm::dvec3> points) {
+  return kind == RouteKind::Bezier ? from_control_points(std::move(points))
+                                   : through_waypoints(points);
+}
+
+void Route::locate(double u, int& segment, double& t) const {
+  const int n = segment_count();
+  const double x = std::clamp(u, 0.0, 1.0) * n;
+  segment = std::min(static_cast<int>(x), n - 1);
+  t = x - segment;
+}
+
+glm::dvec3 Route::position(double u) const {
+  int s;
+  double t;
+  locate(u, s, t);
+  const glm::dvec3* b = &points_[3 * s];
+  const double m = 1 - t;
+  // eq. 4.6
+  return m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
+}
+
+glm::dvec3 Route::velocity(double u) const {
+  int s;
+  double t;
+  locate(u, s, t);
+  const glm::dvec3* b = &points_[3 * s];
+  const double m = 1 - t;
+  // eq. 4.7 = P'(t)/3
+  return m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]);
+}
+
+glm::dvec3 Route::acceleration(double u) const {
+  int s;
+  double t;
+  locate(u, s, t);
+  const glm::dvec3* b = &points_[3 * s];
+  // eq. 4.8 = P''(t)/6
+  return (1 - t) * (b[2] - 2.0 * b[1] + b[0]) + t * (b[3] - 2.0 * b[2] + b[1]);
+}
+
+glm::dvec3 Route::derivative(double u) const { return 3.0 * segment_count() * velocity(u); }
+
+glm::dvec3 Route::second_derivative(double u) const {
+  const double n = segment_count();
+  return 6.0 * n * n * acceleration(u);
+}
+
+double Route::distance_at(double u) const {
+  const int n = static_cast<int>(arc_.size()) - 1;
+  const double x = std::clamp(u, 0.0, 1.0) * n;
+  const int i = std::min(static_cast<int>(x), n - 1);
+  const double h = 1.0 / n;
+  const double a = i * h, du = (x - i) * h;
+  // Gauss–Legendre over the partial interval [a, u].
+  const double mid = a + du / 2, g = std::sqrt(0.6) / 2;
+  return arc_[i] + du * (5 * glm::length(derivative(mid - g * du)) +
+                         8 * glm::length(derivative(mid)) +
+                         5 * glm::length(derivative(mid + g * du))) /
+                       18;
+}
+
+double Route::u_at_distance(double s) const {
+  if (s <= 0) return 0;
+  if (s >= length()) return 1;
+  const auto it = std::lower_bound(arc_.begin(), arc_.end(), s);
+  const int i = std::max(1, static_cast<int>(it - arc_.begin()));
+  const int n = static_cast<int>(arc_.size()) - 1;
+  const double span = arc_[i] - arc_[i - 1];
+  double u = (i - 1 + (span > 0 ? (s - arc_[i - 1]) / span : 0)) / n;
+  // One Newton step on s(u) − s = 0 refines the linear guess.
+  const double speed = glm::length(derivative(u));
+  if (speed > 1e-12) u = std::clamp(u - (distance_at(u) - s) / speed, (i - 1.0) / n, double(i) / n);
+  return u;
+}
+
+}  // namespace wingbeat::motion

@@ -1,0 +1,43 @@
+// The wing-beat functions of paper §4.3 (spec §3), eqs. 4.1–4.5.
+#pragma once
+
+#include <glm/gtc/quaternion.hpp>
+#include <optional>
+#include <string_view>
+
+namespace wingbeat::motion {
+
+enum class Mode { Level, Ascent, Descent, Keyframe };
+std::string_view mode_name(Mode mode);
+std::optional<Mode> parse_mode(std::string_view name);
+
+// The left wing's joint angles, radians. flap < 0 = wingtip down, sweep > 0 =
+// wingtip forward; the right wing mirrors them.
+struct WingAngles {
+  double arm1_flap = 0, arm2_flap = 0, arm1_sweep = 0, arm2_sweep = 0;
+};
+
+double level_arm1_flap(double phi);     // eq. 4.1 (with the fix of the last piece)
+double level_arm2_flap(double phi);     // eq. 4.2, g(φ)
+double ascent_arm1_flap(double phi);    // g(φ) again
+double ascent_arm2_flap(double phi);    // eq. 4.3, h(φ)
+double descent_arm1_sweep(double phi);  // eq. 4.4
+double descent_arm2_sweep(double phi);  // eq. 4.5
+
+// The keyframe baseline (spec §8): wings-up and wings-down keys, eased.
+WingAngles keyframe_angles(double phi);
+
+WingAngles wing_angles(Mode mode, double phi);
+
+// Joint rotation q = q_sweep · q_flap (spec §3) for the left (+X) or right wing.
+glm::dquat joint_rotation(double flap, double sweep, bool left);
+// The inverse for the left wing: flap and sweep from a joint rotation.
+void decompose_joint(const glm::dquat& q, double& flap, double& sweep);
+
+// eq. 4.10 with the hemisphere fix.
+glm::dquat nlerp(const glm::dquat& qa, glm::dquat qb, double alpha);
+
+// Per-frame α increments of §4.5 by target motion.
+double blend_rate_per_frame(Mode target);
+
+}  // namespace wingbeat::motion
