@@ -1,0 +1,134 @@
+#include "app/motion_command.h"
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <span>
+
+#include "app/cli_error.h"
+#include "app/scene_options.h"
+#include "image/atomic_file.h"
+#include "image/frame_pattern.h"
+#include "image/plot.h"
+#include "image/write_error.h"
+#include "motion/record.h"
+
+namespace wingbeat::app {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+struct MotionArgs {
+  std::string scene;
+  std::string csv;
+  std::string plot;
+  std::string bird;  // name or index for the plot
+  std::optional<std::string> frames;
+};
+
+std::string csv_text(const scene::SceneDesc& sc, const std::vector<motion::Flight>& flights,
+                     const std::vector<int>& frames) {
+  std::string out(motion::record_header());
+  out += '\n';
+  for (int k : frames)
+    for (size_t b = 0; b < flights.size(); ++b) {
+      const motion::Pose p = motion::pose(flights[b], sc.clip.time_of_frame(k));
+      out += motion::record_row(k, sc.bird_names[b], flights[b].desc.model, p);
+      out += '\n';
+    }
+  return out;
+}
+
+size_t find_bird(const scene::SceneDesc& sc, const std::string& which) {
+  if (which.empty()) return 0;
+  for (size_t b = 0; b < sc.bird_names.size(); ++b)
+    if (sc.bird_names[b] == which || std::to_string(b) == which) return b;
+  throw UsageError("--bird: no bird named or numbered '" + which + "' in " + sc.path);
+}
+
+// The curves an animator looks at, sampled finer than the frames so that
+// fast wing beats are drawn as they are, with the mode timeline behind them.
+image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
+                          const std::string& name) {
+  image::PlotData d;
+  d.title = sc.name + " — " + name + " (" + f.desc.species.name + ", " +
+            std::string(motion::model_name(f.desc.model)) + " model)";
+  const double duration = sc.clip.duration();
+  const int n = std::clamp(static_cast<int>(duration * 240), 200, 20000);
+  image::PlotPanel arm1{"inner wing (arm1)", "degrees", {}}, arm2{"hand wing (arm2)", "degrees", {}},
+      body{"body attitude", "degrees", {}};
+  arm1.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
+  arm2.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
+  body.series = {{"bank", {0.55f, 0.2f, 0.7f}, {}}, {"climb", {0.1f, 0.6f, 0.3f}, {}}};
+  std::string current;
+  for (int i = 0; i < n; ++i) {
+    const double t = duration * i / (n - 1);
+    const motion::BirdState s = motion::pose(f, t).state;
+    d.time_s.push_back(t);
+    arm1.series[0].values.push_back(s.left_wing.arm1_flap * kDeg);
+    arm1.series[1].values.push_back(s.left_wing.arm1_sweep * kDeg);
+    arm2.series[0].values.push_back(s.left_wing.arm2_flap * kDeg);
+    arm2.series[1].values.push_back(s.left_wing.arm2_sweep * kDeg);
+    body.series[0].values.push_back(s.bank * kDeg);
+    body.series[1].values.push_back(s.climb * kDeg);
+    std::string mode(motion::mode_name(s.mode));
+    if (s.from_mode) mode = std::string(motion::mode_name(*s.from_mode)) + "→" + mode;
+    if (mode != current) {
+      if (!d.modes.empty()) d.modes.back().t1 = t;
+      d.modes.push_back({t, duration, mode});
+      current = mode;
+    }
+  }
+  d.panels = {arm1, arm2, body};
+  return d;
+}
+
+int run_motion(const MotionArgs& args) {
+  const scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  std::vector<int> frames;
+  try {
+    frames = image::parse_frame_spec(args.frames.value_or("1-" + std::to_string(sc.clip.frame_count)),
+                                     1, sc.clip.frame_count);
+  } catch (const image::FrameSpecError& e) {
+    throw UsageError(std::string("--frames: ") + e.what());
+  }
+  const size_t plot_bird = find_bird(sc, args.bird);
+  std::vector<motion::Flight> flights;
+  for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
+  try {
+    if (!args.plot.empty()) {
+      if (image::output_format(args.plot) != "png")
+        throw UsageError("--plot: expected a .png file, got '" + args.plot + "'");
+    }
+    if (args.csv.empty() && args.plot.empty()) {
+      std::cout << csv_text(sc, flights, frames);
+      return kOk;
+    }
+    if (!args.csv.empty()) {
+      const std::string text = csv_text(sc, flights, frames);
+      image::write_file_atomically(
+          args.csv, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    }
+    if (!args.plot.empty())
+      image::write_plot(args.plot, plot_data(sc, flights[plot_bird], sc.bird_names[plot_bird]));
+  } catch (const image::WriteError& e) {
+    throw RunError(e.what());
+  }
+  return kOk;
+}
+
+}  // namespace
+
+std::function<int()> add_motion_command(CLI::App& app) {
+  auto args = std::make_shared<MotionArgs>();
+  CLI::App* cmd = app.add_subcommand("motion", "write the per-frame motion record and plot");
+  cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
+  cmd->add_option("--csv", args->csv, "per-frame record (spec §10 columns); stdout without --csv/--plot");
+  cmd->add_option("--plot", args->plot, "function curves of one bird as PNG");
+  cmd->add_option("--bird", args->bird, "the bird to plot, by name or index (default the first)");
+  cmd->add_option("--frames", args->frames, "frames of the record: 1-120, 1-120x4, 1,5,10-20");
+  return [args, cmd]() -> int { return cmd->parsed() ? run_motion(*args) : -1; };
+}
+
+}  // namespace wingbeat::app

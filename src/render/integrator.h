@@ -1,0 +1,35 @@
+// The per-pixel integrator: direct sun with soft shadows, sky light by
+// cosine-weighted hemisphere samples, over N stratified samples per pixel,
+// in parallel tiles whose order never changes a pixel.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "image/frame_image.h"
+#include "render/camera.h"
+#include "render/environment.h"
+#include "render/world.h"
+
+namespace wingbeat::render {
+
+struct IntegratorSettings {
+  int width = 960, height = 540, spp = 16;
+  std::uint32_t seed = 0;
+  std::uint32_t frame = 1;
+  int threads = 0;  // 0 = all cores
+  bool motion_blur = true;  // sample times across the shutter
+  // Set (by a signal handler) to abandon the frame: remaining tiles are
+  // skipped and the caller must not use the image.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct RenderStats {
+  double rays = 0;     // every ray traced: primary, sun and sky
+  double seconds = 0;  // integration only
+};
+
+image::FrameImage integrate(const World& world, const Camera& camera, const Environment& env,
+                            const IntegratorSettings& settings, RenderStats& stats);
+
+}  // namespace wingbeat::render

@@ -1,0 +1,80 @@
+#include "render/renderer.h"
+
+#include <chrono>
+
+namespace wingbeat::render {
+
+Renderer::Renderer(const scene::SceneDesc& scene) : scene_(scene) {
+  WorldDesc wd;
+  for (const motion::FlightDesc& d : scene_.birds) {
+    flights_.push_back(motion::plan(d, scene_.clip));
+    // Species meshes are shared prototypes: one model per distinct shape.
+    const std::string key = d.species.name + "/" + std::to_string(d.species.span_m);
+    auto& model = models_[key];
+    if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(d.species));
+    wd.birds.push_back(model.get());
+    if (scene_.render.draw_route) {
+      RouteCurve rc;
+      for (const glm::dvec3& p : flights_.back().route.control_points()) rc.control_points.emplace_back(p);
+      rc.radius = static_cast<float>(scene_.render.route_radius);
+      rc.control_polygon = scene_.render.draw_control_points;
+      wd.routes.push_back(std::move(rc));
+    }
+  }
+  time_steps_ = scene_.render.shutter > 0 ? std::max(2, scene_.render.time_steps) : 1;
+  wd.time_steps = time_steps_;
+  wd.isa = scene_.render.isa;
+  wd.threads = scene_.render.threads;
+  world_ = std::make_unique<World>(wd);
+  env_ = Environment::from(scene_);
+  bounds_ = flight_bounds(flights_);
+  poses_.resize(flights_.size());
+  for (auto& bird : poses_)
+    for (PartSteps& steps : bird) steps.resize(static_cast<size_t>(time_steps_));
+}
+
+std::vector<double> Renderer::step_times(int frame) const {
+  // The shutter is centred on the frame's time and open for `shutter` of a
+  // frame interval; steps are spread evenly across it.
+  const double t = scene_.clip.time_of_frame(frame);
+  const double open = scene_.render.shutter / scene_.clip.fps;
+  std::vector<double> times(static_cast<size_t>(time_steps_), t);
+  for (int s = 0; s < time_steps_ && time_steps_ > 1; ++s)
+    times[s] = t - open / 2 + open * s / (time_steps_ - 1);
+  return times;
+}
+
+void Renderer::update(int frame) {
+  const std::vector<double> times = step_times(frame);
+  for (size_t b = 0; b < flights_.size(); ++b)
+    for (size_t s = 0; s < times.size(); ++s) {
+      const motion::Pose p = motion::pose(flights_[b], times[s]);
+      for (int part = 0; part < motion::kPartCount; ++part) poses_[b][part][s] = p.part_to_world[part];
+    }
+  world_->update(poses_);
+}
+
+Camera Renderer::camera_for_frame(int frame) const {
+  const double aspect = double(scene_.render.width) / scene_.render.height;
+  return camera_at(scene_.camera, scene_.clip.time_of_frame(frame), flights_, bounds_, aspect);
+}
+
+image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
+                                         const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  update(frame);
+  timing.update_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  IntegratorSettings st;
+  st.width = scene_.render.width;
+  st.height = scene_.render.height;
+  st.spp = scene_.render.spp;
+  st.seed = scene_.render.seed;
+  st.frame = static_cast<std::uint32_t>(frame);
+  st.threads = scene_.render.threads;
+  st.motion_blur = time_steps_ > 1;
+  st.cancel = cancel;
+  return integrate(*world_, camera_for_frame(frame), env_, st, timing.integrate);
+}
+
+}  // namespace wingbeat::render

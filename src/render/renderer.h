@@ -1,0 +1,56 @@
+// One scene, ready to render any frame on its own: flights planned, bird
+// meshes built and shared per species, the Embree world made once.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/bird_mesh.h"
+#include "image/frame_image.h"
+#include "motion/flight.h"
+#include "render/camera.h"
+#include "render/environment.h"
+#include "render/integrator.h"
+#include "render/world.h"
+#include "scene/scene_desc.h"
+
+namespace wingbeat::render {
+
+struct FrameTiming {
+  double update_seconds = 0;  // poses + instance transforms + top-level commit
+  RenderStats integrate;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(const scene::SceneDesc& scene);
+
+  image::FrameImage render_frame(int frame, FrameTiming& timing,
+                                 const std::atomic<bool>* cancel = nullptr);
+  // Poses the birds for `frame` (every motion-blur time step) and commits
+  // the world; render_frame calls it.
+  void update(int frame);
+  Camera camera_for_frame(int frame) const;
+
+  const scene::SceneDesc& scene() const { return scene_; }
+  const std::vector<motion::Flight>& flights() const { return flights_; }
+  const World& world() const { return *world_; }
+  std::string embree_version() const { return world_->embree_version(); }
+  std::string isa() const { return world_->isa(); }
+  // Shutter times of a frame's motion-blur steps.
+  std::vector<double> step_times(int frame) const;
+
+ private:
+  scene::SceneDesc scene_;
+  std::vector<motion::Flight> flights_;
+  std::map<std::string, std::unique_ptr<geometry::BirdModel>> models_;
+  std::unique_ptr<World> world_;
+  Environment env_;
+  Bounds bounds_;
+  int time_steps_ = 1;
+  std::vector<std::array<PartSteps, motion::kPartCount>> poses_;
+};
+
+}  // namespace wingbeat::render

@@ -1,0 +1,57 @@
+// Per-pixel random numbers hashed from (seed, frame, pixel, sample), never
+// from a thread or tile, so an image does not depend on how it was split.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec2.hpp>
+
+namespace wingbeat::render {
+
+// A 32-bit integer hash with good avalanche (Wellons' lowbias32).
+inline std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+inline std::uint32_t hash_combine(std::uint32_t h, std::uint32_t v) {
+  return hash32(h ^ (v + 0x9e3779b9U + (h << 6) + (h >> 2)));
+}
+
+inline float to_unit_float(std::uint32_t x) {
+  return static_cast<float>(x >> 8) * (1.0f / 16777216.0f);  // [0, 1) with 24 bits
+}
+
+// Samples of one pixel: an R2 low-discrepancy sequence over the sample index
+// (well stratified for any sample count), rotated per pixel and per dimension
+// by a hash (Cranley–Patterson), so neighbouring pixels do not correlate.
+class PixelSampler {
+ public:
+  PixelSampler(std::uint32_t seed, std::uint32_t frame, std::uint32_t px, std::uint32_t py)
+      : key_(hash_combine(hash_combine(hash_combine(hash32(seed), frame), px), py)) {}
+
+  // Dimension pairs: 0 pixel position, 1 sun, 2 sky; `dim1` dims: 0 shutter time.
+  glm::vec2 get2(std::uint32_t sample, std::uint32_t pair) const {
+    constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // R2 (plastic number)
+    const std::uint32_t r = hash_combine(key_, 2 * pair + 1);
+    const double ox = to_unit_float(r), oy = to_unit_float(hash32(r));
+    return {fract(ox + a1 * (sample + 1)), fract(oy + a2 * (sample + 1))};
+  }
+  float get1(std::uint32_t sample, std::uint32_t dim) const {
+    constexpr double golden = 0.6180339887498949;
+    const double o = to_unit_float(hash_combine(key_, 2 * dim + 1000));
+    return fract(o + golden * (sample + 1));
+  }
+
+ private:
+  static float fract(double x) {
+    const float f = static_cast<float>(x - static_cast<double>(static_cast<std::int64_t>(x)));
+    return f < 1.0f ? f : 0.0f;
+  }
+  std::uint32_t key_;
+};
+
+}  // namespace wingbeat::render

@@ -1,0 +1,83 @@
+// The ray-tracing world: bird-part prototypes instanced per bird, the routes
+// as curves. All Embree code lives in embree_world.cpp; nothing here exposes
+// an Embree type.
+#pragma once
+
+#include <array>
+#include <glm/vec3.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/bird_mesh.h"
+#include "motion/rig.h"
+
+namespace wingbeat::render {
+
+struct Ray {
+  glm::vec3 org{0};
+  glm::vec3 dir{0, 0, 1};
+  float tnear = 0;
+  float tfar = 1e30f;
+  float time = 0.5f;  // position inside the shutter, [0, 1]
+};
+
+struct SurfaceHit {
+  enum class Kind { None, Bird, Route, ControlPoint };
+  Kind kind = Kind::None;
+  float t = 0;
+  glm::vec3 normal{0, 1, 0};  // world space, unit, facing the ray
+  glm::vec3 albedo{0.5f};
+  float specular = 0.04f;
+  float roughness = 0.5f;
+  int bird = -1;
+  int part = -1;
+};
+
+// A route drawn as in the paper's Fig. 4.3.
+struct RouteCurve {
+  std::vector<glm::vec3> control_points;  // 3n+1 Bézier points, as the route has them
+  float radius = 0.03f;
+  glm::vec3 color{0.9f, 0.25f, 0.1f};
+  bool control_polygon = false;  // also the polygon and the points
+};
+
+// One part's transform at each motion-blur time step.
+using PartSteps = std::vector<motion::RigidTransform>;
+
+struct WorldDesc {
+  std::vector<const geometry::BirdModel*> birds;  // one per bird; models may be shared
+  std::vector<RouteCurve> routes;
+  int time_steps = 1;  // instance transforms per shutter (1 = no motion blur)
+  std::string isa;     // Embree ISA pin, "" = Embree's choice
+  int threads = 0;     // Embree's own build threads, 0 = all
+};
+
+class World {
+ public:
+  explicit World(const WorldDesc& desc);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // poses[bird][part] holds desc.time_steps transforms evenly spaced over the
+  // shutter. Only the instances change; only the top level is re-committed.
+  void update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses);
+
+  bool intersect(const Ray& ray, SurfaceHit& hit) const;
+  bool occluded(const Ray& ray) const;
+
+  // Coherent primary rays in packets of 8 (Embree's rtcIntersect8): hits[i]
+  // for rays[i], `valid` masks lanes (count ≤ 8).
+  void intersect8(const Ray* rays, int count, SurfaceHit* hits) const;
+  void occluded8(const Ray* rays, int count, bool* blocked) const;
+
+  std::string embree_version() const;
+  std::string isa() const;  // the ISA in use ("avx2", or "avx2 (auto)")
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace wingbeat::render
