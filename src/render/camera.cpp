@@ -22,6 +22,15 @@ Camera Camera::look_at(const glm::dvec3& eye, const glm::dvec3& target, const gl
   return c;
 }
 
+Camera Camera::between(const Camera& a, const Camera& b, double t) {
+  Camera c = a;
+  c.position = a.position + (b.position - a.position) * t;
+  c.forward = glm::normalize(a.forward + (b.forward - a.forward) * t);
+  c.right = glm::normalize(glm::cross(c.forward, a.up + (b.up - a.up) * t));
+  c.up = glm::cross(c.right, c.forward);
+  return c;
+}
+
 Ray Camera::ray(double x, double y, int width, int height) const {
   const double sx = (2 * x / width - 1) * tan_half_fov * aspect;
   const double sy = (1 - 2 * y / height) * tan_half_fov;
@@ -72,16 +81,17 @@ Camera auto_frame(const scene::CameraDesc& desc, const Bounds& b, double aspect)
   return Camera::look_at(eye, c, desc.up, desc.fov_rad, aspect);
 }
 
-// The bird's position and horizontal heading averaged over the last
-// `window` seconds (a box filter of poses: pure in τ, so the camera never
-// shakes with wing beats or bank and any frame can be rendered alone).
+// The bird's position and horizontal heading averaged over `window` seconds
+// centred on τ (a box filter of poses: no lag on a straight line, pure in τ,
+// so the camera never shakes with wing beats or bank and any frame can be
+// rendered alone).
 void smoothed_track(const motion::Flight& f, double time, double window, glm::dvec3& position,
                     glm::dvec3& forward) {
   const int n = window > 0 ? 17 : 1;
   position = glm::dvec3(0);
   forward = glm::dvec3(0);
   for (int i = 0; i < n; ++i) {
-    const double t = time - (n > 1 ? window * i / (n - 1) : 0.0);
+    const double t = time + (n > 1 ? window * (double(i) / (n - 1) - 0.5) : 0.0);
     const motion::BirdState s = motion::pose(f, t).state;
     position += s.position;
     forward += glm::dvec3(std::sin(s.heading), 0, std::cos(s.heading));

@@ -25,6 +25,9 @@ struct Camera {
 
   static Camera look_at(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up,
                         double fov_rad, double aspect);
+  // The camera part way between two shutter instants (a moving camera is
+  // motion-blurred with the world, so a tracked bird stays sharp).
+  static Camera between(const Camera& a, const Camera& b, double t);
   // A ray through film position (x, y) in pixels from the top-left.
   Ray ray(double x, double y, int width, int height) const;
   // Where a world point lands on the film, in pixels; false behind the camera.

@@ -61,7 +61,7 @@ struct Pixel {
   float id = 0;
 };
 
-void render_run(const World& world, const Camera& cam, const Environment& env,
+void render_run(const World& world, const ShutterCameras& cams, const Environment& env,
                 const IntegratorSettings& st, int y, int x0, int count, Pixel* out,
                 double& rays) {
   Ray prim[kLanes], sun[kLanes], sky[kLanes];
@@ -79,8 +79,10 @@ void render_run(const World& world, const Camera& cam, const Environment& env,
     const auto us = static_cast<std::uint32_t>(s);
     for (int i = 0; i < count; ++i) {
       const glm::vec2 j = samplers[i].get2(us, 0);
+      const float time = st.motion_blur ? samplers[i].get1(us, 0) : 0.5f;
+      const Camera cam = cams.moving ? Camera::between(cams.open, cams.close, time) : cams.open;
       prim[i] = cam.ray(double(x0 + i) + j.x, double(y) + j.y, st.width, st.height);
-      prim[i].time = st.motion_blur ? samplers[i].get1(us, 0) : 0.5f;
+      prim[i].time = time;
     }
     world.intersect8(prim, count, hits);
     rays += count;
@@ -152,7 +154,7 @@ void render_run(const World& world, const Camera& cam, const Environment& env,
 
 }  // namespace
 
-image::FrameImage integrate(const World& world, const Camera& camera, const Environment& env,
+image::FrameImage integrate(const World& world, const ShutterCameras& camera, const Environment& env,
                             const IntegratorSettings& st, RenderStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   image::FrameImage img;

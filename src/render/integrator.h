@@ -29,7 +29,13 @@ struct RenderStats {
   double seconds = 0;  // integration only
 };
 
-image::FrameImage integrate(const World& world, const Camera& camera, const Environment& env,
+// The camera at shutter open and close; rays interpolate between them.
+struct ShutterCameras {
+  Camera open, close;
+  bool moving = false;
+};
+
+image::FrameImage integrate(const World& world, const ShutterCameras& camera, const Environment& env,
                             const IntegratorSettings& settings, RenderStats& stats);
 
 }  // namespace wingbeat::render

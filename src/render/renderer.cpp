@@ -74,7 +74,15 @@ image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
   st.threads = scene_.render.threads;
   st.motion_blur = time_steps_ > 1;
   st.cancel = cancel;
-  return integrate(*world_, camera_for_frame(frame), env_, st, timing.integrate);
+  // A camera that moves (follow, orbit) is blurred with the scene over the
+  // shutter, so a tracked bird stays sharp and the ground streaks.
+  ShutterCameras cams;
+  const std::vector<double> times = step_times(frame);
+  const double aspect = double(st.width) / st.height;
+  cams.open = camera_at(scene_.camera, times.front(), flights_, bounds_, aspect);
+  cams.close = camera_at(scene_.camera, times.back(), flights_, bounds_, aspect);
+  cams.moving = time_steps_ > 1 && scene_.camera.mode != scene::CameraDesc::Mode::Fixed;
+  return integrate(*world_, cams, env_, st, timing.integrate);
 }
 
 }  // namespace wingbeat::render

@@ -1,0 +1,182 @@
+// Renderer tests: birds where the forward kinematics put them, shadows away
+// from the sun, thread-count independence, AOVs, motion blur.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <glm/geometric.hpp>
+
+#include "image/frame_reader.h"
+#include "image/frame_writer.h"
+#include "render/renderer.h"
+
+using namespace wingbeat;
+
+namespace {
+
+// A gull flying straight along +X at 5 m height, seen from the side.
+scene::SceneDesc side_view(const char* species = "gull", int spp = 4) {
+  scene::SceneDesc sc;
+  sc.path = "test";
+  sc.name = "test";
+  sc.clip = {24, 24};
+  motion::FlightDesc d;
+  d.species = *motion::find_species(species);
+  d.model = motion::Model::Natural;
+  d.route_points = {{-10, 5, 0}, {-3, 5, 0}, {3, 5, 0}, {10, 5, 0}};
+  d.speed_mps = 12;
+  sc.birds = {d};
+  sc.bird_names = {"b"};
+  sc.camera.mode = scene::CameraDesc::Mode::Fixed;
+  sc.camera.position = {0, 5.5, 4};
+  sc.camera.look_at = {0, 5, 0};
+  sc.camera.fov_rad = 40 * scene::kRadiansPerDegree;
+  sc.render.width = 160;
+  sc.render.height = 90;
+  sc.render.spp = spp;
+  sc.render.shutter = 0;
+  sc.ground.kind = scene::GroundDesc::Kind::Plain;
+  return sc;
+}
+
+// The frame at which the bird is at x = 0 (route is 20 m at 12 m/s).
+int centre_frame(const scene::SceneDesc& sc) {
+  return static_cast<int>(std::lround(10.0 / 12.0 * sc.clip.fps)) + 1;
+}
+
+float id_at(const image::FrameImage& img, glm::dvec2 px) {
+  const int x = std::clamp(int(px.x), 0, img.width - 1), y = std::clamp(int(px.y), 0, img.height - 1);
+  return img.id[size_t(y) * img.width + x];
+}
+
+float luminance(const image::FrameImage& img, int x, int y) {
+  const size_t i = 4 * (size_t(y) * img.width + x);
+  return 0.2126f * img.rgba[i] + 0.7152f * img.rgba[i + 1] + 0.0722f * img.rgba[i + 2];
+}
+
+}  // namespace
+
+TEST(Render, BirdPixelsWhereTheForwardKinematicsProjectIt) {
+  scene::SceneDesc sc = side_view();
+  render::Renderer r(sc);
+  const int frame = centre_frame(sc);
+  render::FrameTiming t;
+  const image::FrameImage img = r.render_frame(frame, t);
+  const motion::Pose p = motion::pose(r.flights()[0], sc.clip.time_of_frame(frame));
+  const render::Camera cam = r.camera_for_frame(frame);
+  glm::dvec2 body;
+  ASSERT_TRUE(cam.project(p.state.position, img.width, img.height, body));
+  EXPECT_EQ(id_at(img, body), float(motion::index(motion::Part::Body) + 1));
+  // Along each wing, halfway out on the hand wing, the pixel shows that wing.
+  for (motion::Part part : {motion::Part::LeftArm2, motion::Part::RightArm2}) {
+    const double len = sc.birds[0].species.rig.arm2_length * (part == motion::Part::LeftArm2 ? 0.5 : -0.5);
+    const glm::dvec3 mid = p.part_to_world[motion::index(part)].apply({len, 0, 0});
+    glm::dvec2 px;
+    ASSERT_TRUE(cam.project(mid, img.width, img.height, px));
+    const float id = id_at(img, px);
+    EXPECT_GE(id, float(motion::index(motion::Part::LeftArm1) + 1)) << motion::part_name(part);  // a wing part
+  }
+  // Where nothing is, the sky: top-left corner, no id, infinite depth, opaque sky.
+  EXPECT_EQ(img.id[0], 0.0f);
+  EXPECT_TRUE(std::isinf(img.depth[0]));
+  EXPECT_FLOAT_EQ(img.rgba[3], 1.0f);
+  EXPECT_GT(img.rgba[2], img.rgba[0]);  // blue sky
+  for (float v : img.rgba) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(Render, ShadowFallsOnTheGroundAwayFromTheSun) {
+  scene::SceneDesc sc = side_view("buzzard", 8);
+  sc.birds[0].route_points = {{-10, 1.5, 0}, {-3, 1.5, 0}, {3, 1.5, 0}, {10, 1.5, 0}};
+  sc.sun.elevation_rad = 45 * scene::kRadiansPerDegree;
+  sc.sun.azimuth_rad = 90 * scene::kRadiansPerDegree;  // sun towards +X
+  sc.camera.position = {0, 9, 3};
+  sc.camera.look_at = {0, 0, 0};
+  sc.render.width = 200;
+  sc.render.height = 200;
+  render::Renderer r(sc);
+  const int frame = centre_frame(sc);
+  render::FrameTiming t;
+  const image::FrameImage img = r.render_frame(frame, t);
+  const motion::Pose p = motion::pose(r.flights()[0], sc.clip.time_of_frame(frame));
+  const glm::dvec3 sun = sc.sun.direction();
+  // The shadow of the body: from the bird away from the sun down to y = 0.
+  const glm::dvec3 shadow = p.state.position - sun * (p.state.position.y / sun.y);
+  const glm::dvec3 mirror = {2 * p.state.position.x - shadow.x, 0, shadow.z};  // same spot, sun side
+  ASSERT_LT(shadow.x, p.state.position.x);
+  const render::Camera cam = r.camera_for_frame(frame);
+  glm::dvec2 ps, pm;
+  ASSERT_TRUE(cam.project(shadow, img.width, img.height, ps));
+  ASSERT_TRUE(cam.project(mirror, img.width, img.height, pm));
+  EXPECT_EQ(id_at(img, ps), 0.0f);  // ground there, not the bird
+  const float dark = luminance(img, int(ps.x), int(ps.y)), lit = luminance(img, int(pm.x), int(pm.y));
+  EXPECT_LT(dark, 0.6f * lit) << "shadow " << dark << " vs lit ground " << lit;
+}
+
+TEST(Render, ThreadCountDoesNotChangeABit) {
+  scene::SceneDesc sc = side_view();
+  sc.render.shutter = 0.5;
+  sc.render.threads = 1;
+  render::Renderer one(sc);
+  sc.render.threads = 2;
+  render::Renderer two(sc);
+  render::FrameTiming t;
+  const int frame = centre_frame(sc);
+  const image::FrameImage a = one.render_frame(frame, t), b = two.render_frame(frame, t);
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.depth, b.depth);
+}
+
+TEST(Render, ExrCarriesNamedAovsWithPlausibleValues) {
+  scene::SceneDesc sc = side_view();
+  render::Renderer r(sc);
+  render::FrameTiming t;
+  const image::FrameImage img = r.render_frame(centre_frame(sc), t);
+  const std::filesystem::path dir = std::filesystem::path(std::getenv("WINGBEAT_TEST_TMP") ? std::getenv("WINGBEAT_TEST_TMP") : "/tmp") / "render_exr";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "f.0001.exr").string();
+  image::write_frame(path, img, {});
+  const image::FrameImage back = image::read_frame(path);
+  ASSERT_EQ(back.depth.size(), img.pixel_count());
+  ASSERT_EQ(back.normal.size(), img.pixel_count());
+  ASSERT_EQ(back.id.size(), img.pixel_count());
+  // The ground recedes: depth grows from the bottom row upwards (column 5).
+  float prev = 0;
+  int increasing = 0, rows = 0;
+  for (int y = img.height - 1; y >= 0; --y) {
+    const float z = back.depth[size_t(y) * img.width + 5];
+    if (!std::isfinite(z)) break;
+    increasing += z > prev;
+    prev = z;
+    ++rows;
+  }
+  EXPECT_GT(rows, 10);
+  EXPECT_EQ(increasing, rows);
+  int hits = 0;
+  for (size_t i = 0; i < img.pixel_count(); ++i)
+    if (std::isfinite(back.depth[i])) {
+      EXPECT_NEAR(glm::length(back.normal[i]), 1.0f, 2e-3f);
+      ++hits;
+    }
+  EXPECT_GT(hits, 100);
+}
+
+TEST(Render, MotionBlurredWingsCoverMorePixels) {
+  auto wing_pixels = [](double shutter) {
+    scene::SceneDesc sc = side_view("sparrow", 8);
+    sc.birds[0].route_points = {{-2, 5, 0}, {-0.5, 5, 0}, {0.5, 5, 0}, {2, 5, 0}};
+    sc.camera.position = {0, 5.2, 0.8};
+    sc.render.shutter = shutter;
+    render::Renderer r(sc);
+    render::FrameTiming t;
+    const image::FrameImage img = r.render_frame(9, t);  // mid route, sparrow beating 14 Hz
+    int n = 0;
+    for (float id : img.id) n += id == float(motion::index(motion::Part::LeftArm2) + 1) ||
+                                 id == float(motion::index(motion::Part::RightArm2) + 1);
+    return n;
+  };
+  const int sharp = wing_pixels(0), blurred = wing_pixels(1.0);
+  EXPECT_GT(sharp, 20);
+  EXPECT_GT(blurred, 1.3 * sharp) << "sharp " << sharp << " blurred " << blurred;
+}
