@@ -33,7 +33,7 @@ size_t count_files(const fs::path& dir) {
 TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
   const fs::path dir = temp_dir("csv");
   const fs::path csv = dir / "fig5_2.csv";
-  const Run r = run_wingbeat("motion " + source_path("scenes/fig5_2_natural.toml") + " --csv " + csv.string());
+  const CommandRun r = run_wingbeat("motion " + source_path("scenes/fig5_2_natural.toml") + " --csv " + csv.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::stringstream in(read_text(csv));
   std::string line;
@@ -68,7 +68,7 @@ TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
 
 TEST(MotionCommand, PlotIsAPngOfTheCurves) {
   const fs::path dir = temp_dir("plot");
-  const Run r = run_wingbeat("motion " + source_path("scenes/fig5_2_paper.toml") + " --plot " +
+  const CommandRun r = run_wingbeat("motion " + source_path("scenes/fig5_2_paper.toml") + " --plot " +
                              (dir / "curves.png").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_GT(fs::file_size(dir / "curves.png"), 20000u);
@@ -78,7 +78,7 @@ TEST(MotionCommand, BadRouteNamesFileLineColumnAndKeyAndWritesNothing) {
   const fs::path dir = temp_dir("badroute");
   write_text(dir / "x.toml",
              "[clip]\nfps = 24\n\n[[bird]]\nspecies = \"gull\"\nroute = [[0,0,0],[1,0,0],[2,0,0],[3,0,0],[4,0,0]]\n");
-  const Run r = run_wingbeat("motion " + (dir / "x.toml").string() + " --csv " + (dir / "o.csv").string());
+  const CommandRun r = run_wingbeat("motion " + (dir / "x.toml").string() + " --csv " + (dir / "o.csv").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("x.toml:6:9: error: bird[0].route: needs 4 or 3n+1 points, got 5"), std::string::npos)
       << r.output;
@@ -90,7 +90,7 @@ TEST(MotionCommand, NegativeSpeedAndFpsAreRejected) {
   write_text(dir / "speed.toml", "[[bird]]\nspeed = -3\nroute = [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n");
   write_text(dir / "fps.toml", "[clip]\nfps = -24\n[[bird]]\nroute = [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n");
   for (const char* f : {"speed.toml", "fps.toml"}) {
-    const Run r = run_wingbeat("motion " + (dir / f).string() + " --csv " + (dir / "o.csv").string());
+    const CommandRun r = run_wingbeat("motion " + (dir / f).string() + " --csv " + (dir / "o.csv").string());
     EXPECT_EQ(r.exit_code, 2) << f;
     EXPECT_NE(r.output.find(std::string(f) + ":"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "o.csv"));

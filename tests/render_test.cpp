@@ -166,8 +166,11 @@ TEST(Render, MotionBlurredWingsCoverMorePixels) {
   auto wing_pixels = [](double shutter) {
     scene::SceneDesc sc = side_view("sparrow", 8);
     sc.birds[0].route_points = {{-2, 5, 0}, {-0.5, 5, 0}, {0.5, 5, 0}, {2, 5, 0}};
-    sc.camera.position = {0, 5.2, 0.8};
     sc.render.shutter = shutter;
+    // Frame the bird where it is at frame 9, from 0.8 m behind and above.
+    const glm::dvec3 at = motion::pose(motion::plan(sc.birds[0], sc.clip), sc.clip.time_of_frame(9)).state.position;
+    sc.camera.look_at = at;
+    sc.camera.position = at + glm::dvec3(0, 0.5, 0.6);
     render::Renderer r(sc);
     render::FrameTiming t;
     const image::FrameImage img = r.render_frame(9, t);  // mid route, sparrow beating 14 Hz
@@ -179,4 +182,5 @@ TEST(Render, MotionBlurredWingsCoverMorePixels) {
   const int sharp = wing_pixels(0), blurred = wing_pixels(1.0);
   EXPECT_GT(sharp, 20);
   EXPECT_GT(blurred, 1.3 * sharp) << "sharp " << sharp << " blurred " << blurred;
+  std::printf("wing pixels: sharp %d, blurred %d\n", sharp, blurred);
 }

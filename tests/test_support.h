@@ -12,14 +12,14 @@
 
 namespace wingbeat::testing {
 
-struct Run {
+struct CommandRun {
   int exit_code = -1;
   std::string output;  // stdout and stderr together
 };
 
-inline Run run_wingbeat(const std::string& args) {
+inline CommandRun run_wingbeat(const std::string& args) {
   const std::string cmd = std::string(WINGBEAT_BINARY) + " " + args + " 2>&1";
-  Run r;
+  CommandRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
