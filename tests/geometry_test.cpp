@@ -27,10 +27,26 @@ using wingbeat::motion::Species;
 
 constexpr double kDeg = std::numbers::pi / 180;
 
+// The presets, then custom birds at the edges of what a scene may ask for: a
+// very broad wing on a buzzard, a tiny sparrow, a long narrow gull.
+const std::vector<Species>& birds() {
+  static const std::vector<Species> all = [] {
+    using wingbeat::motion::custom_species;
+    using wingbeat::motion::find_species;
+    std::vector<Species> v(wingbeat::motion::species_presets().begin(),
+                           wingbeat::motion::species_presets().end());
+    v.push_back(custom_species(*find_species("buzzard"), 2.0, 1.8, 4.5));
+    v.push_back(custom_species(*find_species("sparrow"), 0.01, 0.12, 4.5));
+    v.push_back(custom_species(*find_species("gull"), 2.0, 2.0, 12));
+    return v;
+  }();
+  return all;
+}
+
 const std::vector<BirdModel>& models() {
   static const std::vector<BirdModel> all = [] {
     std::vector<BirdModel> v;
-    for (const Species& s : wingbeat::motion::species_presets()) v.push_back(build_bird(s));
+    for (const Species& s : birds()) v.push_back(build_bird(s));
     return v;
   }();
   return all;
@@ -50,9 +66,13 @@ const BirdModel& model_of(std::string_view name) {
   return models()[0];
 }
 
-double luminance(const glm::vec3& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
+double luminance(const glm::vec3& c) {
+  return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+}
 
-glm::dvec3 corner(const Mesh& m, const glm::uvec3& t, int k) { return m.positions[t[k]]; }
+glm::dvec3 corner(const Mesh& m, const glm::uvec3& t, int k) {
+  return m.positions[t[k]];
+}
 
 double triangle_area(const Mesh& m, const glm::uvec3& t) {
   return 0.5 * glm::length(glm::cross(corner(m, t, 1) - corner(m, t, 0),
@@ -131,13 +151,13 @@ WingInBody pose_left_wing(const BirdModel& m, const Species& s, double arm1_flap
   return w;
 }
 
-class EveryPreset : public ::testing::TestWithParam<int> {
+class EveryBird : public ::testing::TestWithParam<int> {
  protected:
-  const Species& species() const { return wingbeat::motion::species_presets()[GetParam()]; }
+  const Species& species() const { return birds()[GetParam()]; }
   const BirdModel& model() const { return models()[GetParam()]; }
 };
 
-TEST_P(EveryPreset, NormalsAreUnitLengthAndNothingIsNaN) {
+TEST_P(EveryBird, NormalsAreUnitLengthAndNothingIsNaN) {
   double worst = 0;
   for (const Mesh& m : model().parts) {
     ASSERT_EQ(m.normals.size(), m.positions.size());
@@ -154,7 +174,7 @@ TEST_P(EveryPreset, NormalsAreUnitLengthAndNothingIsNaN) {
   EXPECT_LT(worst, 1e-4);
 }
 
-TEST_P(EveryPreset, NoDegenerateTriangleAndEveryIndexInRange) {
+TEST_P(EveryBird, NoDegenerateTriangleAndEveryIndexInRange) {
   double smallest = 1e30;
   for (const Mesh& m : model().parts) {
     ASSERT_FALSE(m.triangles.empty());
@@ -166,7 +186,7 @@ TEST_P(EveryPreset, NoDegenerateTriangleAndEveryIndexInRange) {
   EXPECT_GT(smallest, 1e-12);
 }
 
-TEST_P(EveryPreset, NormalsPointOutward) {
+TEST_P(EveryBird, NormalsPointOutward) {
   // Corner normals agree with the side each triangle's winding faces, except
   // on hair-thin strips (a wing's blunt trailing edge, where a smooth normal
   // is the average of the two surfaces it joins): < 0.1 % of each part's area.
@@ -174,8 +194,8 @@ TEST_P(EveryPreset, NormalsPointOutward) {
     const Mesh& m = model().parts[index(part)];
     double total = 0, against = 0;
     for (const glm::uvec3& t : m.triangles) {
-      const glm::dvec3 face = glm::cross(corner(m, t, 1) - corner(m, t, 0),
-                                         corner(m, t, 2) - corner(m, t, 0));
+      const glm::dvec3 face =
+          glm::cross(corner(m, t, 1) - corner(m, t, 0), corner(m, t, 2) - corner(m, t, 0));
       const glm::dvec3 shade = glm::dvec3(m.normals[t.x] + m.normals[t.y] + m.normals[t.z]);
       total += glm::length(face);
       if (glm::dot(face, shade) <= 0) against += glm::length(face);
@@ -184,7 +204,7 @@ TEST_P(EveryPreset, NormalsPointOutward) {
   }
 }
 
-TEST_P(EveryPreset, EveryPartIsClosedAndWoundOutward) {
+TEST_P(EveryBird, EveryPartIsClosedAndWoundOutward) {
   for (Part part : wingbeat::motion::kParts) {
     const Mesh& m = model().parts[index(part)];
     // Closed and consistently wound: each directed edge once, and its reverse once.
@@ -203,9 +223,9 @@ TEST_P(EveryPreset, EveryPartIsClosedAndWoundOutward) {
   }
 }
 
-TEST_P(EveryPreset, RightWingMirrorsLeftExactly) {
-  for (auto [left, right] : {std::pair{Part::LeftArm1, Part::RightArm1},
-                             std::pair{Part::LeftArm2, Part::RightArm2}}) {
+TEST_P(EveryBird, RightWingMirrorsLeftExactly) {
+  for (auto [left, right] :
+       {std::pair{Part::LeftArm1, Part::RightArm1}, std::pair{Part::LeftArm2, Part::RightArm2}}) {
     const Mesh& l = model().parts[index(left)];
     const Mesh& r = model().parts[index(right)];
     ASSERT_EQ(l.positions.size(), r.positions.size());
@@ -225,7 +245,7 @@ TEST_P(EveryPreset, RightWingMirrorsLeftExactly) {
   }
 }
 
-TEST_P(EveryPreset, AssembledSpanMatchesSpecies) {
+TEST_P(EveryBird, AssembledSpanMatchesSpecies) {
   // Arms flat, right wing the mirror image: tip to tip through the rig chain.
   const WingInBody w = pose_left_wing(model(), species(), 0, 0);
   double tip = 0;
@@ -234,7 +254,7 @@ TEST_P(EveryPreset, AssembledSpanMatchesSpecies) {
   EXPECT_NEAR(span / species().span_m, 1.0, 0.03) << "span " << span;
 }
 
-TEST_P(EveryPreset, AspectRatioNearSpecies) {
+TEST_P(EveryBird, AspectRatioNearSpecies) {
   // span² / projected area of both wings plus the body strip between the
   // shoulders, at the shoulder's chord. Area by point sampling the top view.
   const Species& s = species();
@@ -258,7 +278,8 @@ TEST_P(EveryPreset, AspectRatioNearSpecies) {
       const double area = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
       if (std::abs(area) < 1e-14) continue;
       const int i0 = std::max(0, static_cast<int>((std::min({a.x, b.x, c.x}) - shoulder) / dx));
-      const int i1 = std::min(nx - 1, static_cast<int>((std::max({a.x, b.x, c.x}) - shoulder) / dx));
+      const int i1 =
+          std::min(nx - 1, static_cast<int>((std::max({a.x, b.x, c.x}) - shoulder) / dx));
       const int k0 = std::max(0, static_cast<int>((std::min({a.z, b.z, c.z}) - z0) / dz));
       const int k1 = std::min(nz - 1, static_cast<int>((std::max({a.z, b.z, c.z}) - z0) / dz));
       for (int i = i0; i <= i1; ++i)
@@ -284,7 +305,7 @@ TEST_P(EveryPreset, AspectRatioNearSpecies) {
   EXPECT_NEAR(ar / s.aspect_ratio, 1.0, 0.35) << "aspect ratio " << ar;
 }
 
-TEST_P(EveryPreset, WingSectionsHaveThickness) {
+TEST_P(EveryBird, WingSectionsHaveThickness) {
   // At stations along each left arm, some vertical line crosses a top and a
   // bottom surface that are apart; every line that hits crosses an even number.
   for (Part part : {Part::LeftArm1, Part::LeftArm2}) {
@@ -310,7 +331,7 @@ TEST_P(EveryPreset, WingSectionsHaveThickness) {
   }
 }
 
-TEST_P(EveryPreset, WingRootStaysInsideBodyAtEveryFlap) {
+TEST_P(EveryBird, WingRootStaysInsideBodyAtEveryFlap) {
   // Arm1's buried root end must stay inside the body over the whole stroke
   // the motion core drives (flap −60°…+55° with the dihedral offset, ±1° sweep),
   // so the wing always grows out of the body without a gap.
@@ -334,54 +355,92 @@ TEST_P(EveryPreset, WingRootStaysInsideBodyAtEveryFlap) {
   EXPECT_EQ(outside, 0) << "of " << checked;
 }
 
-TEST_P(EveryPreset, WristCapsAreTheSameHalfDiscs) {
-  // Arm1 ends and arm2 begins in half discs about the wrist's hinge line (the
-  // arm's z axis): each chord position has the same radius on both sides, so
-  // flapping the hand about the hinge never opens or overlaps the joint.
+TEST_P(EveryBird, WristCapsShareTheHingeDiscs) {
+  // Arm2 begins in half discs about the wrist's hinge line (arm1's z axis
+  // through the wrist), one per chord position, radius the section's
+  // half-thickness there; arm1 ends on the same section and its cap encloses
+  // the same discs. Flapping the hand about the hinge turns its discs onto
+  // themselves, so the joint never opens.
   const Species& s = species();
   const double wrist = s.rig.arm1_length;
   const Mesh& arm1 = model().parts[index(Part::LeftArm1)];
   const Mesh& arm2 = model().parts[index(Part::LeftArm2)];
-  std::map<float, double> r1, r2;  // chord position → largest cap radius
+  std::map<float, double> r1, r2;  // chord position → the joint section's half-thickness
   for (const glm::vec3& p : arm1.positions)
-    if (p.x >= wrist - 1e-7) r1[p.z] = std::max(r1[p.z], std::hypot(p.x - wrist, p.y));
+    if (std::abs(p.x - wrist) < 1e-6)
+      r1[p.z] = std::max(r1[p.z], std::abs(static_cast<double>(p.y)));
   for (const glm::vec3& p : arm2.positions)
-    if (p.x <= 1e-7) r2[p.z] = std::max(r2[p.z], std::hypot(static_cast<double>(p.x), static_cast<double>(p.y)));
-  ASSERT_FALSE(r1.empty());
-  EXPECT_EQ(r1.size(), r2.size());
+    if (p.x == 0) r2[p.z] = std::max(r2[p.z], std::abs(static_cast<double>(p.y)));
+  ASSERT_GT(r1.size(), 5u);
+  ASSERT_EQ(r1.size(), r2.size());
   double worst = 0;
   for (const auto& [z, r] : r1) {
     ASSERT_TRUE(r2.count(z)) << "z " << z;
     worst = std::max(worst, std::abs(r - r2.at(z)));
   }
-  EXPECT_LT(worst, 1e-6);
-  // And every cap vertex lies on its chord position's circle.
-  double off = 0;
-  for (const glm::vec3& p : arm1.positions)
-    if (p.x > wrist + 1e-7) off = std::max(off, std::abs(std::hypot(p.x - wrist, p.y) - r1[p.z]));
+  EXPECT_LT(worst, 1e-7);
+  double off_disc = 0, inside_disc = 0;
   for (const glm::vec3& p : arm2.positions)
-    if (p.x < -1e-7) off = std::max(off, std::abs(std::hypot(p.x, p.y) - r2[p.z]));
-  EXPECT_LT(off, 1e-6);
+    if (p.x < 0) off_disc = std::max(off_disc, std::abs(std::hypot(p.x, p.y) - r2[p.z]));
+  for (const glm::vec3& p : arm1.positions)
+    if (p.x > wrist + 1e-6)
+      inside_disc = std::max(inside_disc, r1[p.z] - std::hypot(p.x - wrist, p.y));
+  EXPECT_LT(off_disc, 1e-6);
+  EXPECT_LT(inside_disc, 1e-6);
 }
 
-TEST_P(EveryPreset, ColoursAreLinearAlbedo) {
+TEST_P(EveryBird, WristLeavesNoGapWhenTheHandSweeps) {
+  // The motion core sweeps the hand 5° back to 2° forward (spec §3, eq. 4.5),
+  // flap 0. Seen from above, no line of sight passes between arm1's end and
+  // the swept arm2's root anywhere along the chord.
+  const Species& s = species();
+  const Mesh& arm1 = model().parts[index(Part::LeftArm1)];
+  const Mesh& arm2 = model().parts[index(Part::LeftArm2)];
+  const glm::dvec3 wrist = s.rig.pivot[index(Part::LeftArm2)];
+  double le = -1e30, te = 1e30, r = 0;
+  for (const glm::vec3& p : arm2.positions)
+    if (p.x == 0) {
+      le = std::max(le, static_cast<double>(p.z));
+      te = std::min(te, static_cast<double>(p.z));
+      r = std::max(r, std::abs(static_cast<double>(p.y)));
+    }
+  const double chord = le - te;
+  int gaps = 0;
+  for (double sweep : {-5.0, -2.5, 2.0}) {
+    const glm::dquat back = glm::inverse(wingbeat::motion::joint_rotation(0, sweep * kDeg, true));
+    for (int k = 0; k <= 40; ++k) {
+      // Not the very edges: the outline itself curves back beyond the wrist.
+      const double z = te + chord * (0.03 + 0.94 * k / 40.0);
+      for (int i = 0; i <= 20; ++i) {
+        const glm::dvec3 o(wrist.x - 2 * r + 4 * r * i / 20.0, -1, z), up(0, 1, 0);
+        if (ray_hits(arm1, o, up).empty() && ray_hits(arm2, back * (o - wrist), back * up).empty())
+          ++gaps;
+      }
+    }
+  }
+  EXPECT_EQ(gaps, 0);
+}
+
+TEST_P(EveryBird, ColoursAreLinearAlbedo) {
   double lo = 1, hi = 0;
   for (const Mesh& m : model().parts)
     for (const glm::vec3& c : m.colors) {
-      lo = std::min({lo, static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b)});
-      hi = std::max({hi, static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b)});
+      lo = std::min(
+          {lo, static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b)});
+      hi = std::max(
+          {hi, static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b)});
     }
   EXPECT_GE(lo, 0.02);
   EXPECT_LE(hi, 0.85);
 }
 
-TEST_P(EveryPreset, TriangleCountIsModest) {
+TEST_P(EveryBird, TriangleCountIsModest) {
   size_t n = 0;
   for (const Mesh& m : model().parts) n += m.triangles.size();
   EXPECT_LT(n, 6000u);
 }
 
-TEST_P(EveryPreset, IsDeterministic) {
+TEST_P(EveryBird, IsDeterministic) {
   const BirdModel again = build_bird(species());
   for (int i = 0; i < wingbeat::motion::kPartCount; ++i) {
     EXPECT_EQ(again.parts[i].positions, model().parts[i].positions);
@@ -391,11 +450,11 @@ TEST_P(EveryPreset, IsDeterministic) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, EveryPreset,
-                         ::testing::Range(0, static_cast<int>(
-                                                 wingbeat::motion::species_presets().size())),
+INSTANTIATE_TEST_SUITE_P(Birds, EveryBird, ::testing::Range(0, static_cast<int>(birds().size())),
                          [](const auto& param_info) {
-                           return wingbeat::motion::species_presets()[param_info.param].name;
+                           std::string name = birds()[param_info.param].name;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
                          });
 
 // Triangles of arm2 lying wholly in its outer 15 %.

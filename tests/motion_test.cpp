@@ -314,3 +314,28 @@ TEST(Waypoints, CurvePassesThroughEveryWaypoint) {
   for (size_t i = 0; i < w.size(); ++i)
     EXPECT_LT(glm::length(r.position(double(i) / 3) - w[i]), 1e-12);
 }
+
+TEST(InPlace, FlapsWithoutMovingAndHoldsAFrozenPose) {
+  FlightDesc d;
+  d.species = *find_species("buzzard");
+  d.in_place = true;
+  d.position = {1, 2, 3};
+  d.heading_rad = kPi / 2;
+  d.forced_mode = Mode::Ascent;
+  const Clip clip{24, 48};
+  const Flight f = plan(d, clip);
+  double lo = 1e9, hi = -1e9;
+  for (int k = 1; k <= clip.frame_count; ++k) {
+    const Pose p = pose(f, clip.time_of_frame(k));
+    EXPECT_EQ(p.state.position, d.position);
+    EXPECT_EQ(p.state.mode, Mode::Ascent);
+    EXPECT_NEAR(p.state.heading, kPi / 2, 1e-12);
+    EXPECT_EQ(p.state.bank, 0.0);
+    lo = std::min(lo, p.tip_left.y), hi = std::max(hi, p.tip_left.y);
+  }
+  EXPECT_GT(hi - lo, 0.3 * d.species.span_m);  // the wings do beat
+  d.frozen_phase_rad = kPi / 2;
+  const Flight still = plan(d, clip);
+  EXPECT_EQ(pose(still, 0.1).tip_left, pose(still, 1.7).tip_left);
+  EXPECT_NEAR(pose(still, 0.3).state.left_wing.arm2_flap, ascent_arm2_flap(kPi / 2), 1e-12);
+}

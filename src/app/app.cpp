@@ -6,8 +6,10 @@
 #include <vector>
 
 #include "app/cli_error.h"
+#include "app/compare_command.h"
 #include "app/motion_command.h"
 #include "app/render_command.h"
+#include "app/still_command.h"
 #include "image/plot.h"
 #include "image/text.h"
 
@@ -17,7 +19,8 @@ int run(int argc, char** argv) {
   CLI::App app{"wingbeat: generated bird flight, ray-traced", "wingbeat"};
   app.set_version_flag("--version", std::string("wingbeat ") + WINGBEAT_VERSION);
   app.require_subcommand(1);
-  std::vector<std::function<int()>> commands = {add_motion_command(app), add_render_command(app)};
+  std::vector<std::function<int()>> commands = {add_motion_command(app), add_render_command(app),
+                                                add_still_command(app), add_compare_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

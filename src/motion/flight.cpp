@@ -37,6 +37,10 @@ ArmJoints blended_joints(const Flight& f, int e, double alpha, double phi, int d
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
 }
 
+glm::dvec3 heading_step(double heading, double metres) {
+  return metres / 3.0 * glm::dvec3(std::sin(heading), 0, std::cos(heading));
+}
+
 // Mirror of a left-wing joint rotation for the right wing (reflection x → −x).
 glm::dquat mirror(const glm::dquat& q) { return {q.w, q.x, -q.y, -q.z}; }
 
@@ -78,7 +82,14 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   Flight f;
   f.desc = desc;
   f.clip = clip;
-  f.route = Route::make(desc.route_kind, desc.route_points);
+  // In place: a 1 m straight stand-in route along the heading keeps every
+  // route query defined (straight, so no turn and no bank).
+  f.route = desc.in_place
+                ? Route::from_control_points(
+                      {desc.position, desc.position + heading_step(desc.heading_rad, 1),
+                       desc.position + heading_step(desc.heading_rad, 2),
+                       desc.position + heading_step(desc.heading_rad, 3)})
+                : Route::make(desc.route_kind, desc.route_points);
   f.frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   f.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
   f.events = choose_modes(f);
@@ -117,7 +128,8 @@ Pose pose(const Flight& f, double time) {
   }
 
   // Phase φ = 2π f τ + offset (spec §3).
-  s.phase = std::fmod(kTwoPi * f.frequency_hz * time + f.desc.phase_offset_rad, kTwoPi);
+  const double running = f.desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz * time;
+  s.phase = std::fmod(running + f.desc.frozen_phase_rad.value_or(0.0) + f.desc.phase_offset_rad, kTwoPi);
   if (s.phase < 0) s.phase += kTwoPi;
 
   // The blend timeline runs in frames for paper, seconds otherwise.

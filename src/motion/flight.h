@@ -34,6 +34,14 @@ struct FlightDesc {
   double speed_mps = 0;                  // natural/keyframe timing; 0 = species cruise
   double phase_offset_rad = 0;
   std::optional<double> frequency_hz;  // overrides the species' wing-beat frequency
+
+  // Flapping in place (turntables, line-ups): no route is flown; the bird
+  // stays at `position` facing `heading_rad`, level, unbanked.
+  bool in_place = false;
+  glm::dvec3 position{0};
+  double heading_rad = 0;
+  std::optional<Mode> forced_mode;          // one motion for the whole clip, no mode choice
+  std::optional<double> frozen_phase_rad;   // a still pose: the phase stops here
 };
 
 // What the bird is doing at one instant (the per-frame record of spec §10).

@@ -33,8 +33,9 @@ double blend_rate(const Flight& flight, Mode target) {
 std::vector<ModeEvent> choose_modes(const Flight& flight) {
   constexpr double kBeforeEverything = -std::numeric_limits<double>::max();
   std::vector<ModeEvent> events;
-  if (flight.desc.model == Model::Keyframe) {
-    events.push_back({kBeforeEverything, Mode::Keyframe, 1});
+  if (flight.desc.model == Model::Keyframe || flight.desc.forced_mode) {
+    const Mode only = flight.desc.model == Model::Keyframe ? Mode::Keyframe : *flight.desc.forced_mode;
+    events.push_back({kBeforeEverything, only, 1});
     return events;
   }
   auto push = [&](double start, Mode mode) {

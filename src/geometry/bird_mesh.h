@@ -1,0 +1,36 @@
+// Procedural meshes for the species presets (spec §2, §11): one mesh per rig
+// part, each in its part's own frame so that the renderer can instance it
+// under the part's transform.
+#pragma once
+
+#include <array>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "motion/rig.h"
+#include "motion/species.h"
+
+namespace wingbeat::geometry {
+
+// One rig part, in the part's local frame: origin at the part's pivot.
+struct Mesh {
+  std::vector<glm::vec3> positions, normals;  // smooth shading normals, unit length
+  std::vector<glm::vec3> colors;              // per-vertex linear albedo
+  std::vector<glm::uvec3> triangles;          // counter-clockwise seen from outside
+};
+
+// Diffuse comes from the vertex colours; this adds a soft specular lobe.
+struct Material {
+  float specular = 0.04f;
+  float roughness = 0.5f;
+};
+
+struct BirdModel {
+  std::array<Mesh, motion::kPartCount> parts;
+  std::array<Material, motion::kPartCount> materials;
+};
+
+// Deterministic: the same species always gives the same meshes, bit for bit.
+BirdModel build_bird(const motion::Species& species);
+
+}  // namespace wingbeat::geometry

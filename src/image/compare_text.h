@@ -1,0 +1,33 @@
+// What `wingbeat compare` prints: for two images idiff's block of numbers,
+// for sequences one line per frame and a summary.
+#pragma once
+
+#include <string>
+
+#include "image/compare_run.h"
+
+namespace wingbeat::image {
+
+// "%g", with "inf" and "nan" spelled the same on every platform.
+std::string compare_number(double v);
+
+// Two images, as idiff prints them: mean, RMS, PSNR, max error and where,
+// pixels over each threshold, the reason, then PASS, WARNING or FAILURE
+// (idiff prints FAILURE for a mismatch and an unreadable file too; the exit
+// code tells them apart).
+std::string single_text(const CompareRun& run);
+
+// Sequences: the heading and column names, one line per frame, and the
+// summary that ends with the verdict.
+std::string sequence_header(const CompareRequest& request);
+std::string frame_line(const FrameResult& frame, const CompareThresholds& t);
+std::string sequence_summary(const CompareRun& run);
+
+// "24 frames: 20 pass, 1 warning, 3 failing (frame 13 only in A)": also the
+// report's headline.
+std::string frame_counts(const CompareRun& run);
+
+// The final word: PASS, WARNING or FAILURE.
+const char* verdict_word(Verdict v);
+
+}  // namespace wingbeat::image

@@ -1,0 +1,39 @@
+// What a frame file records about how it was made, so a frame found on disk
+// can be traced back to its scene, sample count, seed and Embree build.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace wingbeat::image {
+
+// Empty or unset fields are not written. `Software` ("wingbeat <version>") is
+// always written.
+struct FrameMetadata {
+  std::string scene;                  // wingbeat:scene
+  std::optional<int> frame;           // wingbeat:frame
+  std::optional<int> spp;             // wingbeat:spp, samples per pixel
+  std::optional<std::uint64_t> seed;  // wingbeat:seed
+  std::string embree_version;         // wingbeat:embree_version
+  std::string embree_isa;             // wingbeat:embree_isa
+};
+
+// Every attribute name a FrameMetadata field is written under.
+inline constexpr std::string_view kMetadataNames[] = {
+    "wingbeat:scene", "wingbeat:frame",          "wingbeat:spp",
+    "wingbeat:seed",  "wingbeat:embree_version", "wingbeat:embree_isa"};
+
+// The set fields as (attribute name, text) pairs, in the order above. The seed
+// is text in every format: none has a 64-bit integer attribute, and a seed cut
+// to 32 bits would not reproduce the frame.
+std::vector<std::pair<std::string, std::string>> metadata_fields(const FrameMetadata& metadata);
+
+// Sets the field an attribute name stands for from its text; other names,
+// and numbers that do not parse, are ignored.
+void set_metadata_field(FrameMetadata& metadata, std::string_view name, std::string_view text);
+
+}  // namespace wingbeat::image

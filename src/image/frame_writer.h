@@ -1,0 +1,30 @@
+// Writing one frame to disk, atomically, in the format its extension names.
+#pragma once
+
+#include <string>
+
+#include "image/frame_image.h"
+#include "image/frame_metadata.h"
+#include "image/write_error.h"
+
+namespace wingbeat::image {
+
+struct WriteOptions {
+  // false: PNG and TIFF get RGB only (the premultiplied colour is the frame
+  // over black). JPEG never has alpha.
+  bool alpha = true;
+};
+
+// By extension (case-insensitive):
+//   .exr         half R G B A, float Z, half N.x N.y N.z, float id (the AOVs
+//                that are present), ZIP compression, linear premultiplied;
+//   .png         8-bit sRGB, alpha un-premultiplied;
+//   .tif .tiff   16-bit sRGB, alpha un-premultiplied, deflate compression;
+//   .jpg .jpeg   8-bit sRGB, quality 95, no alpha.
+// Only EXR holds the AOVs. Quantisation rounds to nearest without dither.
+// Missing folders are created. The file appears complete under `path` or not
+// at all; any failure throws WriteError naming `path`.
+void write_frame(const std::string& path, const FrameImage& image, const FrameMetadata& metadata,
+                 const WriteOptions& options = {});
+
+}  // namespace wingbeat::image

@@ -1,0 +1,60 @@
+#include "motion/record.h"
+
+#include <cstdio>
+#include <numbers>
+
+namespace wingbeat::motion {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+void append(std::string& out, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ",%.10g", v == 0 ? 0.0 : v);  // no "-0"
+  out += buf;
+}
+
+void append(std::string& out, const glm::dvec3& v) {
+  append(out, v.x);
+  append(out, v.y);
+  append(out, v.z);
+}
+
+}  // namespace
+
+std::string_view record_header() {
+  return "frame,time_s,bird,model,mode,from_mode,alpha,phase_deg,"
+         "x,y,z,speed,heading_deg,climb_deg,bank_deg,"
+         "arm1_flap_deg,arm2_flap_deg,arm1_sweep_deg,arm2_sweep_deg,"
+         "tip_l_x,tip_l_y,tip_l_z,tip_r_x,tip_r_y,tip_r_z";
+}
+
+std::string record_row(int frame, std::string_view bird, Model model, const Pose& pose) {
+  const BirdState& s = pose.state;
+  std::string row = std::to_string(frame);
+  append(row, s.time);
+  row += ',';
+  row += bird;
+  row += ',';
+  row += model_name(model);
+  row += ',';
+  row += mode_name(s.mode);
+  row += ',';
+  if (s.from_mode) row += mode_name(*s.from_mode);
+  append(row, s.alpha);
+  append(row, s.phase * kDeg);
+  append(row, s.position);
+  append(row, s.speed);
+  append(row, s.heading * kDeg);
+  append(row, s.climb * kDeg);
+  append(row, s.bank * kDeg);
+  append(row, s.left_wing.arm1_flap * kDeg);
+  append(row, s.left_wing.arm2_flap * kDeg);
+  append(row, s.left_wing.arm1_sweep * kDeg);
+  append(row, s.left_wing.arm2_sweep * kDeg);
+  append(row, pose.tip_left);
+  append(row, pose.tip_right);
+  return row;
+}
+
+}  // namespace wingbeat::motion
