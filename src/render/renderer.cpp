@@ -4,7 +4,16 @@
 
 namespace wingbeat::render {
 
-Renderer::Renderer(const scene::SceneDesc& scene) : scene_(scene) {
+Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant)
+    : scene_(scene), variant_(std::move(variant)) {
+  const bool strobe = !variant_.strobe_times.empty();
+  if (strobe) {
+    scene_.render.shutter = 0;  // each exposure of a strobe is sharp
+    if (scene_.camera.mode != scene::CameraDesc::Mode::Fixed) {
+      scene_.camera.mode = scene::CameraDesc::Mode::Fixed;
+      scene_.camera.auto_frame = true;
+    }
+  }
   WorldDesc wd;
   for (const motion::FlightDesc& d : scene_.birds) {
     flights_.push_back(motion::plan(d, scene_.clip));
@@ -21,6 +30,11 @@ Renderer::Renderer(const scene::SceneDesc& scene) : scene_(scene) {
       wd.routes.push_back(std::move(rc));
     }
   }
+  if (strobe) {  // every bird again for each exposure after the first
+    const std::vector<const geometry::BirdModel*> once = wd.birds;
+    for (size_t k = 1; k < variant_.strobe_times.size(); ++k)
+      wd.birds.insert(wd.birds.end(), once.begin(), once.end());
+  }
   time_steps_ = scene_.render.shutter > 0 ? std::max(2, scene_.render.time_steps) : 1;
   wd.time_steps = time_steps_;
   wd.isa = scene_.render.isa;
@@ -28,7 +42,7 @@ Renderer::Renderer(const scene::SceneDesc& scene) : scene_(scene) {
   world_ = std::make_unique<World>(wd);
   env_ = Environment::from(scene_);
   bounds_ = flight_bounds(flights_);
-  poses_.resize(flights_.size());
+  poses_.resize(wd.birds.size());
   for (auto& bird : poses_)
     for (PartSteps& steps : bird) steps.resize(static_cast<size_t>(time_steps_));
 }
@@ -45,6 +59,18 @@ std::vector<double> Renderer::step_times(int frame) const {
 }
 
 void Renderer::update(int frame) {
+  if (!variant_.strobe_times.empty()) {
+    // Instance k·birds + b is bird b at exposure k.
+    const size_t n = flights_.size();
+    for (size_t k = 0; k < variant_.strobe_times.size(); ++k)
+      for (size_t b = 0; b < n; ++b) {
+        const motion::Pose p = motion::pose(flights_[b], variant_.strobe_times[k]);
+        for (int part = 0; part < motion::kPartCount; ++part)
+          poses_[k * n + b][part][0] = p.part_to_world[part];
+      }
+    world_->update(poses_);
+    return;
+  }
   const std::vector<double> times = step_times(frame);
   for (size_t b = 0; b < flights_.size(); ++b)
     for (size_t s = 0; s < times.size(); ++s) {

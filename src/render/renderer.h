@@ -23,9 +23,17 @@ struct FrameTiming {
   RenderStats integrate;
 };
 
+// How a Renderer shows its scene. By default each bird once, at the frame's
+// time. A strobe (chronophotograph, like Marey's) shows every bird at each of
+// `strobe_times`, all in one image, sharp, with a camera that frames the
+// whole flight unless the scene fixes one.
+struct RenderVariant {
+  std::vector<double> strobe_times;
+};
+
 class Renderer {
  public:
-  explicit Renderer(const scene::SceneDesc& scene);
+  explicit Renderer(const scene::SceneDesc& scene, RenderVariant variant = {});
 
   image::FrameImage render_frame(int frame, FrameTiming& timing,
                                  const std::atomic<bool>* cancel = nullptr);
@@ -49,6 +57,7 @@ class Renderer {
   std::unique_ptr<World> world_;
   Environment env_;
   Bounds bounds_;
+  RenderVariant variant_;
   int time_steps_ = 1;
   std::vector<std::array<PartSteps, motion::kPartCount>> poses_;
 };

@@ -1,0 +1,138 @@
+// [render] and [output]: how frames are made and where they go.
+#include <array>
+#include <utility>
+
+#include "scene/parse_parts.h"
+
+namespace wingbeat::scene::detail {
+namespace {
+
+constexpr std::array<std::string_view, 11> kRenderKeys = {
+    "resolution",          "spp",          "shutter", "seed",    "time_steps", "draw_route",
+    "draw_control_points", "route_radius", "isa",     "threads", "route_color"};
+constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
+
+// Embree's `isa=` device option names (empty: let Embree choose).
+constexpr std::array<std::string_view, 5> kIsas = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+
+using Format = OutputDesc::Format;
+constexpr std::array<std::pair<std::string_view, Format>, 6> kExtensions = {
+    {{".exr", Format::Exr},
+     {".png", Format::Png},
+     {".tif", Format::Tiff},
+     {".tiff", Format::Tiff},
+     {".jpg", Format::Jpeg},
+     {".jpeg", Format::Jpeg}}};
+
+constexpr std::int64_t kMaxSide = 16384;
+
+std::string lowercase(std::string s) {
+  for (char& c : s) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return s;
+}
+
+// The extension of the pattern's last path component, or "".
+std::string extension_of(const std::string& pattern) {
+  const auto slash = pattern.find_last_of('/');
+  const auto dot = pattern.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  return pattern.substr(dot);
+}
+
+}  // namespace
+
+void parse_render(const std::string& file, const toml::node* node, RenderDesc& render) {
+  if (!node) return;
+  const TableReader t(file, expect_table(file, *node, "render"), "render", kRenderKeys);
+  if (const auto* res = t.find("resolution")) {
+    const std::string path = t.key_path("resolution");
+    render.resolution_pos = pos_of(*res);
+    const auto* a = res->as_array();
+    if (!a || a->size() != 2) {
+      t.fail("resolution", "expected 2 integers [width, height], found " + describe(*res));
+    }
+    int* sides[2] = {&render.width, &render.height};
+    for (std::size_t i = 0; i < 2; ++i) {
+      const toml::node& side = *a->get(i);
+      const auto* v = side.as_integer();
+      if (!v) {
+        throw scene_error(file, pos_of(side), index_path(path, i),
+                          "expected an integer, found " + describe(side));
+      }
+      if (v->get() < 1 || v->get() > kMaxSide) {
+        throw scene_error(file, pos_of(side), index_path(path, i),
+                          "expected an integer from 1 to " + std::to_string(kMaxSide) + ", found " +
+                              std::to_string(v->get()));
+      }
+      *sides[i] = static_cast<int>(v->get());
+    }
+  }
+  render.spp = static_cast<int>(t.integer("spp", 1, 65536).value_or(render.spp));
+  render.shutter = t.number("shutter", Range::closed(0, 1)).value_or(render.shutter);
+  render.seed = static_cast<std::uint32_t>(t.integer("seed", 0, 0xffffffffLL).value_or(0));
+  render.time_steps = static_cast<int>(t.integer("time_steps", 1, 129).value_or(render.time_steps));
+  render.draw_route = t.boolean("draw_route").value_or(render.draw_route);
+  render.draw_control_points =
+      t.boolean("draw_control_points").value_or(render.draw_control_points);
+  render.route_radius =
+      t.number("route_radius", Range::above_to(0, 1000)).value_or(render.route_radius);
+  render.route_color = t.color("route_color").value_or(render.route_color);
+  if (const auto isa = t.string("isa")) {
+    bool known = isa->empty();
+    for (const auto k : kIsas) known = known || k == *isa;
+    if (!known) {
+      std::string message = unknown_name_message("Embree ISA", *isa, kIsas);
+      message.insert(message.size() - 1, ", or \"\" for Embree's choice");
+      t.fail("isa", message);
+    }
+    render.isa = *isa;
+  }
+  render.threads = static_cast<int>(t.integer("threads", 0, 1024).value_or(render.threads));
+}
+
+void parse_output(const std::string& file, const toml::node* node, const std::string& clip_name,
+                  OutputDesc& output) {
+  output.pattern = "out/" + clip_name + "/frame.####.png";
+  output.pattern_pos = {};
+  std::optional<bool> alpha;
+  if (node) {
+    const TableReader t(file, expect_table(file, *node, "output"), "output", kOutputKeys);
+    if (const auto pattern = t.string("pattern")) {
+      output.pattern = *pattern;
+      output.pattern_pos = t.pos("pattern");
+      const auto first = pattern->find('#');
+      if (first == std::string::npos) {
+        t.fail("pattern",
+               "needs a run of '#' for the frame number, e.g. \"out/clip/frame.####.png\"");
+      }
+      const auto found_end = pattern->find_first_not_of('#', first);
+      const auto end = found_end == std::string::npos ? pattern->size() : found_end;
+      if (pattern->find('#', end) != std::string::npos) {
+        t.fail("pattern", "needs exactly one run of '#' for the frame number, found \"" +
+                              printable(*pattern) + "\"");
+      }
+      if (end - first > 9) t.fail("pattern", "at most 9 '#' (frame numbers have at most 7 digits)");
+    }
+    alpha = t.boolean("alpha");
+    const std::string ext = lowercase(extension_of(output.pattern));
+    bool known = false;
+    for (const auto& [e, format] : kExtensions) {
+      if (e == ext) {
+        output.format = format;
+        known = true;
+      }
+    }
+    if (!known) {
+      t.fail("pattern", "unknown image format \"" + printable(ext.empty() ? "(none)" : ext) +
+                            "\" (known: .exr, .png, .tif, .tiff, .jpg, .jpeg)");
+    }
+    if (output.format == Format::Jpeg && alpha.value_or(false)) {
+      t.fail("alpha", "JPEG has no alpha channel; use .png, .tif or .exr, or alpha = false");
+    }
+  }
+  output.alpha = alpha.value_or(output.format != Format::Jpeg);
+}
+
+}  // namespace wingbeat::scene::detail
