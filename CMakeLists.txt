@@ -29,11 +29,28 @@ find_package(Threads REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 # GCC 12 reports -Wrestrict inside libstdc++'s own std::string at -O3, a known
 # false positive (GCC bug 105329); nothing in our code can fix it.
-add_compile_options(-Wno-restrict)
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 add_compile_definitions(WINGBEAT_VERSION="${PROJECT_VERSION}")
 if(WINGBEAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(WINGBEAT_FUZZ)
+  # Every library the fuzz target reaches is instrumented, not only its own
+  # file: libFuzzer needs coverage inside the parser, and the sanitizers must
+  # see the parser's memory.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# The scene module's TOML parser. In the fuzz build toml++ is compiled from its
+# headers: Debian's libtomlplusplus.so is neither instrumented nor sanitised,
+# so the fuzzer would be blind inside the parser it fuzzes.
+add_library(wingbeat_toml INTERFACE)
+if(WINGBEAT_FUZZ)
+  target_compile_definitions(wingbeat_toml INTERFACE TOML_HEADER_ONLY=1)
+else()
+  target_link_libraries(wingbeat_toml INTERFACE tomlplusplus::tomlplusplus)
 endif()
 
 # One library per module; files are picked up by folder so that a new file
@@ -53,7 +70,7 @@ endfunction()
 
 wingbeat_module(motion glm::glm)
 wingbeat_module(geometry wingbeat_motion)
-wingbeat_module(scene wingbeat_motion tomlplusplus::tomlplusplus)
+wingbeat_module(scene wingbeat_motion wingbeat_toml)
 wingbeat_module(image wingbeat_motion OpenImageIO::OpenImageIO)
 wingbeat_module(render wingbeat_geometry wingbeat_image embree TBB::tbb Threads::Threads)
 wingbeat_module(app wingbeat_render wingbeat_scene wingbeat_image CLI11::CLI11)
@@ -63,8 +80,7 @@ target_link_libraries(wingbeat PRIVATE wingbeat_app)
 
 if(WINGBEAT_FUZZ)
   add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
-  target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_scene PRIVATE wingbeat_scene)
 endif()
 

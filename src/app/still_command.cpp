@@ -62,7 +62,7 @@ std::string motion_label(const scene::SceneDesc& sc, int frame) {
   const motion::BirdState s = motion::pose(f, sc.clip.time_of_frame(frame)).state;
   std::string mode(motion::mode_name(s.mode));
   if (s.from_mode) mode = std::string(motion::mode_name(*s.from_mode)) + "→" + mode;
-  return mode + format("  α %.2f", s.alpha) + format("  bank %.0f°", s.bank * kDeg);
+  return mode + format("  alpha %.2f", s.alpha) + format("  bank %.0f°", s.bank * kDeg);
 }
 
 int frame_at(const scene::SceneDesc& sc, double time) {
@@ -99,7 +99,8 @@ int run_still(StillArgs& a) {
     check_memory(first.render.width, first.render.height, int(first.birds.size()) * a.count);
     check_output_folder(a.out);
     still = render_one(first, 1, true, a.count);
-    image::draw_title(still, a.title.empty() ? first.name + format(" — strobe, %.0f exposures", a.count) : a.title);
+    const std::string strobe_title = a.count == 1 ? first.name : first.name + format(" — strobe, %.0f exposures", a.count);
+    image::draw_title(still, a.title.empty() ? strobe_title : a.title);
   } else {
     // Panels are half the scene's resolution unless --resolution says.
     for (scene::SceneDesc& sc : scenes)

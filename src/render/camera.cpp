@@ -74,7 +74,7 @@ Camera auto_frame(const scene::CameraDesc& desc, const Bounds& b, double aspect)
   const bool along_x = e.x >= e.z;  // the flight spreads along x: look along −z
   const double width = along_x ? e.x : e.z, depth = along_x ? e.z : e.x;
   const double t = std::tan(desc.fov_rad / 2);
-  const double dist = 1.1 * std::max(width / 2 / (t * aspect), e.y / 2 / t) + depth / 2;
+  const double dist = 1.25 * std::max(width / 2 / (t * aspect), e.y / 2 / t) + depth / 2;
   const double elevation = 8.0 * std::numbers::pi / 180;
   const glm::dvec3 back = along_x ? glm::dvec3(0, 0, 1) : glm::dvec3(-1, 0, 0);
   const glm::dvec3 eye = c + dist * (std::cos(elevation) * back + glm::dvec3(0, std::sin(elevation), 0));

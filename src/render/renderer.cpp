@@ -42,6 +42,10 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant)
   world_ = std::make_unique<World>(wd);
   env_ = Environment::from(scene_);
   bounds_ = flight_bounds(flights_);
+  // A drawn control polygon must fit in an auto-framed view too.
+  if (scene_.render.draw_route && scene_.render.draw_control_points)
+    for (const motion::Flight& f : flights_)
+      for (const glm::dvec3& p : f.route.control_points()) bounds_.add(p);
   poses_.resize(wd.birds.size());
   for (auto& bird : poses_)
     for (PartSteps& steps : bird) steps.resize(static_cast<size_t>(time_steps_));
