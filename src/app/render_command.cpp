@@ -102,7 +102,10 @@ int run_render(const RenderArgs& args) {
     memory.preview_frames = static_cast<int>(frames.size());
     memory.preview_width = std::max(1, static_cast<int>(sc.render.width * scale));
     memory.preview_height = std::max(1, static_cast<int>(sc.render.height * scale));
-    preview = std::make_unique<image::Preview>(*args.preview, sc.clip.fps, kPreviewWidth);
+    // Every 4th frame (1-120x4) plays at a quarter of the clip's rate, so the
+    // preview lasts as long as the clip.
+    const double step = frames.size() > 1 ? double(frames.back() - frames.front()) / double(frames.size() - 1) : 1.0;
+    preview = std::make_unique<image::Preview>(*args.preview, sc.clip.fps / std::max(1.0, step), kPreviewWidth);
   }
   check_memory(memory);
   check_output_folder(paths.front());

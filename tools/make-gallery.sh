@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Re-makes the README's gallery (docs/gallery/*.png) with the commands the
+# README shows. Run after tools/run.sh (or any Release build in build/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+W=${WINGBEAT:-./build/wingbeat}
+G=docs/gallery
+mkdir -p "$G"
+run() { echo "+ $*" >&2; "$@"; }
+run $W render scenes/fig5_2_natural.toml --frames 50 --out $G/fig5_2_frame.####.png --quiet
+mv $G/fig5_2_frame.0050.png $G/fig5_2_frame.png
+run $W motion scenes/fig5_2_natural.toml --plot $G/fig5_2_curves.png
+run $W still scenes/fig4_3.toml -o $G/fig4_3_strobe.png --layout strobe --count 6 --resolution 800x450
+run $W still scenes/fig5_1_natural.toml -o $G/fig5_1_sheet.png --layout sheet --count 8 --resolution 240x135
+run $W still scenes/fig5_2_paper.toml scenes/fig5_2_natural.toml -o $G/fig5_2_paper_vs_natural.png --layout compare --panel strobe --count 9 --resolution 640x240 --columns 1
+run $W still scenes/fig5_3_natural.toml -o $G/fig5_3_strobe.png --layout strobe --count 9 --resolution 800x340
+run $W still scenes/turntable_buzzard.toml -o $G/turntable_buzzard_sheet.png --layout sheet --count 6 --resolution 240x135
+run $W still scenes/lineup.toml -o $G/lineup.png --layout strobe --count 1 --resolution 800x333
+run $W still scenes/keyframe_vs_generated.toml -o $G/keyframe_vs_generated.png --layout compare --panel strobe --count 6 --resolution 400x225
+run $W still scenes/paper_vs_natural.toml -o $G/paper_vs_natural.png --layout compare --panel strobe --count 6 --resolution 400x225
+run $W still scenes/flock.toml -o $G/flock.png --layout strobe --count 1 --resolution 800x450
+run $W render scenes/turntable_gull.toml --frames 1-48x2 --resolution 240x135 --spp 8 --out /tmp/wingbeat-gallery/tt.####.png --preview $G/turntable_gull.gif --quiet
