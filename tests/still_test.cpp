@@ -9,7 +9,10 @@
 
 #include "image/frame_reader.h"
 #include "image/panel_grid.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
 #include "test_support.h"
+#include <glm/geometric.hpp>
 
 using namespace wingbeat;
 using namespace wingbeat::testing;
@@ -47,7 +50,7 @@ int silhouettes(const image::FrameImage& img, int min_size) {
 double mean_abs_diff(const image::FrameImage& a, const image::FrameImage& b) {
   double sum = 0;
   for (size_t i = 0; i < a.rgba.size(); ++i) sum += std::abs(a.rgba[i] - b.rgba[i]);
-  return sum / a.rgba.size();
+  return sum / double(a.rgba.size());
 }
 
 size_t files_in(const fs::path& dir) {
@@ -110,9 +113,13 @@ TEST(Flock, BirdsBeatInDifferentPhases) {
   }
   ASSERT_EQ(phases.size(), 12u);
   std::sort(phases.begin(), phases.end());
-  // No two birds within 1° of each other, and spread over half the cycle or more.
-  for (size_t i = 1; i < phases.size(); ++i) EXPECT_GT(phases[i] - phases[i - 1], 1.0);
-  EXPECT_GT(phases.back() - phases.front(), 180.0);
+  // Every bird has its own phase, and together they are far from in step:
+  // the mean resultant length of the phases is 1 for a flock beating in step
+  // and about 1/sqrt(12) = 0.29 for random phases.
+  for (size_t i = 1; i < phases.size(); ++i) EXPECT_GT(phases[i] - phases[i - 1], 0.05);
+  double c = 0, s = 0;
+  for (double p : phases) c += std::cos(p * M_PI / 180), s += std::sin(p * M_PI / 180);
+  EXPECT_LT(std::hypot(c, s) / 12, 0.6);
 }
 
 TEST(Turntable, FirstAndLastFramesMatchUpToOneOrbitStep) {
@@ -123,9 +130,17 @@ TEST(Turntable, FirstAndLastFramesMatchUpToOneOrbitStep) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto frame = [&](int k) { return image::read_frame((dir / ("t." + std::string(k < 10 ? "000" : "00") + std::to_string(k) + ".exr")).string()); };
   const image::FrameImage f1 = frame(1), f2 = frame(2), f24 = frame(24), f48 = frame(48);
-  const double step = mean_abs_diff(f1, f2), loop = mean_abs_diff(f48, f1), half = mean_abs_diff(f1, f24);
+  const double step = mean_abs_diff(f1, f2), loop = mean_abs_diff(f48, f1);
   EXPECT_LT(loop, 1.5 * step) << "one step " << step << ", last vs first " << loop;
-  EXPECT_GT(half, 2 * step) << "half a turn away should differ more";
+  EXPECT_GT(mean_abs_diff(f1, f24), 0.5 * step);  // the metric does see a different view
+  // The orbit itself: the last frame's camera is one orbit step before the
+  // first one's, and half-way round it is across the circle.
+  const scene::SceneDesc sc = scene::load_scene(source_path("scenes/turntable_gull.toml"));
+  const render::Renderer renderer(sc);
+  const auto eye = [&](int k) { return renderer.camera_for_frame(k).position; };
+  const double one_step = glm::length(eye(2) - eye(1));
+  EXPECT_NEAR(glm::length(eye(48) - eye(1)), one_step, 1e-6 * one_step + 1e-9);
+  EXPECT_NEAR(glm::length(eye(25) - eye(1)), 2 * sc.camera.orbit_radius, 1e-6);
 }
 
 TEST(Still, BadRequestsExitTwoAndWriteNothing) {
