@@ -50,7 +50,13 @@ FrameImage solid(int w, int h, float r, float g, float b, float a = 1) {
   FrameImage image;
   image.width = w;
   image.height = h;
-  for (int i = 0; i < w * h; ++i) image.rgba.insert(image.rgba.end(), {r, g, b, a});
+  image.rgba.resize(image.pixel_count() * 4);
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    image.rgba[4 * i] = r;
+    image.rgba[4 * i + 1] = g;
+    image.rgba[4 * i + 2] = b;
+    image.rgba[4 * i + 3] = a;
+  }
   return image;
 }
 

@@ -3,6 +3,7 @@
 #include "scene/scene.h"
 
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "motion/species.h"
+#include "scene/toml_guard.h"
 
 namespace wingbeat::scene {
 namespace {
@@ -203,6 +205,33 @@ TEST(Scene, NonAsciiIsForStringsAndComments) {
                ":3:11: error: syntax: non-ASCII character U+00E9 after a backslash");
 }
 
+// The guard must let every valid TOML construct through: a false alarm would
+// reject a good scene that merely has non-ASCII text in a later string.
+TEST(Scene, TomlGuardFollowsValidToml) {
+  const std::string valid =
+      "\xEF\xBB\xBF# BOM, then comments: \u00e9\r\n"
+      "a = 1979-05-27 07:32:00\r\n"
+      "b = 1979-05-27T07:32:00Z # \u00e9\n"
+      "c = {x = 1, y = {z = [1, 2]}, \"\u00e9\" = 'q'}\n"
+      "d = [\n  1, # \u00e9\n  2,\n]\n"
+      "e = []\nf = {}\ng.\"\u00e9\" . h = \"\"\"\n\u00e9\"\"\"\"\n"
+      "  [ t . \"\u00e9\" ] # \u00e9\n"
+      "[[u.\"\u00e9\"]]\n"
+      "k = [{a = '\u00e9'}, {b = \"\\\"\u00e9\"}]\n"
+      "l = +inf\nm = -0.5e3\nn = 0x1F\no = true\np = '''\u00e9'''\n"
+      "q = \"\u00e9\"\n";
+  EXPECT_FALSE(find_unsafe_toml(valid).has_value()) << find_unsafe_toml(valid)->message;
+  EXPECT_NO_THROW((void)toml::parse(valid));
+}
+
+TEST(Scene, TomlGuardRejectsNonAsciiWhereTomlxxWouldClassifyIt) {
+  for (const std::string bad :
+       {"a = 4\"\u00e9\"", "a = 1{\"\u00e9\"}", "a\u00e9 = 1", "a = [1, 2\u00e9]", "[a]\u00e9",
+        "a = \"\"\"\\  \u00e9\"\"\"", "a = \"x\"\u00e9"}) {
+    EXPECT_TRUE(find_unsafe_toml(bad).has_value()) << bad;
+  }
+}
+
 TEST(Scene, NanAndInfAreRejected) {
   EXPECT_ERROR(kBird + "speed = nan\n",
                ":3:9: error: bird[0].speed: expected a finite number, found float nan");
@@ -302,6 +331,22 @@ TEST(Scene, AnglesAreDegreesInTheFileAndRadiansInside) {
   EXPECT_NEAR(s.camera.fov_rad, std::numbers::pi / 3, 1e-12);
   EXPECT_NEAR(parse_scene(kBird + "phase = -90\n", "a.toml").birds[0].phase_offset_rad,
               3 * std::numbers::pi / 2, 1e-12);
+}
+
+TEST(Scene, InPlaceBirdAnglesAreConvertedOnce) {
+  const SceneDesc s = parse_scene(
+      "[[bird]]\nposition = [1, 2, 3]\nheading = 180\nfreeze_phase = 90\nmode = \"ascent\"\n",
+      "a.toml");
+  ASSERT_EQ(s.birds.size(), 1u);
+  EXPECT_TRUE(s.birds[0].in_place);
+  EXPECT_EQ(s.birds[0].position, glm::dvec3(1, 2, 3));
+  EXPECT_NEAR(s.birds[0].heading_rad, std::numbers::pi, 1e-12);
+  ASSERT_TRUE(s.birds[0].frozen_phase_rad.has_value());
+  EXPECT_NEAR(*s.birds[0].frozen_phase_rad, std::numbers::pi / 2, 1e-12);
+  EXPECT_ERROR("[[bird]]\nposition = [0, 0, 0]\nspeed = 3\n",
+               ":3:9: error: bird[0].speed: not used by a bird flapping in place");
+  EXPECT_ERROR(kBird + "heading = 90\n",
+               ":3:11: error: bird[0].heading: only for a bird flapping in place");
 }
 
 TEST(Scene, PaperBirdsTakeNoSpeed) {
