@@ -28,7 +28,7 @@ Part part_parent(Part part) {
 Rig make_rig(double span_m, double body_length_m, double hand_wing_fraction) {
   Rig rig;
   rig.body_length = body_length_m;
-  rig.body_radius = 0.11 * body_length_m;
+  rig.body_radius = 0.13 * body_length_m;
   // Shoulders sit on the back, slightly ahead of the centre of mass, a little
   // inside the body's outline so the wing root is covered by the body.
   const double shoulder_x = 0.8 * rig.body_radius;
