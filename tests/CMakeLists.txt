@@ -34,3 +34,4 @@ foreach(file ${cli_tests})
   add_test(NAME cli.${name}
     COMMAND bash ${file} $<TARGET_FILE:wingbeat> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/${name})
 endforeach()
+add_subdirectory(references)

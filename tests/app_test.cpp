@@ -63,7 +63,9 @@ TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
     EXPECT_NEAR(std::stod(cells[11]), 12.0, 1e-6);  // speed column: natural keeps 12 m/s
     ++rows;
   }
-  EXPECT_EQ(rows, 72);  // 3 s at 24 fps
+  // The clip lasts as long as the bird takes to fly the 32.9 m hump at 12 m/s.
+  EXPECT_EQ(rows, last_frame);
+  EXPECT_NEAR(rows / 24.0, 32.95 / 12.0, 0.05);
 }
 
 TEST(MotionCommand, PlotIsAPngOfTheCurves) {

@@ -13,7 +13,9 @@ ctest --test-dir build --output-on-failure -j "$jobs"
 
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWINGBEAT_SANITIZE=ON
 cmake --build build-asan -j "$jobs"
+# tests/lsan.supp: leaks inside libraries (each with its reason), not ours.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
   ctest --test-dir build-asan --output-on-failure -j "$jobs"
 
 if [ -f tests/fuzz/run.sh ]; then

@@ -86,13 +86,7 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
 
 int run_motion(const MotionArgs& args) {
   const scene::SceneDesc sc = load_scene_or_throw(args.scene);
-  std::vector<int> frames;
-  try {
-    frames = image::parse_frame_spec(args.frames.value_or("1-" + std::to_string(sc.clip.frame_count)),
-                                     1, sc.clip.frame_count);
-  } catch (const image::FrameSpecError& e) {
-    throw UsageError(std::string("--frames: ") + e.what());
-  }
+  const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const size_t plot_bird = find_bird(sc, args.bird);
   std::vector<motion::Flight> flights;
   for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));

@@ -1,6 +1,7 @@
 #include "app/render_command.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <new>
 
@@ -44,20 +45,39 @@ image::FrameMetadata metadata_for(const scene::SceneDesc& sc, const render::Rend
   return meta;
 }
 
-// Whether --resume may keep the frame on disk: it must decode whole, and a
-// frame this program wrote must have been made with today's settings (a
-// sequence resumed with another --spp would silently mix two qualities).
-bool can_keep(const std::string& path, const scene::SceneDesc& sc, int frame) {
-  if (!image::frame_is_complete(path)) return false;
+// Why --resume must render a frame on disk again, or nothing when it may keep
+// it (then `image` holds it): the file must decode whole, at today's size, and
+// a frame this program wrote must have been made with today's samples and seed
+// (a sequence resumed with another --spp or --resolution would mix two).
+// An empty reason: the frame is simply missing.
+std::optional<std::string> why_render_again(const std::string& path, const scene::SceneDesc& sc,
+                                            int frame, image::FrameImage& image) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return "";
+  image::FrameMetadata m;
   try {
-    const image::FrameMetadata m = image::read_frame_metadata(path);
-    if (m.frame && *m.frame != frame) return false;
-    if (m.spp && *m.spp != sc.render.spp) return false;
-    if (m.seed && *m.seed != sc.render.seed) return false;
-  } catch (const image::ReadError&) {
-    return false;
+    image = image::read_frame(path);
+    m = image::read_frame_metadata(path);
+  } catch (const image::ReadError& e) {
+    // OIIO's reasons can span lines; the path is already in our own line.
+    std::string reason = e.what();
+    if (const auto at = reason.find(path + ": "); at != std::string::npos)
+      reason.erase(0, at + path.size() + 2);
+    while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
+    for (char& c : reason)
+      if (c == '\n') c = ';';
+    return "it does not read back whole: " + reason;
   }
-  return true;
+  const auto text = [](auto v) { return std::to_string(v); };
+  if (image.width != sc.render.width || image.height != sc.render.height)
+    return "it is " + text(image.width) + "x" + text(image.height) + ", not " +
+           text(sc.render.width) + "x" + text(sc.render.height);
+  if (m.frame && *m.frame != frame) return "it holds frame " + text(*m.frame);
+  if (m.spp && *m.spp != sc.render.spp)
+    return "it was made with spp " + text(*m.spp) + ", not " + text(sc.render.spp);
+  if (m.seed && *m.seed != sc.render.seed)
+    return "it was made with seed " + text(*m.seed) + ", not " + text(sc.render.seed);
+  return std::nullopt;
 }
 
 int interrupted_exit(image::Progress& progress, const std::string& what, int written) {
@@ -104,8 +124,11 @@ int run_render(const RenderArgs& args) {
     memory.preview_height = std::max(1, static_cast<int>(sc.render.height * scale));
     // Every 4th frame (1-120x4) plays at a quarter of the clip's rate, so the
     // preview lasts as long as the clip.
-    const double step = frames.size() > 1 ? double(frames.back() - frames.front()) / double(frames.size() - 1) : 1.0;
-    preview = std::make_unique<image::Preview>(*args.preview, sc.clip.fps / std::max(1.0, step), kPreviewWidth);
+    const double step = frames.size() > 1
+                            ? double(frames.back() - frames.front()) / double(frames.size() - 1)
+                            : 1.0;
+    preview = std::make_unique<image::Preview>(*args.preview, sc.clip.fps / std::max(1.0, step),
+                                               kPreviewWidth);
   }
   check_memory(memory);
   check_output_folder(paths.front());
@@ -127,12 +150,20 @@ int run_render(const RenderArgs& args) {
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const int frame = frames[i];
     const std::string& path = paths[i];
-    if (interrupted()) return interrupted_exit(progress, "before frame " + std::to_string(frame), written);
-    if (args.resume && can_keep(path, sc, frame)) {
-      progress.frame_skipped(frame, path);
-      ++kept;
-      if (preview) preview->add(image::read_frame(path));  // the kept frame is in the clip too
-      continue;
+    if (interrupted())
+      return interrupted_exit(progress, "before frame " + std::to_string(frame), written);
+    if (args.resume) {
+      image::FrameImage on_disk;
+      const auto why = why_render_again(path, sc, frame, on_disk);
+      if (!why) {
+        progress.frame_skipped(frame, path);
+        ++kept;
+        if (preview) preview->add(on_disk);  // the kept frame is in the clip too
+        continue;
+      }
+      if (!why->empty())
+        std::fprintf(stderr, "wingbeat: resume: rendering %s again: %s\n", path.c_str(),
+                     why->c_str());
     }
     render::FrameTiming timing;
     image::FrameImage img;
@@ -189,11 +220,12 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--frames", args->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
   args->quality.add_to(*cmd);
   cmd->add_flag("--resume", args->resume,
-                "skip frames that are on disk, read back whole and were made with the same "
-                "spp and seed");
+                "skip frames that are on disk, read back whole and were made at the same "
+                "resolution, spp and seed");
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
-  cmd->add_option("--preview", args->preview,
-                  "also write the clip as an animated .gif (or .mp4 with ffmpeg), at most 360 px wide");
+  cmd->add_option(
+      "--preview", args->preview,
+      "also write the clip as an animated .gif (or .mp4 with ffmpeg), at most 360 px wide");
   return [args, cmd]() -> int { return cmd->parsed() ? run_render(*args) : -1; };
 }
 

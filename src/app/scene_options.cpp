@@ -1,11 +1,24 @@
 #include "app/scene_options.h"
 
-#include <cstdio>
+#include <charconv>
 
 #include "app/cli_error.h"
+#include "image/frame_pattern.h"
 #include "scene/scene.h"
 
 namespace wingbeat::app {
+
+std::optional<std::pair<long long, long long>> parse_resolution(const std::string& text) {
+  // from_chars, not sscanf: "%d" on "99999999999" is undefined behaviour.
+  const char* p = text.data();
+  const char* end = text.data() + text.size();
+  long long w = 0, h = 0;
+  auto r = std::from_chars(p, end, w);
+  if (r.ec != std::errc() || r.ptr == end || (*r.ptr != 'x' && *r.ptr != 'X')) return std::nullopt;
+  r = std::from_chars(r.ptr + 1, end, h);
+  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+  return std::pair{w, h};
+}
 
 void QualityFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--spp", spp, "samples per pixel (1-65536)");
@@ -22,14 +35,14 @@ void QualityFlags::apply(scene::SceneDesc& scene) const {
     scene.render.spp = *spp;
   }
   if (resolution) {
-    int w = 0, h = 0;
-    char tail = 0;
-    if (std::sscanf(resolution->c_str(), "%dx%d%c", &w, &h, &tail) != 2)
+    const auto size = parse_resolution(*resolution);
+    if (!size)
       throw UsageError("--resolution: expected WxH such as 1920x1080, got '" + *resolution + "'");
+    const auto [w, h] = *size;
     if (w < 1 || h < 1 || w > 16384 || h > 16384)
       throw UsageError("--resolution: each side must be 1-16384, got " + *resolution);
-    scene.render.width = w;
-    scene.render.height = h;
+    scene.render.width = static_cast<int>(w);
+    scene.render.height = static_cast<int>(h);
   }
   if (threads) {
     if (*threads < 0 || *threads > 1024)
@@ -45,8 +58,33 @@ void QualityFlags::apply(scene::SceneDesc& scene) const {
     static const char* known[] = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
     bool ok = false;
     for (const char* k : known) ok |= *isa == k;
-    if (!ok) throw UsageError("--isa: expected sse2, sse4.2, avx, avx2 or avx512, got '" + *isa + "'");
+    if (!ok)
+      throw UsageError("--isa: expected sse2, sse4.2, avx, avx2 or avx512, got '" + *isa + "'");
     scene.render.isa = *isa;
+  }
+}
+
+std::vector<int> frames_or_throw(const scene::SceneDesc& scene,
+                                 const std::optional<std::string>& spec) {
+  const int last = scene.clip.frame_count;
+  try {
+    return image::parse_frame_spec(spec.value_or("1-" + std::to_string(last)), 1, last);
+  } catch (const image::FrameSpecError& e) {
+    std::string message = std::string("--frames: ") + e.what();
+    // Say where the clip's length comes from, so a wrong range can be put
+    // right in whichever place is wrong.
+    if (message.find("outside the clip") != std::string::npos) {
+      if (scene.duration_derived) {
+        message += " (the clip lasts as long as its slowest bird's flight; " + scene.path + ")";
+      } else {
+        std::string where = scene.path;
+        if (scene.clip_pos.known())
+          where += ":" + std::to_string(scene.clip_pos.line) + ":" +
+                   std::to_string(scene.clip_pos.column);
+        message += " (the clip's length is set at " + where + ")";
+      }
+    }
+    throw UsageError(message);
   }
 }
 

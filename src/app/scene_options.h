@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "scene/scene_desc.h"
 
@@ -21,6 +23,15 @@ struct QualityFlags {
   // Applies the flags to the scene; UsageError for an out-of-range value.
   void apply(scene::SceneDesc& scene) const;
 };
+
+// "1920x1080" as (width, height), nullopt unless it is two integers and an 'x'.
+std::optional<std::pair<long long, long long>> parse_resolution(const std::string& text);
+
+// The frames a --frames spec selects (all of the clip without one);
+// UsageError for a malformed spec or frames outside the clip, saying where
+// in the scene file the clip's length comes from.
+std::vector<int> frames_or_throw(const scene::SceneDesc& scene,
+                                 const std::optional<std::string>& spec);
 
 // Loads a scene, turning every SceneError into a UsageError.
 scene::SceneDesc load_scene_or_throw(const std::string& path);

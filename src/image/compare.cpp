@@ -23,8 +23,10 @@ std::string number(double v) {
 }
 
 std::string pixels_text(std::size_t count, std::size_t total) {
-  return std::to_string(count) + (count == 1 ? " pixel (" : " pixels (") +
-         number(100.0 * double(count) / double(std::max<std::size_t>(total, 1))) + "%)";
+  char percent[32];
+  std::snprintf(percent, sizeof percent, "%.3g%%)",
+                100.0 * double(count) / double(std::max<std::size_t>(total, 1)));
+  return std::to_string(count) + (count == 1 ? " pixel (" : " pixels (") + percent;
 }
 
 bool has_duplicates(std::vector<std::string> names) {
@@ -75,11 +77,16 @@ void per_pixel_pass(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const Comp
 
 const char* verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::Pass: return "PASS";
-    case Verdict::Warning: return "WARNING";
-    case Verdict::Failure: return "FAILURE";
-    case Verdict::Mismatch: return "MISMATCH";
-    case Verdict::Unreadable: return "UNREADABLE";
+    case Verdict::Pass:
+      return "PASS";
+    case Verdict::Warning:
+      return "WARNING";
+    case Verdict::Failure:
+      return "FAILURE";
+    case Verdict::Mismatch:
+      return "MISMATCH";
+    case Verdict::Unreadable:
+      return "UNREADABLE";
   }
   return "?";
 }
@@ -159,9 +166,11 @@ Comparison compare_images(const StoredImage& a, const StoredImage& b, const Comp
     return result;
   }
   const OIIO::ImageBuf bb = in_channel_order(b, a.channels);
-  const auto cr = OIIO::ImageBufAlgo::compare(a.pixels, bb, t.fail, t.warn, t.fail_relative,
-                                              t.warn_relative);
-  if (cr.error)
+  const auto cr =
+      OIIO::ImageBufAlgo::compare(a.pixels, bb, t.fail, t.warn, t.fail_relative, t.warn_relative);
+  // cr.error is also set when any pixel fails (OIIO 2.4 returns "no
+  // failures" as success); only an error recorded on A is a real one.
+  if (cr.error && a.pixels.has_error())
     throw std::runtime_error("cannot compare " + a.path + " and " + b.path + ": " +
                              a.pixels.geterror());
   CompareStats s;

@@ -35,7 +35,9 @@ enum class Verdict { Pass = 0, Warning = 1, Failure = 2, Mismatch = 3, Unreadabl
 
 // "PASS", "WARNING", "FAILURE", "MISMATCH", "UNREADABLE".
 const char* verdict_name(Verdict v);
-inline Verdict worse(Verdict a, Verdict b) { return a > b ? a : b; }
+inline Verdict worse(Verdict a, Verdict b) {
+  return a > b ? a : b;
+}
 
 struct CompareStats {
   int width = 0, height = 0;

@@ -27,6 +27,27 @@ void set(float* out, std::size_t i, const Rgb& c) {
   for (std::size_t k = 0; k < 3; ++k) out[i * 3 + k] = c[k];
 }
 
+// A handful of differing pixels is invisible in a thumbnail; ring each one.
+void ring_few(const std::vector<float>& pixel_error, Canvas& canvas) {
+  constexpr std::size_t kMost = 32;
+  std::vector<Point> centres;
+  for (std::size_t i = 0; i < pixel_error.size() && centres.size() <= kMost; ++i)
+    if (pixel_error[i] > 0)
+      centres.push_back({double(i % std::size_t(canvas.width())) + 0.5,
+                         double(i / std::size_t(canvas.width())) + 0.5});
+  if (centres.empty() || centres.size() > kMost) return;
+  const double radius = std::max(5.0, std::min(canvas.width(), canvas.height()) / 20.0);
+  const Rect all{0, 0, canvas.width(), canvas.height()};
+  for (const Point& c : centres) {
+    std::vector<Point> ring;
+    for (int k = 0; k <= 32; ++k) {
+      const double angle = 2.0 * 3.14159265358979 * k / 32.0;
+      ring.push_back({c.x + radius * std::cos(angle), c.y + radius * std::sin(angle)});
+    }
+    canvas.polyline(ring, {1.0f, 1.0f, 1.0f}, 1.2, all);
+  }
+}
+
 void draw_heat(const StoredImage& a, const Comparison& c, Canvas& canvas) {
   // A's own picture, dimmed and grey, shows where a difference sits.
   auto base = display_canvas(a);
@@ -44,6 +65,7 @@ void draw_heat(const StoredImage& a, const Comparison& c, Canvas& canvas) {
       set(out, i, {0.3f * luma, 0.3f * luma, 0.3f * luma});
     }
   }
+  ring_few(c.pixel_error, canvas);
 }
 
 void draw_abs(const StoredImage& a, const StoredImage& b, const Comparison& c,
@@ -90,9 +112,9 @@ void draw_abs(const StoredImage& a, const StoredImage& b, const Comparison& c,
 Rgb heat_color(float t) {
   // Blue, cyan, green, yellow, red: bright against the dimmed grey at every
   // step, so that the smallest difference still stands out.
-  static constexpr std::array<Rgb, 5> stops = {
-      Rgb{0.15f, 0.25f, 1.0f}, Rgb{0.0f, 0.85f, 1.0f}, Rgb{0.25f, 1.0f, 0.3f},
-      Rgb{1.0f, 0.9f, 0.0f}, Rgb{1.0f, 0.1f, 0.05f}};
+  static constexpr std::array<Rgb, 5> stops = {Rgb{0.15f, 0.25f, 1.0f}, Rgb{0.0f, 0.85f, 1.0f},
+                                               Rgb{0.25f, 1.0f, 0.3f}, Rgb{1.0f, 0.9f, 0.0f},
+                                               Rgb{1.0f, 0.1f, 0.05f}};
   t = std::isfinite(t) ? std::clamp(t, 0.0f, 1.0f) : 1.0f;
   const float x = t * float(stops.size() - 1);
   const std::size_t i = std::min(std::size_t(x), stops.size() - 2);

@@ -14,7 +14,8 @@ enum class DiffStyle {
   // Every pixel that differs, coloured by its largest channel difference
   // (blue small … red largest, square-root scale so that small differences
   // still show) over a dimmed grey copy of A for orientation. NaN or
-  // infinity in one image only is magenta.
+  // infinity in one image only is magenta. When at most 32 pixels differ,
+  // each is ringed in white so that it can be found.
   Heat,
   // |A − B| of the colour channels times a scale: what changed, in colour.
   Abs,

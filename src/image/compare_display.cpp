@@ -43,7 +43,8 @@ std::unique_ptr<Canvas> display_canvas(const StoredImage& image) {
 
 void write_canvas(const std::string& path, const Canvas& canvas) {
   if (!output_format(path))
-    throw WriteError("cannot write " + path + ": unknown image format (use .png, .exr, .tif or .jpg)");
+    throw WriteError("cannot write " + path +
+                     ": unknown image format (use .png, .exr, .tif or .jpg)");
   WriteOptions options;
   options.alpha = false;
   write_frame(path, canvas.to_frame_image(), FrameMetadata{}, options);

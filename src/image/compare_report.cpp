@@ -23,11 +23,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -50,39 +59,42 @@ std::string hex(const Rgb& c) {
 
 // Small renders are blown up by whole pixels (shown sharp, not blurred) so
 // that a one-pixel difference can be seen; large ones are shown 480 wide.
-std::pair<int, int> shown_size(int width, int height) {
-  if (width <= 0 || height <= 0) return {0, 0};
-  if (width >= 480) return {480, int(std::lround(480.0 * height / width))};
-  const int zoom = std::max(1, 480 / width);
-  return {width * zoom, height * zoom};
+// One scale for all pictures of a frame, so that a mismatch shows its sizes.
+double display_scale(int widest) {
+  if (widest <= 0) return 1;
+  if (widest >= 480) return 480.0 / widest;
+  return std::max(1, 480 / widest);
 }
 
-std::string img(const std::string& src, int width, int height, const char* cls = nullptr) {
-  const auto [w, h] = shown_size(width, height);
-  std::string tag = "<img src=\"" + escape(src) + "\" width=\"" + std::to_string(w) +
-                    "\" height=\"" + std::to_string(h) + "\"";
+std::string img(const std::string& src, int width, int height, double scale,
+                const char* cls = nullptr) {
+  std::string tag = "<img src=\"" + escape(src) + "\" width=\"" +
+                    std::to_string(std::lround(width * scale)) + "\" height=\"" +
+                    std::to_string(std::lround(height * scale)) + "\"";
   if (cls) tag += std::string(" class=\"") + cls + "\"";
   return tag + " alt=\"\">";
 }
 
-std::string figure(const std::string& picture, int w, int h, const std::string& caption) {
-  if (picture.empty())
+template <typename Picture>
+std::string figure(const Picture& p, double scale, const std::string& caption) {
+  if (p.src.empty())
     return "<figure class=\"absent\"><div>not available</div><figcaption>" + caption +
            "</figcaption></figure>\n";
-  return "<figure><a href=\"" + escape(picture) + "\">" + img(picture, w, h) + "</a><figcaption>" +
-         caption + "</figcaption></figure>\n";
+  return "<figure><a href=\"" + escape(p.src) + "\">" + img(p.src, p.width, p.height, scale) +
+         "</a><figcaption>" + caption + "</figcaption></figure>\n";
 }
 
 std::string legend(const DiffOptions& options) {
   if (options.style == DiffStyle::Abs)
-    return options.scale ? "Difference: |A − B| of R, G, B times " + compare_number(*options.scale) +
-                               "; magenta: NaN or infinite in one image only."
-                         : "Difference: |A − B| of R, G, B, scaled so that each frame's largest "
-                           "difference is white; magenta: NaN or infinite in one image only.";
+    return options.scale
+               ? "Difference: |A − B| of R, G, B times " + compare_number(*options.scale) +
+                     "; magenta: NaN or infinite in one image only."
+               : "Difference: |A − B| of R, G, B, scaled so that each frame's largest "
+                 "difference is white; magenta: NaN or infinite in one image only.";
   std::string gradient;
-  for (int i = 0; i <= 8; ++i)
-    gradient += (i ? "," : "") + hex(heat_color(float(i) / 8.0f));
-  return "Difference (heat map): <span class=\"ramp\" style=\"background:linear-gradient(to right," +
+  for (int i = 0; i <= 8; ++i) gradient += (i ? "," : "") + hex(heat_color(float(i) / 8.0f));
+  return "Difference (heat map): <span class=\"ramp\" style=\"background:linear-gradient(to "
+         "right," +
          gradient +
          ")\"></span> smallest to largest difference in the frame (square-root scale), over a dim "
          "grey copy of A; <span class=\"swatch\" style=\"background:#ff00ff\"></span> NaN or "
@@ -148,9 +160,7 @@ void CompareReport::add(const FrameResult& frame, const StoredImage* a, const St
   auto put = [&](const Canvas& canvas, const char* suffix) {
     const std::string rel = "frames/" + key + suffix;
     write_canvas((fs::path(dir_) / rel).string(), canvas);
-    p.width = std::max(p.width, canvas.width());
-    p.height = std::max(p.height, canvas.height());
-    return rel;
+    return Picture{rel, canvas.width(), canvas.height()};
   };
   if (a) p.reference = put(*display_canvas(*a), kPictureSuffixes[0]);
   if (b) p.result = put(*display_canvas(*b), kPictureSuffixes[1]);
@@ -187,7 +197,7 @@ std::string CompareReport::finish(const CompareRun& run) {
     const std::string label =
         pictures_.count(key) ? "<a href=\"#f" + key + "\">" + name + "</a>" : name;
     h += "<tr><td>" + label + "</td><td class=\"" + css_class(f.comparison.verdict) + "\">" +
-         verdict_name(f.comparison.verdict) + "</td>" + stats_cells(f) + "<td class=\"why\">" +
+         frame_word(f) + "</td>" + stats_cells(f) + "<td class=\"why\">" +
          escape(f.comparison.reason) + "</td></tr>\n";
   }
   h += "</table>\n";
@@ -199,29 +209,35 @@ std::string CompareReport::finish(const CompareRun& run) {
     const Pictures& p = it->second;
     const std::string title = f.pair.frame ? "Frame " + std::to_string(*f.pair.frame) : "Image";
     h += "<section id=\"f" + it->first + "\">\n<h2>" + title + ": <span class=\"" +
-         css_class(f.comparison.verdict) + "\">" + verdict_name(f.comparison.verdict) +
-         "</span></h2>\n";
-    h += "<p>" + escape(f.comparison.reason) + "<br><span class=\"small\">A: " +
-         escape(f.pair.a.empty() ? "(none)" : f.pair.a) +
+         css_class(f.comparison.verdict) + "\">" + frame_word(f) + "</span></h2>\n";
+    h += "<p>" + escape(f.comparison.reason) +
+         "<br><span class=\"small\">A: " + escape(f.pair.a.empty() ? "(none)" : f.pair.a) +
          " &nbsp; B: " + escape(f.pair.b.empty() ? "(none)" : f.pair.b) + "</span></p>\n";
     h += "<div class=\"images\">\n";
-    h += figure(p.reference, p.width, p.height, "A, reference");
-    if (!p.result.empty() && !p.reference.empty()) {
-      h += "<figure class=\"flip\"><a href=\"" + escape(p.result) + "\">" +
-           img(p.result, p.width, p.height, "main") + img(p.reference, p.width, p.height, "alt") +
+    const double scale =
+        display_scale(std::max({p.reference.width, p.result.width, p.difference.width}));
+    h += figure(p.reference, scale, "A, reference");
+    // The flip only where the two are the same size: a mismatch is shown
+    // as it is.
+    const Picture& a = p.reference;
+    const Picture& b = p.result;
+    if (!b.src.empty() && !a.src.empty() && a.width == b.width && a.height == b.height) {
+      h += "<figure class=\"flip\"><a href=\"" + escape(b.src) + "\">" +
+           img(b.src, b.width, b.height, scale, "main") +
+           img(a.src, a.width, a.height, scale, "alt") +
            "</a><figcaption>B, result (hover: flips to A)</figcaption></figure>\n";
     } else {
-      h += figure(p.result, p.width, p.height, "B, result");
+      h += figure(b, scale, "B, result");
     }
-    if (!p.difference.empty() || f.comparison.stats)
-      h += figure(p.difference, p.width, p.height, "difference");
+    if (!p.difference.src.empty() || f.comparison.stats)
+      h += figure(p.difference, scale, "difference");
     h += "</div>\n</section>\n";
   }
   h += "<p class=\"small\">Written by wingbeat compare.</p>\n</body>\n</html>\n";
 
   const std::string path = (fs::path(dir_) / "index.html").string();
-  write_file_atomically(
-      path, std::span(reinterpret_cast<const unsigned char*>(h.data()), h.size()));
+  write_file_atomically(path,
+                        std::span(reinterpret_cast<const unsigned char*>(h.data()), h.size()));
   return path;
 }
 

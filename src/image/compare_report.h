@@ -30,9 +30,12 @@ class CompareReport {
   std::string finish(const CompareRun& run);
 
  private:
-  struct Pictures {
-    std::string reference, result, difference;  // relative to dir_; empty if absent
+  struct Picture {
+    std::string src;  // relative to the report folder; empty if absent
     int width = 0, height = 0;
+  };
+  struct Pictures {
+    Picture reference, result, difference;
   };
   std::string dir_;
   std::map<std::string, Pictures> pictures_;  // by frame key

@@ -45,7 +45,11 @@ CompareRun run_comparison(const CompareRequest& request,
     std::optional<StoredImage> a, b;
     if (pair.a.empty() || pair.b.empty()) {
       c.verdict = Verdict::Failure;
-      c.reason = pair.a.empty() ? "only in B (result): " + pair.b : "only in A (reference): " + pair.a;
+      c.reason =
+          pair.a.empty() ? "only in B (result): " + pair.b : "only in A (reference): " + pair.a;
+      std::string ignored;  // the report shows the side there is, if it reads
+      if (report && !pair.a.empty()) a = read_side(pair.a, ignored);
+      if (report && !pair.b.empty()) b = read_side(pair.b, ignored);
     } else {
       std::string error;
       a = read_side(pair.a, error);

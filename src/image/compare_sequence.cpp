@@ -54,7 +54,9 @@ bool is_image_name(const fs::path& name) {
   return image_extensions().count(lower(name.extension().string())) > 0;
 }
 
-bool is_digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
+bool is_digit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
 
 std::optional<int> parse_int(std::string_view text) {
   int value = 0;

@@ -13,8 +13,9 @@ std::string format(const char* fmt, auto... args) {
 }
 
 std::string over_line(std::size_t count, std::size_t total, double threshold, const char* flag) {
-  return format("  %zu pixels (%s%%) over %s (%s)\n", count,
-                compare_number(100.0 * double(count) / double(total ? total : 1)).c_str(),
+  // Percent to three digits, as idiff prints it.
+  return format("  %zu pixels (%.3g%%) over %s (%s)\n", count,
+                100.0 * double(count) / double(total ? total : 1),
                 compare_number(threshold).c_str(), flag);
 }
 
@@ -26,25 +27,28 @@ std::string values(const std::vector<float>& v) {
 
 std::string max_text(const CompareStats& s) {
   std::string text = compare_number(s.max_error);
-  if (s.max_error != 0)
-    text += format(" @ (%d, %d, %s)", s.max_x, s.max_y, s.max_channel.c_str());
+  if (s.max_error != 0) text += format(" @ (%d, %d, %s)", s.max_x, s.max_y, s.max_channel.c_str());
   return text;
 }
 
-// Short status words for the per-frame lines.
+}  // namespace
+
 const char* frame_word(const FrameResult& f) {
   if (f.pair.a.empty() || f.pair.b.empty()) return "MISSING";
   switch (f.comparison.verdict) {
-    case Verdict::Pass: return "PASS";
-    case Verdict::Warning: return "WARN";
-    case Verdict::Failure: return "FAIL";
-    case Verdict::Mismatch: return "MISMATCH";
-    case Verdict::Unreadable: return "UNREADABLE";
+    case Verdict::Pass:
+      return "PASS";
+    case Verdict::Warning:
+      return "WARN";
+    case Verdict::Failure:
+      return "FAIL";
+    case Verdict::Mismatch:
+      return "MISMATCH";
+    case Verdict::Unreadable:
+      return "UNREADABLE";
   }
   return "?";
 }
-
-}  // namespace
 
 std::string compare_number(double v) {
   if (std::isnan(v)) return "nan";
@@ -71,9 +75,12 @@ std::string single_text(const CompareRun& run) {
     const std::size_t n = s->pixels();
     out += over_line(s->over_warn, n, t.warn, "--warn");
     out += over_line(s->over_fail, n, t.fail, "--fail");
-    if (std::isfinite(t.hard_warn)) out += over_line(s->over_hard_warn, n, t.hard_warn, "--hardwarn");
-    if (std::isfinite(t.hard_fail)) out += over_line(s->over_hard_fail, n, t.hard_fail, "--hardfail");
-    if (s->nonfinite) out += format("  %zu pixels NaN or infinite in one image only\n", s->nonfinite);
+    if (std::isfinite(t.hard_warn))
+      out += over_line(s->over_hard_warn, n, t.hard_warn, "--hardwarn");
+    if (std::isfinite(t.hard_fail))
+      out += over_line(s->over_hard_fail, n, t.hard_fail, "--hardfail");
+    if (s->nonfinite)
+      out += format("  %zu pixels NaN or infinite in one image only\n", s->nonfinite);
   }
   if (!f.comparison.reason.empty()) out += "  " + f.comparison.reason + "\n";
   if (!f.diff_path.empty()) out += "  difference image: " + f.diff_path + "\n";
@@ -83,10 +90,10 @@ std::string single_text(const CompareRun& run) {
 }
 
 std::string sequence_header(const CompareRequest& r) {
-  std::string out = format("Comparing \"%s\" and \"%s\": %zu frames\n", r.a.c_str(), r.b.c_str(),
-                           r.pairs.size());
-  out += format("%6s  %-10s %10s %10s %8s  %-28s %8s %8s", "frame", "verdict", "mean", "RMS", "PSNR",
-                "max error @ (x, y, channel)", ">warn", ">fail");
+  std::string out = format("Comparing \"%s\" and \"%s\": %zu %s\n", r.a.c_str(), r.b.c_str(),
+                           r.pairs.size(), r.pairs.size() == 1 ? "frame" : "frames");
+  out += format("%6s  %-10s %11s %11s %8s  %-28s %8s %8s", "frame", "verdict", "mean", "RMS",
+                "PSNR", "max error @ (x, y, channel)", ">warn", ">fail");
   if (std::isfinite(r.thresholds.hard_fail)) out += format(" %9s", ">hardfail");
   return out + "\n";
 }
@@ -94,11 +101,12 @@ std::string sequence_header(const CompareRequest& r) {
 std::string frame_line(const FrameResult& f, const CompareThresholds& t) {
   const std::string frame = f.pair.frame ? std::to_string(*f.pair.frame) : "-";
   const auto& s = f.comparison.stats;
-  if (!s) return format("%6s  %-10s %s\n", frame.c_str(), frame_word(f), f.comparison.reason.c_str());
-  std::string out = format("%6s  %-10s %10s %10s %8s  %-28s %8zu %8zu", frame.c_str(), frame_word(f),
-                           compare_number(s->mean_error).c_str(),
-                           compare_number(s->rms_error).c_str(), format("%.4g", s->psnr).c_str(),
-                           max_text(*s).c_str(), s->over_warn, s->over_fail);
+  if (!s)
+    return format("%6s  %-10s %s\n", frame.c_str(), frame_word(f), f.comparison.reason.c_str());
+  std::string out =
+      format("%6s  %-10s %11s %11s %8s  %-28s %8zu %8zu", frame.c_str(), frame_word(f),
+             compare_number(s->mean_error).c_str(), compare_number(s->rms_error).c_str(),
+             format("%.4g", s->psnr).c_str(), max_text(*s).c_str(), s->over_warn, s->over_fail);
   if (std::isfinite(t.hard_fail)) out += format(" %9zu", s->over_hard_fail);
   if (s->nonfinite) out += format("  (%zu NaN/Inf)", s->nonfinite);
   return out + "\n";
@@ -128,15 +136,16 @@ std::string sequence_summary(const CompareRun& run) {
   std::string out = "Summary: " + frame_counts(run);
   const FrameResult* worst = nullptr;
   for (const FrameResult& f : run.frames)
-    if (f.comparison.stats && (!worst || f.comparison.stats->max_error >
-                                             worst->comparison.stats->max_error))
+    if (f.comparison.stats &&
+        (!worst || f.comparison.stats->max_error > worst->comparison.stats->max_error))
       worst = &f;
   if (worst && worst->comparison.stats->max_error > 0 && worst->pair.frame)
     out += format("; largest error %s in frame %d",
                   compare_number(worst->comparison.stats->max_error).c_str(), *worst->pair.frame);
   out += "\n";
   for (const FrameResult& f : run.frames)
-    if (f.comparison.verdict >= Verdict::Failure && !f.comparison.reason.empty() && f.comparison.stats)
+    if (f.comparison.verdict >= Verdict::Failure && !f.comparison.reason.empty() &&
+        f.comparison.stats)
       out += format("  frame %d: %s\n", f.pair.frame.value_or(0), f.comparison.reason.c_str());
   if (!run.report_path.empty()) out += "  report: " + run.report_path + "\n";
   return out + verdict_word(run.verdict()) + "\n";

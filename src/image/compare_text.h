@@ -27,6 +27,10 @@ std::string sequence_summary(const CompareRun& run);
 // report's headline.
 std::string frame_counts(const CompareRun& run);
 
+// A frame's status in a word: PASS, WARN, FAIL, MISMATCH, UNREADABLE, or
+// MISSING for a frame on one side only.
+const char* frame_word(const FrameResult& frame);
+
 // The final word: PASS, WARNING or FAILURE.
 const char* verdict_word(Verdict v);
 

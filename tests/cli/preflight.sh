@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# Resource checks before the first frame: a render that needs more memory than
+# there is, and an output folder that cannot be created or written, are
+# refused with exit 2 before anything is rendered or written.
+# Arguments: the wingbeat binary, the source dir, a scratch dir.
+set -uo pipefail
+bin=$1 scratch=$3  # $2, the source dir, is not needed
+rm -rf "$scratch"
+mkdir -p "$scratch/in"
+work=$scratch/out
+failures=0
+
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+
+scene=$scratch/in/scene.toml
+cat >"$scene" <<'EOF'
+[clip]
+frames = 3
+[[bird]]
+route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
+[render]
+resolution = [32, 18]
+spp = 1
+EOF
+
+# run "name" env-and-wingbeat-arguments...: sets rc and err.
+run() {
+  rm -rf "$work"
+  mkdir -p "$work"
+  timeout 120 env "$@" >"$scratch/stdout" 2>"$scratch/stderr"
+  rc=$?
+  err=$(<"$scratch/stderr")
+}
+nothing_written() {
+  local written
+  written=$(find "$work" -mindepth 1 | head -n 5)
+  [[ -z "$written" ]] || fail "$1: wrote $written"
+}
+
+# Memory: the limit is pinned so the test does not depend on the machine.
+run WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 16384x16384 \
+  --out "$work/x/frame.####.png"
+[[ $rc == 2 ]] || fail "16384x16384 under 200 MiB: exit $rc, expected 2: $err"
+for part in "not enough memory: rendering 16384x16384 frames needs about" "GiB" "film and AOVs 9.0 GiB" \
+  "PNG encoding" "scene" "but only 200 MiB is available (WINGBEAT_MEMORY_LIMIT_MB)"; do
+  [[ "$err" == *"$part"* ]] || fail "memory refusal lacks '$part': $err"
+done
+nothing_written "memory refusal"
+
+# EXR frames need more to encode than PNG, and the message says which.
+run WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 4096x4096 \
+  --out "$work/x/frame.####.exr"
+[[ $rc == 2 && "$err" == *"EXR encoding"* ]] || fail "EXR memory refusal: exit $rc: $err"
+nothing_written "EXR memory refusal"
+
+# The same small render fits under a realistic limit.
+run WINGBEAT_MEMORY_LIMIT_MB=4096 "$bin" render "$scene" --quiet --out "$work/x/frame.####.png"
+[[ $rc == 0 ]] || fail "32x18 under 4 GiB: exit $rc: $err"
+
+run WINGBEAT_MEMORY_LIMIT_MB=lots "$bin" render "$scene" --out "$work/x/frame.####.png"
+[[ $rc == 2 && "$err" == *"WINGBEAT_MEMORY_LIMIT_MB: expected a whole number of MiB, got 'lots'"* ]] ||
+  fail "bad WINGBEAT_MEMORY_LIMIT_MB: exit $rc: $err"
+nothing_written "bad WINGBEAT_MEMORY_LIMIT_MB"
+
+# An output folder that cannot be created: a file is where a folder must go.
+rm -rf "$work" && mkdir -p "$work" && : >"$work/file"
+timeout 120 "$bin" render "$scene" --out "$work/file/sub/frame.####.png" >/dev/null 2>"$scratch/stderr"
+rc=$? err=$(<"$scratch/stderr")
+[[ $rc == 2 && "$err" == *"output folder '$work/file/sub' cannot be created"* ]] ||
+  fail "folder under a file: exit $rc: $err"
+[[ $(find "$work" -mindepth 1 | wc -l) == 1 ]] || fail "folder under a file: wrote $(find "$work")"
+
+# An output folder that exists but cannot be written: a read-only mount when
+# this sandbox allows mounting, else /proc (where no file can be created).
+ro=$scratch/ro
+mkdir -p "$ro"
+if mount -t tmpfs -o ro,size=64k tmpfs "$ro" 2>/dev/null; then
+  timeout 120 "$bin" render "$scene" --out "$ro/frame.####.png" >/dev/null 2>"$scratch/stderr"
+  rc=$? err=$(<"$scratch/stderr")
+  [[ $rc == 2 && "$err" == *"output folder '$ro' is not writable: Read-only file system"* ]] ||
+    fail "read-only folder: exit $rc: $err"
+  umount "$ro"
+else
+  echo "preflight: cannot mount a tmpfs here; checking an unwritable folder in /proc instead"
+  timeout 120 "$bin" render "$scene" --out "/proc/self/frame.####.png" >/dev/null 2>"$scratch/stderr"
+  rc=$? err=$(<"$scratch/stderr")
+  [[ $rc == 2 && "$err" == *"output folder '/proc/self' is not writable"* ]] ||
+    fail "unwritable folder: exit $rc: $err"
+fi
+
+echo "preflight: $failures failure(s)"
+((failures == 0))
