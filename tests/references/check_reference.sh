@@ -33,7 +33,11 @@ if [ "${WINGBEAT_UPDATE_REFERENCES:-0}" = 1 ]; then
     echo "FAILED: could not render $KIND $NAME" >&2
     exit 1
   }
-  if [ -f "$target" ] && "$WINGBEAT" compare "$target" "$render" --fail 0 --warn 0 -q >/dev/null; then
+  # Kept when no pixel changed and it records the same Embree: a new file
+  # for the same picture would be noise in review.
+  made_with() { recorded_all "$1" | cut -f2- | grep '^wingbeat:embree_' | sort; }
+  if [ -f "$target" ] && "$WINGBEAT" compare "$target" "$render" --fail 0 --warn 0 -q >/dev/null &&
+    [ "$(made_with "$target")" = "$(made_with "$render")" ]; then
     echo "unchanged: ${target#"$SOURCE"/}"
   else
     mkdir -p "$(dirname "$target")"
