@@ -74,7 +74,11 @@ TEST(Render, BirdPixelsWhereTheForwardKinematicsProjectIt) {
     const glm::dvec3 mid = p.part_to_world[motion::index(part)].apply({len, 0, 0});
     glm::dvec2 px;
     ASSERT_TRUE(cam.project(mid, img.width, img.height, px));
-    const float id = id_at(img, px);
+    // The hinge axis runs along the wing's leading edge, which is thin: look
+    // within 2 px of the projected point for a wing pixel.
+    float id = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) id = std::max(id, id_at(img, px + glm::dvec2(dx, dy)));
     EXPECT_GE(id, float(motion::index(motion::Part::LeftArm1) + 1)) << motion::part_name(part);  // a wing part
   }
   // Where nothing is, the sky: top-left corner, no id, infinite depth, opaque sky.

@@ -42,8 +42,13 @@ std::vector<double> strobe_times(const scene::SceneDesc& sc, int k) {
   return t;
 }
 
+// Which Embree made the still, for its metadata (references check it).
+std::string g_embree_version, g_embree_isa;
+
 image::FrameImage render_one(const scene::SceneDesc& sc, int frame, bool strobe, int k) {
   render::Renderer r(sc, strobe ? render::RenderVariant{strobe_times(sc, k)} : render::RenderVariant{});
+  g_embree_version = r.embree_version();
+  g_embree_isa = r.isa();
   render::FrameTiming timing;
   return r.render_frame(frame, timing);
 }
@@ -158,6 +163,8 @@ int run_still(StillArgs& a) {
   meta.scene = first.path;
   meta.spp = first.render.spp;
   meta.seed = first.render.seed;
+  meta.embree_version = g_embree_version;
+  meta.embree_isa = g_embree_isa;
   try {
     image::write_frame(a.out, still, meta, {});
   } catch (const image::WriteError& e) {
