@@ -108,7 +108,8 @@ std::optional<std::string> layout_mismatch(const StoredImage& a, const StoredIma
   return std::nullopt;
 }
 
-OIIO::ImageBuf in_channel_order(const StoredImage& b, const std::vector<std::string>& order) {
+const OIIO::ImageBuf& in_channel_order(const StoredImage& b, const std::vector<std::string>& order,
+                                       OIIO::ImageBuf& storage) {
   if (b.channels == order) return b.pixels;
   std::vector<int> index;
   for (const std::string& name : order) {
@@ -116,10 +117,10 @@ OIIO::ImageBuf in_channel_order(const StoredImage& b, const std::vector<std::str
     if (it == b.channels.end()) throw std::logic_error("in_channel_order: no channel " + name);
     index.push_back(int(it - b.channels.begin()));
   }
-  OIIO::ImageBuf out;
-  if (!OIIO::ImageBufAlgo::channels(out, b.pixels, int(order.size()), index, {}, order))
-    throw std::runtime_error("cannot reorder the channels of " + b.path + ": " + out.geterror());
-  return out;
+  if (!OIIO::ImageBufAlgo::channels(storage, b.pixels, int(order.size()), index, {}, order))
+    throw std::runtime_error("cannot reorder the channels of " + b.path + ": " +
+                             storage.geterror());
+  return storage;
 }
 
 Verdict decide(const CompareStats& s, const CompareThresholds& t, std::string& reason) {
@@ -165,7 +166,8 @@ Comparison compare_images(const StoredImage& a, const StoredImage& b, const Comp
     result.reason = *why;
     return result;
   }
-  const OIIO::ImageBuf bb = in_channel_order(b, a.channels);
+  OIIO::ImageBuf reordered;
+  const OIIO::ImageBuf& bb = in_channel_order(b, a.channels, reordered);
   const auto cr =
       OIIO::ImageBufAlgo::compare(a.pixels, bb, t.fail, t.warn, t.fail_relative, t.warn_relative);
   // cr.error is also set when any pixel fails (OIIO 2.4 returns "no

@@ -67,9 +67,11 @@ struct Comparison {
 std::optional<std::string> layout_mismatch(const StoredImage& a, const StoredImage& b);
 
 // B's pixels with its channels in A's order, found by name (OIIO may order
-// EXR channels differently from how they were written). A and B must not
-// mismatch.
-OIIO::ImageBuf in_channel_order(const StoredImage& b, const std::vector<std::string>& order);
+// EXR channels differently from how they were written): B's own buffer when
+// the order is already A's, else a reordered copy kept in `storage`. A and B
+// must not mismatch.
+const OIIO::ImageBuf& in_channel_order(const StoredImage& b, const std::vector<std::string>& order,
+                                       OIIO::ImageBuf& storage);
 
 // The verdict from the statistics, as idiff decides it, with one deliberate
 // difference: idiff 2.4 skips the warning test whenever no pixel fails (so

@@ -77,7 +77,8 @@ void draw_abs(const StoredImage& a, const StoredImage& b, const Comparison& c,
   const std::size_t n = c.pixel_error.size();
   std::vector<float> diff(n * 3, 0.0f);
   if (colour) {
-    const OIIO::ImageBuf bb = in_channel_order(b, a.channels);
+    OIIO::ImageBuf reordered;
+    const OIIO::ImageBuf& bb = in_channel_order(b, a.channels, reordered);
     const auto* pa = static_cast<const float*>(a.pixels.localpixels());
     const auto* pb = static_cast<const float*>(bb.localpixels());
     const std::size_t nc = a.channels.size();
