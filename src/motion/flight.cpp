@@ -19,21 +19,27 @@ struct ArmJoints {
   glm::dquat arm1, arm2;  // left wing
 };
 
-ArmJoints pure_joints(Mode mode, double phi) {
-  const WingAngles a = wing_angles(mode, phi);
+ArmJoints joints_of(const WingAngles& a) {
   return {joint_rotation(a.arm1_flap, a.arm1_sweep, true),
           joint_rotation(a.arm2_flap, a.arm2_sweep, true)};
 }
 
+ArmJoints pure_joints(Mode mode, double phi) {
+  return joints_of(wing_angles(mode, phi));
+}
+
 // The pose of event e at blend weight alpha, recursively blending from the
 // pose that was shown when e began (spec §7: no jump on a change of target).
-ArmJoints blended_joints(const Flight& f, int e, double alpha, double phi, int depth = 0) {
-  const ArmJoints target = pure_joints(f.events[e].target, phi);
+// `target` is pure_joints(f.events[e].target, phi).
+ArmJoints blended_joints(const Flight& f, int e, double alpha, double phi, const ArmJoints& target,
+                         int depth = 0) {
   if (e == 0 || alpha >= 1) return target;
   const double src_alpha = f.events[e].source_alpha;
-  const ArmJoints source = (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
-                               ? pure_joints(f.events[e - 1].target, phi)
-                               : blended_joints(f, e - 1, src_alpha, phi, depth + 1);
+  const ArmJoints source =
+      (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
+          ? pure_joints(f.events[e - 1].target, phi)
+          : blended_joints(f, e - 1, src_alpha, phi, pure_joints(f.events[e - 1].target, phi),
+                           depth + 1);
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
 }
 
@@ -93,6 +99,8 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   f.frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   f.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
   f.events = choose_modes(f);
+  f.stroke_offset =
+      joint_rotation(desc.model == Model::Natural ? desc.species.stroke_offset_rad : 0.0, 0, true);
   if (desc.model == Model::Natural) {
     // One second either side covers any shutter interval.
     f.bank_t0 = -1.0;
@@ -112,8 +120,11 @@ Pose pose(const Flight& f, double time) {
   s.u = r.u;
   s.position = r.position;
   s.speed = r.speed;
-  s.heading = heading_at(f.route, r.u, r.direction);
-  s.climb = climb_of(r.direction);
+  // A unit vector's components cannot overflow: no need for hypot's care.
+  const double horizontal =
+      std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
+  s.heading = heading_at(f.route, r.u, r.direction, horizontal);
+  s.climb = climb_of(r.direction, horizontal);
   switch (f.desc.model) {
     case Model::Paper: s.bank = paper_bank(f.route, r.u); break;
     case Model::Natural: {
@@ -129,7 +140,11 @@ Pose pose(const Flight& f, double time) {
 
   // Phase φ = 2π f τ + offset (spec §3).
   const double running = f.desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz * time;
-  s.phase = std::fmod(running + f.desc.frozen_phase_rad.value_or(0.0) + f.desc.phase_offset_rad, kTwoPi);
+  // Reduced by a multiple of 2π rather than fmod (a slow exact remainder);
+  // the difference is a rounding of 2π·n, 1e-14 rad after a thousand beats.
+  const double phase = running + f.desc.frozen_phase_rad.value_or(0.0) + f.desc.phase_offset_rad;
+  s.phase = phase - kTwoPi * std::floor(phase / kTwoPi);
+  if (s.phase >= kTwoPi) s.phase -= kTwoPi;
   if (s.phase < 0) s.phase += kTwoPi;
 
   // The blend timeline runs in frames for paper, seconds otherwise.
@@ -137,32 +152,38 @@ Pose pose(const Flight& f, double time) {
   double alpha = 1;
   const int e = event_at(f, position, alpha);
   s.mode = f.events[e].target;
-  const ArmJoints joints = blended_joints(f, e, alpha, s.phase);
+  const WingAngles target = wing_angles(s.mode, s.phase);
+  const ArmJoints joints = blended_joints(f, e, alpha, s.phase, joints_of(target));
   if (e > 0 && alpha < 1) {
     s.from_mode = f.events[e - 1].target;
     s.alpha = alpha;
     decompose_joint(joints.arm1, s.left_wing.arm1_flap, s.left_wing.arm1_sweep);
     decompose_joint(joints.arm2, s.left_wing.arm2_flap, s.left_wing.arm2_sweep);
   } else {
-    s.left_wing = wing_angles(s.mode, s.phase);  // exact equation values
+    s.left_wing = target;  // exact equation values
   }
 
   // Forward kinematics (spec §2): Body → Head, Tail, Arm1 → Arm2.
   const Rig& rig = sp.rig;
-  const bool natural = f.desc.model == Model::Natural;
-  const glm::dquat offset = joint_rotation(natural ? sp.stroke_offset_rad : 0.0, 0, true);
-  const glm::dquat arm1_left = offset * joints.arm1;
+  const glm::dquat arm1_left = f.stroke_offset * joints.arm1;
   auto& w = p.part_to_world;
-  w[index(Part::Body)] = {body_rotation(s.heading, s.climb, s.bank), s.position};
-  auto child = [&](Part part, const glm::dquat& q) {
-    w[index(part)] = w[index(part_parent(part))] * RigidTransform{q, rig.pivot[index(part)]};
+  // Where the heading is the direction's own (not borrowed from a nearby
+  // point of a vertical stretch), the rotation comes from the direction.
+  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, s.bank)
+                                            : body_rotation(s.heading, s.climb, s.bank);
+  w[index(Part::Body)] = {body, s.position};
+  const RigidTransform& root = w[index(Part::Body)];
+  auto child = [&](Part part, Part parent, const glm::dquat& q) {
+    w[index(part)] = w[index(parent)] * RigidTransform{q, rig.pivot[index(part)]};
   };
-  child(Part::Head, {1, 0, 0, 0});
-  child(Part::Tail, {1, 0, 0, 0});
-  child(Part::LeftArm1, arm1_left);
-  child(Part::LeftArm2, joints.arm2);
-  child(Part::RightArm1, mirror(arm1_left));
-  child(Part::RightArm2, mirror(joints.arm2));
+  // Head and tail are fixed to the body: its rotation, at their pivots (the
+  // product with an identity rotation would only cost time).
+  for (Part part : {Part::Head, Part::Tail})
+    w[index(part)] = {root.rotation, root.rotation * rig.pivot[index(part)] + root.translation};
+  child(Part::LeftArm1, Part::Body, arm1_left);
+  child(Part::LeftArm2, Part::LeftArm1, joints.arm2);
+  child(Part::RightArm1, Part::Body, mirror(arm1_left));
+  child(Part::RightArm2, Part::RightArm1, mirror(joints.arm2));
   p.tip_left = w[index(Part::LeftArm2)].apply({rig.arm2_length, 0, 0});
   p.tip_right = w[index(Part::RightArm2)].apply({-rig.arm2_length, 0, 0});
   return p;

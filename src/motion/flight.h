@@ -84,6 +84,9 @@ struct Flight {
   // from bank_t0 on.
   std::vector<double> bank_table;
   double bank_t0 = 0, bank_step = 1;
+  // The arm1 joint's fixed dihedral offset (natural: the species' stroke
+  // offset, else none), the same at every instant.
+  glm::dquat stroke_offset{1, 0, 0, 0};
 };
 
 Flight plan(const FlightDesc& desc, const Clip& clip);

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace wingbeat::motion {
 namespace {
 
 constexpr int kArcSamplesPerSegment = 256;
+// Cells of the inverse table per segment: fine enough that the cubic's error
+// (~h⁴) stays near the searched inverse's own (1e-12 of the route).
+constexpr int kInverseCellsPerSegment = 1024;
 
 bool finite(const glm::dvec3& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
@@ -29,6 +33,32 @@ Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
                             5 * glm::length(derivative(mid + g * h))) /
                        18;
     arc_[i + 1] = arc_[i] + len;
+  }
+  build_inverse();
+}
+
+void Route::build_inverse() {
+  const int n = segment_count() * kInverseCellsPerSegment;
+  const double total = length();
+  inverse_.assign(n + 1, glm::dvec2(0));
+  inverse_step_ = total > 0 ? total / n : 1;
+  inverse_scale_ = 1 / inverse_step_;
+  for (int k = 0; k <= n; ++k) {
+    const double u = k == n ? 1.0 : u_at_distance_searched(k * inverse_step_);
+    const double speed = glm::length(derivative(u));  // ds/du
+    inverse_[k] = {u, speed > 1e-9 ? 1 / speed : std::numeric_limits<double>::quiet_NaN()};
+  }
+  // A cell is interpolated only where the interpolation holds at its middle,
+  // the worst place for a cubic between matching ends.
+  constexpr double kTolerance = 1e-11;
+  for (int k = 0; k < n; ++k) {
+    if (std::isnan(inverse_[k].y) || std::isnan(inverse_[k + 1].y)) continue;
+    glm::dvec2& a = inverse_[k];
+    const glm::dvec2& b = inverse_[k + 1];
+    const double h = inverse_step_;
+    const double mid = 0.5 * (a.x + b.x) + 0.125 * h * (a.y - b.y);
+    if (std::abs(mid - u_at_distance_searched((k + 0.5) * h)) > kTolerance)
+      a.y = std::numeric_limits<double>::quiet_NaN();
   }
 }
 
@@ -101,7 +131,20 @@ glm::dvec3 Route::acceleration(double u) const {
   return (1 - t) * (b[2] - 2.0 * b[1] + b[0]) + t * (b[3] - 2.0 * b[2] + b[1]);
 }
 
-glm::dvec3 Route::derivative(double u) const { return 3.0 * segment_count() * velocity(u); }
+glm::dvec3 Route::derivative(double u) const {
+  return 3.0 * segment_count() * velocity(u);
+}
+
+void Route::position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const {
+  int s;
+  double t;
+  locate(u, s, t);
+  const glm::dvec3* b = &points_[3 * s];
+  const double m = 1 - t;
+  position = m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
+  derivative = 3.0 * segment_count() *
+               (m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]));
+}
 
 glm::dvec3 Route::second_derivative(double u) const {
   const double n = segment_count();
@@ -123,6 +166,22 @@ double Route::distance_at(double u) const {
 }
 
 double Route::u_at_distance(double s) const {
+  if (s <= 0) return 0;
+  if (s >= length()) return 1;
+  const double x = s * inverse_scale_;
+  const size_t k = std::min(static_cast<size_t>(x), inverse_.size() - 2);
+  const glm::dvec2 a = inverse_[k], b = inverse_[k + 1];
+  // A NaN slope at either end (the flag, or a vanishing tangent) propagates.
+  if (std::isnan(a.y + b.y)) return u_at_distance_searched(s);
+  // Cubic Hermite on the cell: values and slopes du/ds at both ends.
+  const double f = x - static_cast<double>(k), h = inverse_step_;
+  const double f2 = f * f, f3 = f2 * f;
+  const double u = (2 * f3 - 3 * f2 + 1) * a.x + (f3 - 2 * f2 + f) * h * a.y +
+                   (3 * f2 - 2 * f3) * b.x + (f3 - f2) * h * b.y;
+  return std::clamp(u, 0.0, 1.0);
+}
+
+double Route::u_at_distance_searched(double s) const {
   if (s <= 0) return 0;
   if (s >= length()) return 1;
   const auto it = std::lower_bound(arc_.begin(), arc_.end(), s);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,8 @@ class Route {
   glm::dvec3 acceleration(double u) const;  // eq. 4.8: P''(t)/6 of the segment
   glm::dvec3 derivative(double u) const;         // dP/du
   glm::dvec3 second_derivative(double u) const;  // d²P/du²
+  // position(u) and derivative(u) to the bit, locating the segment once.
+  void position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const;
 
   // Arc length, from a table built once (natural timing).
   double length() const { return arc_.back(); }
@@ -42,8 +45,18 @@ class Route {
  private:
   explicit Route(std::vector<glm::dvec3> points);
   void locate(double u, int& segment, double& t) const;
+  // u_at_distance by search and one Newton step on the arc table; what the
+  // inverse table below is built from and falls back on.
+  double u_at_distance_searched(double s) const;
+  void build_inverse();
   std::vector<glm::dvec3> points_;
   std::vector<double> arc_;  // arc length at u = i / (arc_.size() - 1)
+  // The inverse, u(s), at s = k · inverse_step_: u and du/ds per node for
+  // cubic Hermite interpolation, which matches the searched inverse to ~1e-13
+  // where the route is smooth at a tenth of its cost. A NaN slope marks a
+  // cell (near a cusp or a vanishing tangent) where the search is used.
+  std::vector<glm::dvec2> inverse_;
+  double inverse_step_ = 1, inverse_scale_ = 1;  // metres per cell, and its reciprocal
 };
 
 }  // namespace wingbeat::motion

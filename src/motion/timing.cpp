@@ -6,7 +6,10 @@
 namespace wingbeat::motion {
 
 glm::dvec3 travel_direction(const Route& route, double u) {
-  const glm::dvec3 d = route.derivative(u);
+  return travel_direction(route, u, route.derivative(u));
+}
+
+glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec3& d) {
   const double n = glm::length(d);
   if (n > 1e-9) return d / n;
   for (double delta = 1e-6; delta <= 1.0; delta *= 10) {
@@ -31,19 +34,22 @@ RouteSample sample_route(const Flight& flight, double time) {
     const double period = std::max(flight.clip.duration(), 1e-9);
     const double u = time / period;
     r.u = std::clamp(u, 0.0, 1.0);
-    const glm::dvec3 d = route.derivative(r.u);  // dP/du
-    r.direction = travel_direction(route, r.u);
+    glm::dvec3 p, d;  // d = dP/du
+    route.position_and_derivative(r.u, p, d);
+    r.direction = travel_direction(route, r.u, d);
     r.speed = glm::length(d) / period;
     r.on_route = u == r.u;
-    r.position = route.position(r.u) + d * (u - r.u);
+    r.position = p + d * (u - r.u);
   } else {
     const double s = flight.speed_mps * time;
     r.u = route.u_at_distance(s);
-    r.direction = travel_direction(route, r.u);
+    glm::dvec3 p, d;
+    route.position_and_derivative(r.u, p, d);
+    r.direction = travel_direction(route, r.u, d);
     r.speed = flight.speed_mps;
     const double past = s < 0 ? s : std::max(0.0, s - route.length());
     r.on_route = past == 0;
-    r.position = route.position(r.u) + r.direction * past;
+    r.position = p + r.direction * past;
   }
   return r;
 }

@@ -20,5 +20,7 @@ RouteSample sample_route(const Flight& flight, double time);
 // Unit tangent that stays defined where the derivative vanishes
 // (coincident control points): falls back to ever wider differences.
 glm::dvec3 travel_direction(const Route& route, double u);
+// The same, given route.derivative(u).
+glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec3& derivative);
 
 }  // namespace wingbeat::motion

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "motion/fast_math.h"
+
 namespace wingbeat::motion {
 namespace {
 
@@ -12,6 +14,9 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 
 // Phase into [0, 2π); the piecewise functions are defined on one cycle.
 double wrap(double phi) {
+  // fmod is exact, so a phase already in [0, 2π) (pose's own) is returned as
+  // it would be, without the call.
+  if (phi >= 0 && phi < kTwoPi) return phi;
   double p = std::fmod(phi, kTwoPi);
   if (p < 0) p += kTwoPi;
   return p >= kTwoPi ? 0.0 : p;
@@ -21,7 +26,7 @@ double wrap(double phi) {
 // shape shared by eqs. 4.2, 4.3 and 4.5.
 double split_sine(double phi, double first_half, double second_half) {
   const double p = wrap(phi);
-  return (p < kPi ? first_half : second_half) * std::sin(p);
+  return (p < kPi ? first_half : second_half) * fast::sin(p);
 }
 
 }  // namespace
@@ -57,7 +62,7 @@ double ascent_arm1_flap(double phi) { return level_arm2_flap(phi); }
 // eq. 4.3, h(φ): −80° and +50°.
 double ascent_arm2_flap(double phi) { return split_sine(phi, -4.0 * kPi / 9.0, -5.0 * kPi / 18.0); }
 // eq. 4.4: ±1° flutter of the inner wing.
-double descent_arm1_sweep(double phi) { return (kPi / 180.0) * std::sin(wrap(phi)); }
+double descent_arm1_sweep(double phi) { return (kPi / 180.0) * fast::sin(wrap(phi)); }
 // eq. 4.5: −5° and +2° flutter of the hand wing.
 double descent_arm2_sweep(double phi) { return split_sine(phi, -kPi / 36.0, -kPi / 90.0); }
 
@@ -65,7 +70,7 @@ WingAngles keyframe_angles(double phi) {
   // Two keys an animator would set: wings up (+35°, hand +15°) at φ = 0 and
   // wings down (−45°, hand −25°) at φ = π, eased by a cosine in between.
   constexpr double kDeg = kPi / 180.0;
-  const double down = 0.5 * (1.0 - std::cos(wrap(phi)));
+  const double down = 0.5 * (1.0 - fast::cos(wrap(phi)));
   WingAngles a;
   a.arm1_flap = (35.0 + (-45.0 - 35.0) * down) * kDeg;
   a.arm2_flap = (15.0 + (-25.0 - 15.0) * down) * kDeg;
@@ -92,21 +97,30 @@ WingAngles wing_angles(Mode mode, double phi) {
   return a;
 }
 
+glm::dquat axis_rotation(double angle, const glm::dvec3& axis) {
+  // As glm::angleAxis. A zero angle (a level wing's sweep, a descending
+  // wing's flap, straight level flight's climb and bank) needs no sine.
+  if (angle == 0) return {1.0, axis * (angle * 0.5)};
+  double s, c;
+  fast::sincos(angle * 0.5, s, c);
+  return {c, axis * s};
+}
+
 glm::dquat joint_rotation(double flap, double sweep, bool left) {
   // Left wing along +X: flap is a rotation about +Z (positive lifts the tip),
   // sweep about +Y by −sweep (positive brings the tip forward, +Z). The right
   // wing is the mirror image: both angles change sign.
   const double s = left ? 1.0 : -1.0;
-  const glm::dquat q_flap = glm::angleAxis(s * flap, glm::dvec3(0, 0, 1));
-  const glm::dquat q_sweep = glm::angleAxis(-s * sweep, glm::dvec3(0, 1, 0));
+  const glm::dquat q_flap = axis_rotation(s * flap, glm::dvec3(0, 0, 1));
+  const glm::dquat q_sweep = axis_rotation(-s * sweep, glm::dvec3(0, 1, 0));
   return q_sweep * q_flap;
 }
 
 void decompose_joint(const glm::dquat& q, double& flap, double& sweep) {
   // The wing's span axis after q is (cos f cos s, sin f, cos f sin s).
   const glm::dvec3 d = q * glm::dvec3(1, 0, 0);
-  flap = std::asin(std::clamp(d.y, -1.0, 1.0));
-  sweep = std::atan2(d.z, d.x);
+  flap = fast::asin(std::clamp(d.y, -1.0, 1.0));
+  sweep = fast::atan2(d.z, d.x);
 }
 
 glm::dquat nlerp(const glm::dquat& qa, glm::dquat qb, double alpha) {

@@ -29,6 +29,9 @@ WingAngles keyframe_angles(double phi);
 
 WingAngles wing_angles(Mode mode, double phi);
 
+// glm::angleAxis (angle in radians about a unit axis), cheaper for 0.
+glm::dquat axis_rotation(double angle, const glm::dvec3& axis);
+
 // Joint rotation q = q_sweep · q_flap (spec §3) for the left (+X) or right wing.
 glm::dquat joint_rotation(double flap, double sweep, bool left);
 // The inverse for the left wing: flap and sweep from a joint rotation.

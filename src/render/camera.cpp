@@ -31,15 +31,6 @@ Camera Camera::between(const Camera& a, const Camera& b, double t) {
   return c;
 }
 
-Ray Camera::ray(double x, double y, int width, int height) const {
-  const double sx = (2 * x / width - 1) * tan_half_fov * aspect;
-  const double sy = (1 - 2 * y / height) * tan_half_fov;
-  Ray r;
-  r.org = glm::vec3(position);
-  r.dir = glm::vec3(glm::normalize(forward + sx * right + sy * up));
-  return r;
-}
-
 bool Camera::project(const glm::dvec3& p, int width, int height, glm::dvec2& pixel) const {
   const glm::dvec3 d = p - position;
   const double z = glm::dot(d, forward);

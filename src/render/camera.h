@@ -1,6 +1,7 @@
 // The perspective camera and its three modes: fixed, follow and orbit.
 #pragma once
 
+#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
@@ -29,7 +30,29 @@ struct Camera {
   // motion-blurred with the world, so a tracked bird stays sharp).
   static Camera between(const Camera& a, const Camera& b, double t);
   // A ray through film position (x, y) in pixels from the top-left.
-  Ray ray(double x, double y, int width, int height) const;
+  Ray ray(double x, double y, int width, int height) const {
+    const double sx = (2 * x / width - 1) * tan_half_fov * aspect;
+    const double sy = (1 - 2 * y / height) * tan_half_fov;
+    Ray r;
+    r.org = glm::vec3(position);
+    r.dir = glm::vec3(glm::normalize(forward + sx * right + sy * up));
+    return r;
+  }
+  // between(a, b, t).ray(x, y, ...) to the bit, without building the camera
+  // (one per sample of a moving camera).
+  static Ray ray_between(const Camera& a, const Camera& b, double t, double x, double y, int width,
+                         int height) {
+    const glm::dvec3 position = a.position + (b.position - a.position) * t;
+    const glm::dvec3 forward = glm::normalize(a.forward + (b.forward - a.forward) * t);
+    const glm::dvec3 right = glm::normalize(glm::cross(forward, a.up + (b.up - a.up) * t));
+    const glm::dvec3 up = glm::cross(right, forward);
+    const double sx = (2 * x / width - 1) * a.tan_half_fov * a.aspect;
+    const double sy = (1 - 2 * y / height) * a.tan_half_fov;
+    Ray r;
+    r.org = glm::vec3(position);
+    r.dir = glm::vec3(glm::normalize(forward + sx * right + sy * up));
+    return r;
+  }
   // Where a world point lands on the film, in pixels; false behind the camera.
   bool project(const glm::dvec3& p, int width, int height, glm::dvec2& pixel) const;
 };

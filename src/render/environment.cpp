@@ -9,15 +9,6 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-// An orthonormal basis around n (Duff et al. 2017), no branches on n.
-void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
-  const float s = std::copysign(1.0f, n.z);
-  const float a = -1.0f / (s + n.z);
-  const float c = n.x * n.y * a;
-  t = {1 + s * n.x * n.x * a, s * c, -s * n.x};
-  b = {c, s + n.y * n.y * a, -n.y};
-}
-
 }  // namespace
 
 Environment Environment::from(const scene::SceneDesc& scene) {
@@ -34,6 +25,7 @@ Environment Environment::from(const scene::SceneDesc& scene) {
   e.ground_color = glm::vec3(scene.ground.color);
   e.ground_color2 = glm::vec3(scene.ground.color2);
   e.checker_size = static_cast<float>(scene.ground.checker_size);
+  basis(e.sun_direction, e.sun_tangent, e.sun_bitangent);
   return e;
 }
 
@@ -51,15 +43,6 @@ glm::vec3 Environment::sky_radiance(const glm::vec3& dir) const {
   return albedo * irradiance / kPi;
 }
 
-glm::vec3 Environment::sample_sun(glm::vec2 u) const {
-  const float cos_t = 1 - u.x * (1 - sun_cos_radius);
-  const float sin_t = std::sqrt(std::max(0.0f, 1 - cos_t * cos_t));
-  const float phi = 2 * kPi * u.y;
-  glm::vec3 t, b;
-  basis(sun_direction, t, b);
-  return glm::normalize(sun_direction * cos_t + (t * std::cos(phi) + b * std::sin(phi)) * sin_t);
-}
-
 float Environment::intersect_ground(const glm::vec3& org, const glm::vec3& dir) const {
   if (!ground || dir.y >= 0 || org.y <= ground_height) return -1;
   return (ground_height - org.y) / dir.y;
@@ -69,14 +52,6 @@ glm::vec3 Environment::ground_albedo(const glm::vec3& p) const {
   if (!checker) return ground_color;
   const auto cell = [&](float x) { return static_cast<long long>(std::floor(x / checker_size)); };
   return ((cell(p.x) + cell(p.z)) & 1) ? ground_color2 : ground_color;
-}
-
-glm::vec3 sample_cosine_hemisphere(const glm::vec3& n, glm::vec2 u) {
-  const float r = std::sqrt(u.x), phi = 2 * kPi * u.y;
-  glm::vec3 t, b;
-  basis(n, t, b);
-  const float z = std::sqrt(std::max(0.0f, 1 - u.x));
-  return glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * z);
 }
 
 }  // namespace wingbeat::render

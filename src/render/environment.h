@@ -2,8 +2,12 @@
 // plane that receives shadows.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <numbers>
 
 #include "scene/scene_desc.h"
 
@@ -20,6 +24,7 @@ struct Environment {
   float ground_height = 0;
   glm::vec3 ground_color{0.5f}, ground_color2{0.35f};
   float checker_size = 1;
+  glm::vec3 sun_tangent{1, 0, 0}, sun_bitangent{0, 0, -1};  // basis(sun_direction), made once
 
   static Environment from(const scene::SceneDesc& scene);
 
@@ -27,14 +32,36 @@ struct Environment {
   // light of the hemisphere samples). Below the horizon: light bounced off
   // the ground.
   glm::vec3 sky_radiance(const glm::vec3& dir) const;
-  // A direction inside the sun's disc, uniform in solid angle.
-  glm::vec3 sample_sun(glm::vec2 u) const;
+  // A direction inside the sun's disc, uniform in solid angle. Inline, as
+  // sample_cosine_hemisphere below: once per sample, in the integrator's loop.
+  glm::vec3 sample_sun(glm::vec2 u) const {
+    const float cos_t = 1 - u.x * (1 - sun_cos_radius);
+    const float sin_t = std::sqrt(std::max(0.0f, 1 - cos_t * cos_t));
+    const float phi = 2 * std::numbers::pi_v<float> * u.y;
+    return glm::normalize(sun_direction * cos_t +
+                          (sun_tangent * std::cos(phi) + sun_bitangent * std::sin(phi)) * sin_t);
+  }
   // Ground hit distance along a ray, or a negative number.
   float intersect_ground(const glm::vec3& org, const glm::vec3& dir) const;
   glm::vec3 ground_albedo(const glm::vec3& p) const;
 };
 
+// An orthonormal basis around n (Duff et al. 2017), no branches on n.
+inline void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  const float s = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (s + n.z);
+  const float c = n.x * n.y * a;
+  t = {1 + s * n.x * n.x * a, s * c, -s * n.x};
+  b = {c, s + n.y * n.y * a, -n.y};
+}
+
 // A cosine-weighted direction about the normal n.
-glm::vec3 sample_cosine_hemisphere(const glm::vec3& n, glm::vec2 u);
+inline glm::vec3 sample_cosine_hemisphere(const glm::vec3& n, glm::vec2 u) {
+  const float r = std::sqrt(u.x), phi = 2 * std::numbers::pi_v<float> * u.y;
+  glm::vec3 t, b;
+  basis(n, t, b);
+  const float z = std::sqrt(std::max(0.0f, 1 - u.x));
+  return glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * z);
+}
 
 }  // namespace wingbeat::render

@@ -1,10 +1,11 @@
 #include "render/integrator.h"
 
+#include <pmmintrin.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <xmmintrin.h>
-#include <pmmintrin.h>
 
 #include <atomic>
 #include <chrono>
@@ -12,28 +13,18 @@
 #include <glm/geometric.hpp>
 #include <limits>
 #include <numbers>
+#include <vector>
 
+#include "render/sample_rays.h"
 #include "render/sampler.h"
 
 namespace wingbeat::render {
 namespace {
 
 constexpr int kTile = 16;
-constexpr int kLanes = 8;  // Embree packet width used for every ray kind
+constexpr int kLanes = 8;  // pixels per primary packet
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-struct Lane {
-  bool hit = false;
-  bool ground = false;
-  SurfaceHit surface;
-  glm::vec3 position{0};
-};
-
-float offset_scale(const glm::vec3& p) {
-  const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-  return 1e-4f * std::max(1.0f, m * 0.1f);
-}
 
 // Diffuse plus a soft normalised Blinn–Phong lobe under the sun, and the sky
 // seen along a cosine-weighted direction (its pdf cancels the cosine).
@@ -61,92 +52,99 @@ struct Pixel {
   float id = 0;
 };
 
-void render_run(const World& world, const ShutterCameras& cams, const Environment& env,
-                const IntegratorSettings& st, int y, int x0, int count, Pixel* out,
+// One tile row's samples, traced kind by kind as a small wavefront: every
+// sample's primary ray (one packet per run of 8 pixels and sample, as
+// coherent as camera rays get), then every sun and every sky shadow ray,
+// packed densely rather than in the primary packets' partly empty lanes.
+// Kept per thread and reused, so nothing is allocated per ray or pixel.
+struct RowWork {
+  std::vector<PixelSampler> samplers;  // per pixel of the row
+  // Per item, a sample of a pixel: run by run, sample by sample, pixel by pixel.
+  std::vector<Ray> prim;
+  std::vector<SurfaceHit> hits;
+  std::vector<Lane> lanes;
+  std::vector<int> shadow;  // item → its sun and sky rays' index, −1 where it sees the sky
+  std::vector<Ray> sun, sky;
+  std::vector<unsigned char> sun_blocked, sky_blocked;
+};
+
+void render_row(const World& world, const ShutterCameras& cams, const Environment& env,
+                const IntegratorSettings& st, int y, int x0, int x_end, RowWork& w, Pixel* out,
                 double& rays) {
-  Ray prim[kLanes], sun[kLanes], sky[kLanes];
-  SurfaceHit hits[kLanes];
-  Lane lanes[kLanes];
-  PixelSampler samplers[kLanes] = {
-      {st.seed, st.frame, 0, 0}, {st.seed, st.frame, 0, 0}, {st.seed, st.frame, 0, 0},
-      {st.seed, st.frame, 0, 0}, {st.seed, st.frame, 0, 0}, {st.seed, st.frame, 0, 0},
-      {st.seed, st.frame, 0, 0}, {st.seed, st.frame, 0, 0}};
-  for (int i = 0; i < count; ++i)
-    samplers[i] = PixelSampler(st.seed, st.frame, static_cast<std::uint32_t>(x0 + i),
-                               static_cast<std::uint32_t>(y));
-  const float inv_spp = 1.0f / static_cast<float>(st.spp);
-  for (int s = 0; s < st.spp; ++s) {
-    const auto us = static_cast<std::uint32_t>(s);
-    for (int i = 0; i < count; ++i) {
-      const glm::vec2 j = samplers[i].get2(us, 0);
-      const float time = st.motion_blur ? samplers[i].get1(us, 0) : 0.5f;
-      const Camera cam = cams.moving ? Camera::between(cams.open, cams.close, time) : cams.open;
-      prim[i] = cam.ray(double(x0 + i) + j.x, double(y) + j.y, st.width, st.height);
-      prim[i].time = time;
+  const int width = x_end - x0, spp = st.spp;
+  const size_t items = static_cast<size_t>(width) * spp;
+  w.samplers.clear();
+  for (int x = x0; x < x_end; ++x)
+    w.samplers.emplace_back(st.seed, st.frame, static_cast<std::uint32_t>(x),
+                            static_cast<std::uint32_t>(y));
+  w.prim.resize(items);
+  w.hits.resize(items);
+  w.lanes.resize(items);
+  w.shadow.resize(items);
+  w.sun.resize(items);  // at most one of each per item; `shadows` are in use
+  w.sky.resize(items);
+  size_t shadows = 0;
+  // Item index of (pixel i of the run starting at x, sample s).
+  auto item = [&](int x, int count, int s, int i) {
+    return static_cast<size_t>(x - x0) * spp + static_cast<size_t>(s) * count + i;
+  };
+  for (int x = x0; x < x_end; x += kLanes) {
+    const int count = std::min(kLanes, x_end - x);
+    for (int s = 0; s < spp; ++s) {
+      const size_t first = item(x, count, s, 0);
+      for (int i = 0; i < count; ++i)
+        w.prim[first + i] =
+            primary_ray(cams, st, w.samplers[x - x0 + i], x + i, y, static_cast<std::uint32_t>(s));
+      world.intersect8(&w.prim[first], count, &w.hits[first]);
     }
-    world.intersect8(prim, count, hits);
-    rays += count;
-    bool blocked_sun[kLanes] = {}, blocked_sky[kLanes] = {};
-    int shadow_count = 0;
-    int lane_of[kLanes];
+  }
+  for (int x = x0; x < x_end; x += kLanes) {
+    const int count = std::min(kLanes, x_end - x);
+    for (int s = 0; s < spp; ++s)
+      for (int i = 0; i < count; ++i) {
+        const size_t k = item(x, count, s, i);
+        w.shadow[k] = -1;
+        if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
+        w.shadow[k] = static_cast<int>(shadows);
+        shadow_rays(env, w.lanes[k], w.samplers[x - x0 + i], static_cast<std::uint32_t>(s),
+                    w.prim[k].time, w.sun[shadows], w.sky[shadows]);
+        ++shadows;
+      }
+  }
+  w.sun_blocked.resize(items);
+  w.sky_blocked.resize(items);
+  world.occluded_many(w.sun.data(), shadows, w.sun_blocked.data());
+  world.occluded_many(w.sky.data(), shadows, w.sky_blocked.data());
+  rays += static_cast<double>(items + 2 * shadows);
+
+  const float inv_spp = 1.0f / static_cast<float>(spp);
+  for (int x = x0; x < x_end; x += kLanes) {
+    const int count = std::min(kLanes, x_end - x);
     for (int i = 0; i < count; ++i) {
-      Lane& l = lanes[i];
-      l = Lane{};
-      const float tg = env.intersect_ground(prim[i].org, prim[i].dir);
-      const bool bird = hits[i].kind != SurfaceHit::Kind::None;
-      if (bird && (tg < 0 || hits[i].t < tg)) {
-        l.hit = true;
-        l.surface = hits[i];
-      } else if (tg >= 0) {
-        l.hit = l.ground = true;
-        l.surface.t = tg;
-        l.surface.normal = {0, 1, 0};
-        l.surface.specular = 0.02f;
-        l.surface.roughness = 0.8f;
-      }
-      if (!l.hit) continue;
-      l.position = prim[i].org + l.surface.t * prim[i].dir;
-      if (l.ground) l.surface.albedo = env.ground_albedo(l.position);
-      const glm::vec3 org = l.position + l.surface.normal * offset_scale(l.position);
-      const int k = shadow_count++;
-      lane_of[k] = i;
-      sun[k] = {org, env.sample_sun(samplers[i].get2(us, 1)), 0, kInf, prim[i].time};
-      sky[k] = {org, sample_cosine_hemisphere(l.surface.normal, samplers[i].get2(us, 2)), 0, kInf,
-                prim[i].time};
-    }
-    if (shadow_count > 0) {
-      bool bs[kLanes], bk[kLanes];
-      world.occluded8(sun, shadow_count, bs);
-      world.occluded8(sky, shadow_count, bk);
-      rays += 2 * shadow_count;
-      for (int k = 0; k < shadow_count; ++k) {
-        blocked_sun[lane_of[k]] = bs[k];
-        blocked_sky[lane_of[k]] = bk[k];
-      }
-    }
-    int k = 0;
-    for (int i = 0; i < count; ++i) {
-      Pixel& px = out[i];
-      const Lane& l = lanes[i];
-      if (!l.hit) {
-        px.rgb += env.sky_radiance(prim[i].dir) * inv_spp;
-        px.alpha += (env.sky ? 1.0f : 0.0f) * inv_spp;
-        continue;
-      }
-      const Ray& rs = sun[k];
-      const Ray& rk = sky[k];
-      ++k;
-      const glm::vec3 c = shade(env, l, -prim[i].dir, rs.dir, !blocked_sun[i], rk.dir, !blocked_sky[i]);
-      // A NaN never reaches the film: a degenerate normal drops one sample.
-      if (std::isfinite(c.r + c.g + c.b)) px.rgb += c * inv_spp;
-      px.alpha += inv_spp;
-      // AOVs keep the nearest surface any sample saw.
-      if (l.surface.t < px.depth) {
-        px.depth = l.surface.t;
-        px.normal = l.surface.normal;
-        px.id = l.surface.kind == SurfaceHit::Kind::Bird
-                    ? static_cast<float>(l.surface.bird * 8 + l.surface.part + 1)
-                    : 0.0f;
+      Pixel& px = out[x - x0 + i];
+      for (int s = 0; s < spp; ++s) {
+        const size_t k = item(x, count, s, i);
+        const Ray& prim = w.prim[k];
+        const Lane& l = w.lanes[k];
+        if (w.shadow[k] < 0) {
+          px.rgb += env.sky_radiance(prim.dir) * inv_spp;
+          px.alpha += (env.sky ? 1.0f : 0.0f) * inv_spp;
+          continue;
+        }
+        const size_t r = static_cast<size_t>(w.shadow[k]);
+        const glm::vec3 c = shade(env, l, -prim.dir, w.sun[r].dir, !w.sun_blocked[r], w.sky[r].dir,
+                                  !w.sky_blocked[r]);
+        // A NaN never reaches the film: a degenerate normal drops one sample.
+        if (std::isfinite(c.r + c.g + c.b)) px.rgb += c * inv_spp;
+        px.alpha += inv_spp;
+        // AOVs keep the nearest surface any sample saw.
+        if (l.surface.t < px.depth) {
+          px.depth = l.surface.t;
+          px.normal = l.surface.normal;
+          px.id = l.surface.kind == SurfaceHit::Kind::Bird
+                      ? static_cast<float>(l.surface.bird * 8 + l.surface.part + 1)
+                      : 0.0f;
+        }
       }
     }
   }
@@ -169,32 +167,31 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera, co
   std::atomic<double> total_rays{0};
   const int threads = st.threads > 0 ? st.threads : tbb::task_arena::automatic;
   tbb::task_arena arena(threads);
+  tbb::enumerable_thread_specific<RowWork> work;
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const auto& range) {
       // Denormals are slow and never matter for a picture.
       _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
       _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
       double rays = 0;
-      Pixel run[kLanes];
+      RowWork& w = work.local();
+      Pixel row[kTile];
       for (int t = range.begin(); t != range.end(); ++t) {
         if (st.cancel && st.cancel->load(std::memory_order_relaxed)) break;
         const int tx = t % tiles_x, ty = t / tiles_x;
-        const int x_end = std::min(st.width, (tx + 1) * kTile);
+        const int x0 = tx * kTile, x_end = std::min(st.width, (tx + 1) * kTile);
         for (int y = ty * kTile; y < std::min(st.height, (ty + 1) * kTile); ++y) {
-          for (int x = tx * kTile; x < x_end; x += kLanes) {
-            const int count = std::min(kLanes, x_end - x);
-            for (Pixel& p : run) p = Pixel{};
-            render_run(world, camera, env, st, y, x, count, run, rays);
-            for (int i = 0; i < count; ++i) {
-              const size_t idx = static_cast<size_t>(y) * st.width + x + i;
-              img.rgba[4 * idx + 0] = run[i].rgb.r;
-              img.rgba[4 * idx + 1] = run[i].rgb.g;
-              img.rgba[4 * idx + 2] = run[i].rgb.b;
-              img.rgba[4 * idx + 3] = run[i].alpha;
-              img.depth[idx] = run[i].depth;
-              img.normal[idx] = run[i].normal;
-              img.id[idx] = run[i].id;
-            }
+          for (Pixel& p : row) p = Pixel{};
+          render_row(world, camera, env, st, y, x0, x_end, w, row, rays);
+          for (int i = 0; i < x_end - x0; ++i) {
+            const size_t idx = static_cast<size_t>(y) * st.width + x0 + i;
+            img.rgba[4 * idx + 0] = row[i].rgb.r;
+            img.rgba[4 * idx + 1] = row[i].rgb.g;
+            img.rgba[4 * idx + 2] = row[i].rgb.b;
+            img.rgba[4 * idx + 3] = row[i].alpha;
+            img.depth[idx] = row[i].depth;
+            img.normal[idx] = row[i].normal;
+            img.id[idx] = row[i].id;
           }
         }
       }

@@ -1,5 +1,9 @@
 #include "render/renderer.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <chrono>
 
 namespace wingbeat::render {
@@ -76,11 +80,20 @@ void Renderer::update(int frame) {
     return;
   }
   const std::vector<double> times = step_times(frame);
-  for (size_t b = 0; b < flights_.size(); ++b)
-    for (size_t s = 0; s < times.size(); ++s) {
-      const motion::Pose p = motion::pose(flights_[b], times[s]);
-      for (int part = 0; part < motion::kPartCount; ++part) poses_[b][part][s] = p.part_to_world[part];
-    }
+  // Poses are pure functions of (flight, time): birds in parallel, each
+  // writing only its own slots.
+  tbb::task_arena arena(scene_.render.threads > 0 ? scene_.render.threads
+                                                  : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, flights_.size(), 16), [&](const auto& range) {
+      for (size_t b = range.begin(); b != range.end(); ++b)
+        for (size_t s = 0; s < times.size(); ++s) {
+          const motion::Pose p = motion::pose(flights_[b], times[s]);
+          for (int part = 0; part < motion::kPartCount; ++part)
+            poses_[b][part][s] = p.part_to_world[part];
+        }
+    });
+  });
   world_->update(poses_);
 }
 
@@ -89,12 +102,7 @@ Camera Renderer::camera_for_frame(int frame) const {
   return camera_at(scene_.camera, scene_.clip.time_of_frame(frame), flights_, bounds_, aspect);
 }
 
-image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
-                                         const std::atomic<bool>* cancel) {
-  const auto start = std::chrono::steady_clock::now();
-  update(frame);
-  timing.update_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+IntegratorSettings Renderer::integrator_settings(int frame, const std::atomic<bool>* cancel) const {
   IntegratorSettings st;
   st.width = scene_.render.width;
   st.height = scene_.render.height;
@@ -104,15 +112,29 @@ image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
   st.threads = scene_.render.threads;
   st.motion_blur = time_steps_ > 1;
   st.cancel = cancel;
+  return st;
+}
+
+ShutterCameras Renderer::shutter_cameras(int frame) const {
   // A camera that moves (follow, orbit) is blurred with the scene over the
   // shutter, so a tracked bird stays sharp and the ground streaks.
   ShutterCameras cams;
   const std::vector<double> times = step_times(frame);
-  const double aspect = double(st.width) / st.height;
+  const double aspect = double(scene_.render.width) / scene_.render.height;
   cams.open = camera_at(scene_.camera, times.front(), flights_, bounds_, aspect);
   cams.close = camera_at(scene_.camera, times.back(), flights_, bounds_, aspect);
   cams.moving = time_steps_ > 1 && scene_.camera.mode != scene::CameraDesc::Mode::Fixed;
-  return integrate(*world_, cams, env_, st, timing.integrate);
+  return cams;
+}
+
+image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
+                                         const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  update(frame);
+  timing.update_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return integrate(*world_, shutter_cameras(frame), env_, integrator_settings(frame, cancel),
+                   timing.integrate);
 }
 
 }  // namespace wingbeat::render

@@ -41,6 +41,12 @@ class Renderer {
   // the world; render_frame calls it.
   void update(int frame);
   Camera camera_for_frame(int frame) const;
+  // What render_frame hands the integrator for `frame` (the benchmark traces
+  // the same rays on its own).
+  IntegratorSettings integrator_settings(int frame,
+                                         const std::atomic<bool>* cancel = nullptr) const;
+  ShutterCameras shutter_cameras(int frame) const;
+  const Environment& environment() const { return env_; }
 
   const scene::SceneDesc& scene() const { return scene_; }
   const std::vector<motion::Flight>& flights() const { return flights_; }

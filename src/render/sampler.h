@@ -31,27 +31,44 @@ inline float to_unit_float(std::uint32_t x) {
 class PixelSampler {
  public:
   PixelSampler(std::uint32_t seed, std::uint32_t frame, std::uint32_t px, std::uint32_t py)
-      : key_(hash_combine(hash_combine(hash_combine(hash32(seed), frame), px), py)) {}
+      : key_(hash_combine(hash_combine(hash_combine(hash32(seed), frame), px), py)) {
+    // The rotations depend on the pixel and dimension only: hashed once
+    // here, not at every sample.
+    for (std::uint32_t pair = 0; pair < kPairs; ++pair) {
+      const std::uint32_t r = hash_combine(key_, 2 * pair + 1);
+      offset2_[pair][0] = to_unit_float(r);
+      offset2_[pair][1] = to_unit_float(hash32(r));
+    }
+    offset1_ = to_unit_float(hash_combine(key_, 2 * 0 + 1000));
+  }
 
   // Dimension pairs: 0 pixel position, 1 sun, 2 sky; `dim1` dims: 0 shutter time.
   glm::vec2 get2(std::uint32_t sample, std::uint32_t pair) const {
     constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // R2 (plastic number)
-    const std::uint32_t r = hash_combine(key_, 2 * pair + 1);
-    const double ox = to_unit_float(r), oy = to_unit_float(hash32(r));
+    double ox, oy;
+    if (pair < kPairs) {
+      ox = offset2_[pair][0], oy = offset2_[pair][1];
+    } else {
+      const std::uint32_t r = hash_combine(key_, 2 * pair + 1);
+      ox = to_unit_float(r), oy = to_unit_float(hash32(r));
+    }
     return {fract(ox + a1 * (sample + 1)), fract(oy + a2 * (sample + 1))};
   }
   float get1(std::uint32_t sample, std::uint32_t dim) const {
     constexpr double golden = 0.6180339887498949;
-    const double o = to_unit_float(hash_combine(key_, 2 * dim + 1000));
+    const double o = dim == 0 ? offset1_ : to_unit_float(hash_combine(key_, 2 * dim + 1000));
     return fract(o + golden * (sample + 1));
   }
 
  private:
+  static constexpr std::uint32_t kPairs = 3;
   static float fract(double x) {
     const float f = static_cast<float>(x - static_cast<double>(static_cast<std::int64_t>(x)));
     return f < 1.0f ? f : 0.0f;
   }
   std::uint32_t key_;
+  float offset2_[kPairs][2];
+  float offset1_;
 };
 
 }  // namespace wingbeat::render

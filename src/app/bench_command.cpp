@@ -1,0 +1,252 @@
+#include "app/bench_command.h"
+
+#include <tbb/task_arena.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/bench_probes.h"
+#include "app/bench_result.h"
+#include "app/cli_error.h"
+#include "app/scene_options.h"
+#include "image/frame_pattern.h"
+#include "image/frame_writer.h"
+#include "render/bench_rays.h"
+#include "render/renderer.h"
+
+namespace wingbeat::app {
+namespace {
+
+struct BenchArgs {
+  std::string scene = "scenes/fig5_2_natural.toml";
+  std::optional<int> frame;
+  QualityFlags quality;
+  std::string flock = "scenes/flock_1000.toml";
+  std::string flock_sizes = "1,100,1000";
+  std::optional<std::string> json;
+  bool no_rss = false;
+  std::string rss_resolution = "1920x1080";
+  int repeat = 2;
+  double method_seconds = 0.25;
+  double motion_seconds = 0.5;
+  bool quiet = false;
+};
+
+std::vector<int> parse_sizes(const std::string& text, int available) {
+  std::vector<int> sizes;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  while (p < end) {
+    int n = 0;
+    const auto r = std::from_chars(p, end, n);
+    if (r.ec != std::errc() || n < 1 || (r.ptr != end && *r.ptr != ','))
+      throw UsageError("--flock-sizes: expected bird counts such as 1,100,1000, got '" + text +
+                       "'");
+    if (n > available)
+      throw UsageError("--flock-sizes: " + std::to_string(n) + " birds, but the flock scene has " +
+                       std::to_string(available));
+    sizes.push_back(n);
+    p = r.ptr + (r.ptr != end);
+  }
+  if (sizes.empty()) throw UsageError("--flock-sizes: expected at least one bird count");
+  return sizes;
+}
+
+// A private folder for files the bench writes and removes again.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    std::string t = (std::filesystem::temp_directory_path() / "wingbeat-bench-XXXXXX").string();
+    if (!mkdtemp(t.data())) throw RunError("cannot make a scratch folder in " + t);
+    path = t;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+class Stage {
+ public:
+  explicit Stage(bool quiet) : quiet_(quiet) {}
+  void operator()(const char* what) const {
+    if (!quiet_) std::fprintf(stderr, "wingbeat bench: %s\n", what);
+  }
+
+ private:
+  bool quiet_;
+};
+
+struct FrameRun {
+  double seconds = 1e300, update = 0, integrate = 0, rays = 0;
+  image::FrameImage image;
+};
+
+// The best of `repeat` renders of one frame: the least loaded one.
+void render_best(render::Renderer& renderer, int frame, FrameRun& best) {
+  render::FrameTiming t;
+  image::FrameImage img = renderer.render_frame(frame, t);
+  const double seconds = t.update_seconds + t.integrate.seconds;
+  if (seconds < best.seconds) {
+    best.seconds = seconds;
+    best.update = t.update_seconds;
+    best.integrate = t.integrate.seconds;
+    best.rays = t.integrate.rays;
+    best.image = std::move(img);
+  }
+}
+
+double time_write(const scene::SceneDesc& sc, const image::FrameImage& img, const ScratchDir& dir) {
+  const std::string ext = std::filesystem::path(sc.output.pattern).extension().string();
+  const std::string path =
+      (dir.path / ("frame" + (ext.empty() ? std::string(".png") : ext))).string();
+  image::WriteOptions options;
+  options.alpha = sc.output.alpha;
+  const auto start = std::chrono::steady_clock::now();
+  image::write_frame(path, img, {}, options);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int run_bench(const BenchArgs& args) {
+  const Stage stage(args.quiet);
+  BenchResult r;
+  r.machine = describe_machine();
+
+  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  args.quality.apply(sc);
+  const int frame = args.frame.value_or((sc.clip.frame_count + 1) / 2);
+  if (frame < 1 || frame > sc.clip.frame_count)
+    throw UsageError("--frame: " + std::to_string(frame) + " is outside the clip (1-" +
+                     std::to_string(sc.clip.frame_count) + ")");
+  scene::SceneDesc flock = load_scene_or_throw(args.flock);
+  // The flock keeps its own resolution and samples; threads and ISA follow
+  // the command line, as for the scene.
+  QualityFlags machine_flags;
+  machine_flags.threads = args.quality.threads;
+  machine_flags.isa = args.quality.isa;
+  machine_flags.apply(flock);
+  const std::vector<int> sizes =
+      parse_sizes(args.flock_sizes, static_cast<int>(flock.birds.size()));
+  if (args.repeat < 1 || args.repeat > 100) throw UsageError("--repeat: expected 1-100");
+  const auto rss_size = parse_resolution(args.rss_resolution);
+  if (!rss_size || rss_size->first < 1 || rss_size->second < 1 || rss_size->first > 16384 ||
+      rss_size->second > 16384)
+    throw UsageError("--rss-resolution: expected WxH such as 1920x1080, got '" +
+                     args.rss_resolution + "'");
+
+  r.scene = args.scene;
+  r.frame = frame;
+  r.width = sc.render.width;
+  r.height = sc.render.height;
+  r.spp = sc.render.spp;
+  r.threads = sc.render.threads > 0 ? sc.render.threads : tbb::this_task_arena::max_concurrency();
+  r.flock_scene = args.flock;
+
+  render::Renderer renderer(sc);
+  scene::SceneDesc single = sc;
+  single.render.threads = 1;
+  render::Renderer one_thread(single);
+  r.machine.embree = renderer.embree_version();
+  r.machine.isa = renderer.isa();
+
+  stage("Embree alone on the frame's rays");
+  render::LimitOptions limit_options;
+  limit_options.threads = sc.render.threads;
+  limit_options.seconds_per_method = args.method_seconds;
+  r.limit = render::measure_embree_limit(renderer, frame, limit_options);
+
+  FrameRun all, one;
+  for (int k = 0; k < args.repeat; ++k) {
+    stage(("the renderer on the same frame, all threads and one (" + std::to_string(k + 1) +
+           " of " + std::to_string(args.repeat) + ")")
+              .c_str());
+    render_best(renderer, frame, all);
+    if (r.threads > 1) render_best(one_thread, frame, one);
+  }
+  r.render_rays = all.rays;
+  r.frame_seconds = all.seconds;
+  r.update_seconds = all.update;
+  r.integrate_seconds = all.integrate;
+  r.frame_seconds_1 = r.threads > 1 ? one.seconds : all.seconds;
+  const ScratchDir scratch;
+  r.write_seconds = time_write(sc, all.image, scratch);
+  all.image = {};
+
+  stage("flock updates");
+  r.flock_update_seconds = flock_update_seconds(flock, sizes);
+  stage("motion alone, one core");
+  r.motion_poses_per_second = motion_poses_per_second(
+      flock, *std::max_element(sizes.begin(), sizes.end()), args.motion_seconds);
+  if (!args.no_rss) {
+    std::vector<std::string> child = {"render",
+                                      args.flock,
+                                      "--frames",
+                                      "1",
+                                      "--resolution",
+                                      args.rss_resolution,
+                                      "--spp",
+                                      "1",
+                                      "--quiet",
+                                      "--out",
+                                      (scratch.path / "rss.####.png").string()};
+    if (args.quality.threads)
+      child.insert(child.end(), {"--threads", std::to_string(*args.quality.threads)});
+    if (args.quality.isa) child.insert(child.end(), {"--isa", *args.quality.isa});
+    r.rss_command = "wingbeat";
+    for (const std::string& a : child) r.rss_command += " " + a;
+    stage(("peak memory of a child rendering the flock at " + args.rss_resolution).c_str());
+    r.peak_rss_mb = child_peak_rss_mb(child);
+    r.rss_birds = static_cast<int>(flock.birds.size());
+    r.rss_resolution = args.rss_resolution;
+  }
+  r.machine.load_after = load_average();
+
+  print_bench_table(r, stdout);
+  if (args.json) {
+    std::ofstream out(*args.json);
+    out << bench_json(r);
+    out.close();
+    if (!out) throw RunError("--json: cannot write " + *args.json);
+  }
+  return kOk;
+}
+
+}  // namespace
+
+std::function<int()> add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "measure the renderer against Embree's own limit, flock updates, motion and memory");
+  cmd->add_option("scene", args->scene,
+                  "scene whose frame is measured (default: the README's clip)")
+      ->capture_default_str();
+  cmd->add_option("--frame", args->frame, "the frame to measure (default: the middle of the clip)");
+  args->quality.add_to(*cmd);
+  cmd->add_option("--flock", args->flock, "flock scene for the update, motion and memory measures")
+      ->capture_default_str();
+  cmd->add_option("--flock-sizes", args->flock_sizes, "bird counts whose per-frame update is timed")
+      ->capture_default_str();
+  cmd->add_option("--json", args->json, "also write the results as one JSON object to FILE");
+  cmd->add_flag("--no-rss", args->no_rss, "skip the peak-memory child render of the flock");
+  cmd->add_option("--rss-resolution", args->rss_resolution,
+                  "the size at which the child renders the flock for its peak memory")
+      ->capture_default_str();
+  cmd->add_option("--repeat", args->repeat, "renders of the frame; the fastest counts")
+      ->capture_default_str();
+  cmd->add_option("--method-seconds", args->method_seconds,
+                  "least time spent on each way of calling Embree; the fastest pass counts")
+      ->capture_default_str();
+  cmd->add_option("--motion-seconds", args->motion_seconds, "least time spent posing birds")
+      ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
+  return [args, cmd]() -> int { return cmd->parsed() ? run_bench(*args) : -1; };
+}
+
+}  // namespace wingbeat::app

@@ -1,0 +1,148 @@
+#include "app/bench_probes.h"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+#include "app/cli_error.h"
+#include "motion/flight.h"
+#include "render/renderer.h"
+
+namespace wingbeat::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The first n birds of a flock scene: a [flock] of n (the expansion adds and
+// removes birds at the end without changing the others).
+scene::SceneDesc first_birds(const scene::SceneDesc& sc, int n) {
+  scene::SceneDesc out = sc;
+  const size_t keep = std::min<size_t>(static_cast<size_t>(n), sc.birds.size());
+  out.birds.resize(keep);
+  out.bird_names.resize(std::min(keep, out.bird_names.size()));
+  out.bird_pos.resize(std::min(keep, out.bird_pos.size()));
+  if (out.camera.follow_bird >= static_cast<int>(keep)) out.camera.follow_bird = 0;
+  return out;
+}
+
+}  // namespace
+
+double load_average() {
+  double load[1] = {0};
+  return getloadavg(load, 1) == 1 ? load[0] : 0.0;
+}
+
+BenchMachine describe_machine() {
+  BenchMachine m;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);)
+    if (line.rfind("model name", 0) == 0) {
+      m.cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  if (m.cpu.empty()) m.cpu = "unknown CPU";
+  m.cores = static_cast<int>(std::thread::hardware_concurrency());
+#if defined(__clang__)
+  m.compiler = std::string("clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  m.compiler = std::string("g++ ") + __VERSION__;
+#endif
+  m.load_before = load_average();
+  return m;
+}
+
+std::vector<std::pair<int, double>> flock_update_seconds(const scene::SceneDesc& flock,
+                                                         const std::vector<int>& sizes) {
+  constexpr int kMaxFrames = 9;
+  constexpr double kEnough = 2.0;  // seconds per size; slow updates are timed on fewer frames
+  std::vector<std::pair<int, double>> out;
+  for (int n : sizes) {
+    render::Renderer renderer(first_birds(flock, n));
+    const int middle = (flock.clip.frame_count + 1) / 2;
+    std::vector<double> times;
+    const auto start = Clock::now();
+    for (int k = 0; k < kMaxFrames && (times.size() < 3 || seconds_since(start) < kEnough); ++k) {
+      const int frame = std::clamp(middle - kMaxFrames / 2 + k, 1, flock.clip.frame_count);
+      const auto t0 = Clock::now();
+      renderer.update(frame);
+      times.push_back(seconds_since(t0));
+    }
+    std::sort(times.begin(), times.end());
+    out.emplace_back(n, times[times.size() / 2]);
+  }
+  return out;
+}
+
+double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double min_seconds) {
+  std::vector<motion::Flight> flights;
+  for (int b = 0; b < std::min<int>(birds, static_cast<int>(flock.birds.size())); ++b)
+    flights.push_back(motion::plan(flock.birds[b], flock.clip));
+  if (flights.empty()) return 0;
+  // This thread's CPU time, not the wall clock: one core's speed even when
+  // other processes share the cores.
+  auto cpu_seconds = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  };
+  // Summed so that the compiler cannot drop the poses.
+  volatile double sink = 0;
+  double poses = 0;
+  const double start = cpu_seconds();
+  do {
+    double sum = 0;
+    for (int frame = 1; frame <= flock.clip.frame_count; ++frame) {
+      const double time = flock.clip.time_of_frame(frame);
+      for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
+    }
+    sink = sink + sum;
+    poses += double(flock.clip.frame_count) * double(flights.size());
+  } while (cpu_seconds() - start < min_seconds);
+  return poses / (cpu_seconds() - start);
+}
+
+double child_peak_rss_mb(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string self = "/proc/self/exe";
+  argv.push_back(self.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw RunError(std::string("peak RSS: cannot fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  pid_t waited;
+  do {
+    waited = wait4(pid, &status, 0, &usage);
+  } while (waited < 0 && errno == EINTR);
+  if (waited < 0) throw RunError(std::string("peak RSS: wait4 failed: ") + std::strerror(errno));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string command = "wingbeat";
+    for (const std::string& a : args) command += " " + a;
+    throw RunError("peak RSS: '" + command + "' failed (" +
+                   (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
+                                      : "signal " + std::to_string(WTERMSIG(status))) +
+                   ")");
+  }
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
+}
+
+}  // namespace wingbeat::app

@@ -1,0 +1,80 @@
+// The rays one camera sample traces: the primary ray, the surface it sees
+// (bird, route or ground) and the sun and sky shadow rays from there. Shared
+// by the integrator and by the benchmark's Embree-limit measurement, so that
+// the limit is measured on exactly the rays a render traces.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "render/environment.h"
+#include "render/integrator.h"
+#include "render/sampler.h"
+#include "render/world.h"
+
+namespace wingbeat::render {
+
+// What a primary ray found, in the shading's terms.
+struct Lane {
+  bool hit = false;
+  bool ground = false;
+  SurfaceHit surface;
+  glm::vec3 position{0};
+};
+
+// Sample `s` of pixel (x, y): jittered inside the pixel and, with motion
+// blur, at its own time inside the shutter. In double, as the camera is: a
+// ray grazing the ground plane turns a last-bit change of its direction into
+// another checker square at the horizon.
+inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
+                       const PixelSampler& sampler, int x, int y, std::uint32_t s) {
+  const glm::vec2 j = sampler.get2(s, 0);
+  const float time = st.motion_blur ? sampler.get1(s, 0) : 0.5f;
+  Ray r = cams.moving ? Camera::ray_between(cams.open, cams.close, time, double(x) + j.x,
+                                            double(y) + j.y, st.width, st.height)
+                      : cams.open.ray(double(x) + j.x, double(y) + j.y, st.width, st.height);
+  r.time = time;
+  return r;
+}
+
+// The surface `prim` sees: the scene's hit or the analytic ground plane,
+// whichever is nearer. False where it sees the sky.
+inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit,
+                            Lane& l) {
+  l = Lane{};
+  const float tg = env.intersect_ground(prim.org, prim.dir);
+  const bool scene = hit.kind != SurfaceHit::Kind::None;
+  if (scene && (tg < 0 || hit.t < tg)) {
+    l.hit = true;
+    l.surface = hit;
+  } else if (tg >= 0) {
+    l.hit = l.ground = true;
+    l.surface.t = tg;
+    l.surface.normal = {0, 1, 0};
+    l.surface.specular = 0.02f;
+    l.surface.roughness = 0.8f;
+  }
+  if (!l.hit) return false;
+  l.position = prim.org + l.surface.t * prim.dir;
+  if (l.ground) l.surface.albedo = env.ground_albedo(l.position);
+  return true;
+}
+
+// Far enough off a surface that its own shadow ray does not hit it again.
+inline float offset_scale(const glm::vec3& p) {
+  const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  return 1e-4f * std::max(1.0f, m * 0.1f);
+}
+
+// The sun and sky shadow rays of a lit lane, at the primary ray's time.
+inline void shadow_rays(const Environment& env, const Lane& l, const PixelSampler& sampler,
+                        std::uint32_t s, float time, Ray& sun, Ray& sky) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const glm::vec3 org = l.position + l.surface.normal * offset_scale(l.position);
+  sun = {org, env.sample_sun(sampler.get2(s, 1)), 0, kInf, time};
+  sky = {org, sample_cosine_hemisphere(l.surface.normal, sampler.get2(s, 2)), 0, kInf, time};
+}
+
+}  // namespace wingbeat::render

@@ -1,0 +1,96 @@
+// `wingbeat bench` runs end to end on a tiny case and reports every number
+// finite and positive. Not a timed test: the targets are for the full run
+// (docs/performance.md), on a machine of its own.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "test_support.h"
+
+using namespace wingbeat::testing;
+
+namespace {
+
+// The number after "key": in a JSON text (the first such key), NaN if the
+// key is missing or not followed by a number. (Not std::regex: GCC 12 warns
+// inside it under the sanitizers.)
+double json_number(const std::string& json, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": ";
+  const size_t at = json.find(quoted);
+  if (at == std::string::npos) return std::nan("");
+  const char* start = json.c_str() + at + quoted.size();
+  char* end = nullptr;
+  const double v = std::strtod(start, &end);
+  return end == start ? std::nan("") : v;
+}
+
+// The text of a JSON object value, "key": {...}, without nested objects.
+std::string json_object(const std::string& json, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": {";
+  const size_t at = json.find(quoted);
+  if (at == std::string::npos) return "";
+  const size_t close = json.find('}', at);
+  return close == std::string::npos
+             ? ""
+             : json.substr(at + quoted.size() - 1, close - at - quoted.size() + 2);
+}
+
+std::string tiny_bench(const std::string& json_path, const std::string& extra) {
+  return "bench " + source_path("scenes/fig5_1_natural.toml") +
+         " --resolution 64x36 --spp 1 --flock " + source_path("scenes/flock.toml") +
+         " --flock-sizes 1,10 --repeat 1 --method-seconds 0.01 --motion-seconds 0.05 --quiet" +
+         " --json " + json_path + " " + extra;
+}
+
+}  // namespace
+
+TEST(Bench, RunsOnATinyCaseWithFinitePositiveNumbers) {
+  const auto dir = temp_dir("bench_tiny");
+  const std::string json_path = (dir / "bench.json").string();
+  const CommandRun r = run_wingbeat(tiny_bench(json_path, "--no-rss"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* row : {"Embree alone", "render efficiency", "update, flock of 1 / 10 birds",
+                          "motion, one core", "thread scaling"})
+    EXPECT_NE(r.output.find(row), std::string::npos) << row << " missing from\n" << r.output;
+
+  const std::string json = read_text(json_path);
+  for (const char* key : {"embree_limit_mrays", "render_mrays", "render_efficiency",
+                          "motion_bird_frames_per_s", "thread_scaling", "frame_ms"}) {
+    const double v = json_number(json, key);
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " = " << v << " in\n" << json;
+  }
+  const std::string update = json_object(json, "update_ms");
+  ASSERT_FALSE(update.empty()) << json;
+  for (const char* key : {"scene", "frame_share", "1", "10"}) {
+    const double v = json_number(update, key);
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << "update_ms." << key << " = " << v;
+  }
+  // Each way of calling Embree was timed, for each kind of ray.
+  for (const char* method : {"rtcIntersect1", "rtcIntersect8", "rtcIntersect16", "rtcIntersect1M",
+                             "rtcOccluded1", "rtcOccluded8", "rtcOccluded1M"}) {
+    const double v = json_number(json, method);
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << method << " = " << v;
+  }
+  EXPECT_NE(json.find("\"peak_rss_mb\": null"), std::string::npos) << "--no-rss measures no memory";
+}
+
+TEST(Bench, MeasuresPeakMemoryInAChildProcess) {
+  const auto dir = temp_dir("bench_rss");
+  const std::string json_path = (dir / "bench.json").string();
+  const CommandRun r = run_wingbeat(tiny_bench(json_path, "--rss-resolution 32x18"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double rss = json_number(read_text(json_path), "peak_rss_mb");
+  EXPECT_TRUE(std::isfinite(rss) && rss > 1 && rss < 1 << 20) << rss;
+}
+
+TEST(Bench, RefusesBadCountsBeforeMeasuring) {
+  for (const char* sizes : {"0", "1,x", "5000"}) {
+    const CommandRun r = run_wingbeat("bench " + source_path("scenes/fig5_1_natural.toml") +
+                                      " --flock " + source_path("scenes/flock.toml") +
+                                      " --flock-sizes " + sizes + " --no-rss --quiet");
+    EXPECT_EQ(r.exit_code, 2) << sizes << ": " << r.output;
+    EXPECT_NE(r.output.find("--flock-sizes"), std::string::npos) << r.output;
+  }
+}
