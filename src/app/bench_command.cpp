@@ -7,15 +7,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "app/bench_probes.h"
 #include "app/bench_result.h"
 #include "app/cli_error.h"
 #include "app/scene_options.h"
+#include "image/atomic_file.h"
 #include "image/frame_pattern.h"
 #include "image/frame_writer.h"
 #include "render/bench_rays.h"
@@ -141,6 +142,18 @@ int run_bench(const BenchArgs& args) {
     throw UsageError("--rss-resolution: expected WxH such as 1920x1080, got '" +
                      args.rss_resolution + "'");
 
+  // A JSON path that cannot be written is bad input: said now, not after
+  // a minute of measuring.
+  if (args.json) {
+    const std::filesystem::path parent = std::filesystem::absolute(*args.json).parent_path();
+    std::error_code ec;
+    if (std::filesystem::is_directory(*args.json, ec) ||
+        std::filesystem::path(*args.json).filename().empty())
+      throw UsageError("--json: " + *args.json + " is a folder, not a file name");
+    if (std::filesystem::exists(parent, ec) && !std::filesystem::is_directory(parent, ec))
+      throw UsageError("--json: " + parent.string() + " is not a folder");
+  }
+
   r.scene = args.scene;
   r.frame = frame;
   r.width = sc.render.width;
@@ -210,10 +223,13 @@ int run_bench(const BenchArgs& args) {
 
   print_bench_table(r, stdout);
   if (args.json) {
-    std::ofstream out(*args.json);
-    out << bench_json(r);
-    out.close();
-    if (!out) throw RunError("--json: cannot write " + *args.json);
+    const std::string text = bench_json(r);
+    try {
+      image::write_file_atomically(
+          *args.json, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    } catch (const std::exception& e) {
+      throw RunError(std::string("--json: ") + e.what());
+    }
   }
   return kOk;
 }
