@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "test_support.h"
@@ -93,4 +95,22 @@ TEST(Bench, RefusesBadCountsBeforeMeasuring) {
     EXPECT_EQ(r.exit_code, 2) << sizes << ": " << r.output;
     EXPECT_NE(r.output.find("--flock-sizes"), std::string::npos) << r.output;
   }
+}
+
+TEST(Bench, RefusesAJsonPathItCannotWriteBeforeMeasuring) {
+  const auto dir = temp_dir("bench_json");
+  const std::string blocker = (dir / "plain_file").string();
+  { std::ofstream(blocker) << "x"; }
+  for (const std::string& json : {dir.string() + "/", blocker + "/bench.json"}) {
+    const CommandRun r = run_wingbeat("bench " + source_path("scenes/fig5_1_natural.toml") +
+                                      " --flock " + source_path("scenes/flock.toml") +
+                                      " --flock-sizes 1 --no-rss --quiet --json " + json);
+    EXPECT_EQ(r.exit_code, 2) << json << ": " << r.output;
+    EXPECT_NE(r.output.find("--json"), std::string::npos) << r.output;
+    // Refused before any measuring: no table was printed.
+    EXPECT_EQ(r.output.find("render efficiency"), std::string::npos) << r.output;
+  }
+  size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u) << "only the planted file is there";
 }
