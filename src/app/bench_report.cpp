@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/bench_result.h"
+#include "image/json_text.h"
 
 namespace wingbeat::app {
 namespace {
@@ -26,27 +27,11 @@ const char* verdict(bool ok) {
 }
 
 std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += char(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += char(c);
-    }
-  }
-  return out + "\"";
+  return image::json_string(s);
 }
 
 std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  return image::json_number(v, 6);
 }
 
 std::string fmt(const char* format, double v) {

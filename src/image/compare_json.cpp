@@ -4,41 +4,23 @@
 #include <cstdio>
 
 #include "image/compare_text.h"
+#include "image/json_text.h"
 
 namespace wingbeat::image {
 namespace {
 
 std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += char(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += char(c);
-    }
-  }
-  return out + "\"";
+  return json_string(s);
 }
 
 std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  return json_number(v, 9);
 }
 
 // Thresholds and pixel values are floats: printed to a float's precision,
 // 0.004 rather than 0.00400000019.
 std::string num(float v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.7g", double(v));
-  return buf;
+  return json_number(double(v), 7);
 }
 
 std::string path_or_null(const std::string& p) {
