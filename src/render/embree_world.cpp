@@ -248,7 +248,10 @@ struct World::Impl {
       }
     // Between two steps a point turns on a circular arc about a fixed axis
     // (slerp), whose chord the step boxes contain; the arc leaves the chord
-    // by at most radius · (1 − cos θ), θ the slerp angle.
+    // by at most radius · (1 − cos θ), θ the slerp angle. The arc point at
+    // time f lies over the chord at some λ ≠ f while the translation moves
+    // linearly at f, so the point also drifts from the steps' convex hull by
+    // |f − λ| · |ΔT| ≤ (1 − cos θ) · |ΔT|.
     float sag = 0;
     const int segments = time_steps - 1;
     for (int s = 0; s < segments; ++s) {
@@ -256,7 +259,8 @@ struct World::Impl {
       const float theta = std::acos(c);
       slerp[static_cast<size_t>(inst) * segments + s] =
           theta > 1e-6f ? glm::vec2(theta, 1.0f / std::sin(theta)) : glm::vec2(0);
-      sag = std::max(sag, p.radius * (1 - c));
+      const float drift = glm::length(translation[base + s + 1] - translation[base + s]);
+      sag = std::max(sag, (p.radius + drift) * (1 - c));
     }
     // Float rounding in the ray's transform: a margin far below any pixel.
     const float margin = sag + 1e-5f * (p.radius + glm::length(translation[base]));
