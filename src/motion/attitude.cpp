@@ -15,10 +15,8 @@ double heading_at(const Route& route, double u, const glm::dvec3& direction) {
   return heading_at(route, u, direction, std::hypot(direction.x, direction.z));
 }
 
-double heading_at(const Route& route, double u, const glm::dvec3& direction,
-                  double horizontal_length) {
+double borrowed_heading(const Route& route, double u) {
   auto horizontal = [](const glm::dvec3& d) { return std::hypot(d.x, d.z) > 1e-9; };
-  if (horizontal_length > 1e-9) return fast::atan2(direction.x, direction.z);
   // Vertical here: look for the closest route point, earlier first, that
   // travels horizontally ("keep the last defined heading", spec §6).
   for (int k = 1; k <= 256; ++k) {
@@ -33,10 +31,6 @@ double heading_at(const Route& route, double u, const glm::dvec3& direction,
 
 double climb_of(const glm::dvec3& d) {
   return climb_of(d, std::hypot(d.x, d.z));
-}
-
-double climb_of(const glm::dvec3& d, double horizontal_length) {
-  return fast::atan2(d.y, horizontal_length);
 }
 
 double paper_bank(const Route& route, double u) {
@@ -68,26 +62,6 @@ double coordinated_turn_bank(const Flight& flight, const RouteSample& s) {
   const double bank = -std::atan(a_side / kGravity);
   const double limit = flight.desc.species.max_bank_rad;
   return std::clamp(bank, -limit, limit);
-}
-
-glm::dquat body_rotation(const glm::dvec3& d, double horizontal_length, double bank) {
-  // Half-angle formulas from the direction's own sines and cosines, each
-  // half computed where it is large and the other from sin ψ = 2 s c, so no
-  // cancellation: cos ψ = d.z / h, sin ψ = d.x / h; cos γ = h, sin γ = d.y.
-  const double h = horizontal_length;
-  const double cos_h = d.z / h, sin_h = d.x / h;
-  double ch, sh;  // cos(ψ/2) ≥ 0, sin(ψ/2) with the sign of ψ, as atan2 gives it
-  if (cos_h >= 0) {
-    ch = std::sqrt(0.5 * (1 + cos_h));
-    sh = sin_h / (2 * ch);
-  } else {
-    sh = std::copysign(std::sqrt(0.5 * (1 - cos_h)), d.x);
-    ch = sin_h / (2 * sh);
-  }
-  const double cc = std::sqrt(0.5 * (1 + h));  // cos(γ/2), γ ∈ [−π/2, π/2]
-  const double sc = -d.y / (2 * cc);           // sin(−γ/2)
-  return glm::dquat(ch, 0, sh, 0) * glm::dquat(cc, sc, 0, 0) *
-         axis_rotation(bank, glm::dvec3(0, 0, 1));
 }
 
 glm::dquat body_rotation(double heading, double climb, double bank) {

@@ -58,7 +58,10 @@ inline int reduce(double x, double& r) {
   constexpr double kTwoOverPi = 2 / std::numbers::pi;
   constexpr double kPio2Hi = 1.57079632673412561417e+00;  // first 33 bits of π/2
   constexpr double kPio2Lo = 6.07710050650619224932e-11;  // π/2 − kPio2Hi
-  const double k = std::nearbyint(x * kTwoOverPi);
+  // Round to nearest (ties to even, as nearbyint in the default rounding
+  // mode) by adding and removing 1.5·2⁵², without a call into libm.
+  constexpr double kShift = 6755399441055744.0;
+  const double k = (x * kTwoOverPi + kShift) - kShift;
   r = (x - k * kPio2Hi) - k * kPio2Lo;
   return static_cast<int>(static_cast<long long>(k) & 3);
 }

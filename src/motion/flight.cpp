@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "motion/attitude.h"
+#include "motion/fast_math.h"
 #include "motion/mode_choice.h"
 #include "motion/timing.h"
 
@@ -24,23 +25,49 @@ ArmJoints joints_of(const WingAngles& a) {
           joint_rotation(a.arm2_flap, a.arm2_sweep, true)};
 }
 
-ArmJoints pure_joints(Mode mode, double phi) {
-  return joints_of(wing_angles(mode, phi));
+// The wing phase φ ∈ [0, 2π) with its sine and cosine, shared by every mode
+// a pose evaluates.
+struct Phase {
+  double phi, sin_phi, cos_phi;
+};
+
+ArmJoints pure_joints(Mode mode, const Phase& ph) {
+  return joints_of(wing_angles(mode, ph.phi, ph.sin_phi, ph.cos_phi));
 }
 
 // The pose of event e at blend weight alpha, recursively blending from the
 // pose that was shown when e began (spec §7: no jump on a change of target).
-// `target` is pure_joints(f.events[e].target, phi).
-ArmJoints blended_joints(const Flight& f, int e, double alpha, double phi, const ArmJoints& target,
-                         int depth = 0) {
+// `target` is pure_joints(f.events[e].target, ph).
+ArmJoints blended_joints(const Flight& f, int e, double alpha, const Phase& ph,
+                         const ArmJoints& target, int depth = 0) {
   if (e == 0 || alpha >= 1) return target;
   const double src_alpha = f.events[e].source_alpha;
-  const ArmJoints source =
-      (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
-          ? pure_joints(f.events[e - 1].target, phi)
-          : blended_joints(f, e - 1, src_alpha, phi, pure_joints(f.events[e - 1].target, phi),
-                           depth + 1);
+  const ArmJoints source = (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
+                               ? pure_joints(f.events[e - 1].target, ph)
+                               : blended_joints(f, e - 1, src_alpha, ph,
+                                                pure_joints(f.events[e - 1].target, ph), depth + 1);
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
+}
+
+// floor(x) without the call into libm: exact for every double (those of
+// magnitude 2⁵² and more are integers already).
+inline double floor_of(double x) {
+  if (!(std::abs(x) < 4503599627370496.0)) return x;
+  const double t = static_cast<double>(static_cast<long long>(x));
+  return t > x ? t - 1 : t;
+}
+
+// q · (a, 0, 0), as glm's q * v computes it, without the zero products.
+inline glm::dvec3 rotate_x_axis(const glm::dquat& q, double a) {
+  const double uv_y = q.z * a, uv_z = -(a * q.y);  // uv = q.xyz × v
+  const double uuv_x = q.y * uv_z - uv_y * q.z, uuv_y = -(uv_z * q.x), uuv_z = q.x * uv_y;
+  return {a + uuv_x * 2, (uv_y * q.w + uuv_y) * 2, (uv_z * q.w + uuv_z) * 2};
+}
+
+// (a, 0, 0, b) · q: a rotation about Z (the stroke offset) times q, as glm's
+// product computes it, without the zero products.
+inline glm::dquat z_rotation_times(double a, double b, const glm::dquat& q) {
+  return {a * q.w - b * q.z, a * q.x - b * q.y, a * q.y + b * q.x, a * q.z + b * q.w};
 }
 
 glm::dvec3 heading_step(double heading, double metres) {
@@ -48,13 +75,14 @@ glm::dvec3 heading_step(double heading, double metres) {
 }
 
 // Mirror of a left-wing joint rotation for the right wing (reflection x → −x).
-glm::dquat mirror(const glm::dquat& q) { return {q.w, q.x, -q.y, -q.z}; }
+glm::dquat mirror(const glm::dquat& q) {
+  return {q.w, q.x, -q.y, -q.z};
+}
 
 std::vector<double> smoothed_bank_table(const Flight& f, double t0, double t1, double step) {
   const int n = static_cast<int>(std::ceil((t1 - t0) / step)) + 1;
   std::vector<double> raw(n), out(n);
-  for (int i = 0; i < n; ++i)
-    raw[i] = coordinated_turn_bank(f, sample_route(f, t0 + i * step));
+  for (int i = 0; i < n; ++i) raw[i] = coordinated_turn_bank(f, sample_route(f, t0 + i * step));
   // Moving average by prefix sums: removes the jitter of curvature changes at
   // segment joins without lagging the turn.
   const int w = std::max(1, static_cast<int>(kBankSmoothing / step));
@@ -71,9 +99,12 @@ std::vector<double> smoothed_bank_table(const Flight& f, double t0, double t1, d
 
 std::string_view model_name(Model model) {
   switch (model) {
-    case Model::Paper: return "paper";
-    case Model::Natural: return "natural";
-    case Model::Keyframe: return "keyframe";
+    case Model::Paper:
+      return "paper";
+    case Model::Natural:
+      return "natural";
+    case Model::Keyframe:
+      return "keyframe";
   }
   return "?";
 }
@@ -90,15 +121,21 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   f.clip = clip;
   // In place: a 1 m straight stand-in route along the heading keeps every
   // route query defined (straight, so no turn and no bank).
-  f.route = desc.in_place
-                ? Route::from_control_points(
-                      {desc.position, desc.position + heading_step(desc.heading_rad, 1),
-                       desc.position + heading_step(desc.heading_rad, 2),
-                       desc.position + heading_step(desc.heading_rad, 3)})
-                : Route::make(desc.route_kind, desc.route_points);
+  f.route = desc.in_place ? Route::from_control_points(
+                                {desc.position, desc.position + heading_step(desc.heading_rad, 1),
+                                 desc.position + heading_step(desc.heading_rad, 2),
+                                 desc.position + heading_step(desc.heading_rad, 3)})
+                          : Route::make(desc.route_kind, desc.route_points);
   f.frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   f.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
   f.events = choose_modes(f);
+  // φ = 2π f τ + offset (spec §3); a frozen phase stops at its value.
+  f.phase_rate = desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz;
+  f.phase_base = desc.frozen_phase_rad ? *desc.frozen_phase_rad + desc.phase_offset_rad
+                                       : desc.phase_offset_rad;
+  // The blend timeline runs in frames for paper, seconds otherwise.
+  f.timeline_scale = desc.model == Model::Paper ? clip.fps : 1.0;
+  f.timeline_lead = desc.model == Model::Paper ? 1.0 : 0.0;
   f.stroke_offset =
       joint_rotation(desc.model == Model::Natural ? desc.species.stroke_offset_rad : 0.0, 0, true);
   if (desc.model == Model::Natural) {
@@ -112,81 +149,112 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
 }
 
 Pose pose(const Flight& f, double time) {
-  Pose p;
-  BirdState& s = p.state;
+  // The record and the transforms are built in locals and the Pose made from
+  // them, member by member, at the end: filling a default-constructed Pose
+  // first would store its 600 bytes twice.
   const Species& sp = f.desc.species;
   const RouteSample r = sample_route(f, time);
-  s.time = time;
-  s.u = r.u;
-  s.position = r.position;
-  s.speed = r.speed;
   // A unit vector's components cannot overflow: no need for hypot's care.
   const double horizontal =
       std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
-  s.heading = heading_at(f.route, r.u, r.direction, horizontal);
-  s.climb = climb_of(r.direction, horizontal);
+  const double heading = heading_at(f.route, r.u, r.direction, horizontal);
+  const double climb = climb_of(r.direction, horizontal);
+  double bank = 0;  // keyframe: none
   switch (f.desc.model) {
-    case Model::Paper: s.bank = paper_bank(f.route, r.u); break;
+    case Model::Paper:
+      bank = paper_bank(f.route, r.u);
+      break;
     case Model::Natural: {
       const double x = std::clamp((time - f.bank_t0) / f.bank_step, 0.0,
                                   static_cast<double>(f.bank_table.size() - 1));
       const size_t i = std::min(static_cast<size_t>(x), f.bank_table.size() - 2);
       const double w = x - static_cast<double>(i);
-      s.bank = f.bank_table[i] * (1 - w) + f.bank_table[i + 1] * w;
+      bank = f.bank_table[i] * (1 - w) + f.bank_table[i + 1] * w;
+      // The next frame of a clip reads a little further on: ask for that
+      // line now (a hint only, no effect on the result).
+      __builtin_prefetch(&f.bank_table[std::min(i + 16, f.bank_table.size() - 1)]);
       break;
     }
-    case Model::Keyframe: s.bank = 0; break;
+    case Model::Keyframe:
+      break;
   }
 
-  // Phase φ = 2π f τ + offset (spec §3).
-  const double running = f.desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz * time;
+  // Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f.
+  const double running = f.phase_rate * time + f.phase_base;
   // Reduced by a multiple of 2π rather than fmod (a slow exact remainder);
   // the difference is a rounding of 2π·n, 1e-14 rad after a thousand beats.
-  const double phase = running + f.desc.frozen_phase_rad.value_or(0.0) + f.desc.phase_offset_rad;
-  s.phase = phase - kTwoPi * std::floor(phase / kTwoPi);
-  if (s.phase >= kTwoPi) s.phase -= kTwoPi;
-  if (s.phase < 0) s.phase += kTwoPi;
+  double phase = running - kTwoPi * floor_of(running / kTwoPi);
+  if (phase >= kTwoPi) phase -= kTwoPi;
+  if (phase < 0) phase += kTwoPi;
+  Phase ph{phase, 0, 1};
+  fast::sincos(phase, ph.sin_phi, ph.cos_phi);
 
-  // The blend timeline runs in frames for paper, seconds otherwise.
-  const double position = f.desc.model == Model::Paper ? time * f.clip.fps : time;
-  double alpha = 1;
-  const int e = event_at(f, position, alpha);
-  s.mode = f.events[e].target;
-  const WingAngles target = wing_angles(s.mode, s.phase);
-  const ArmJoints joints = blended_joints(f, e, alpha, s.phase, joints_of(target));
-  if (e > 0 && alpha < 1) {
-    s.from_mode = f.events[e - 1].target;
-    s.alpha = alpha;
-    decompose_joint(joints.arm1, s.left_wing.arm1_flap, s.left_wing.arm1_sweep);
-    decompose_joint(joints.arm2, s.left_wing.arm2_flap, s.left_wing.arm2_sweep);
-  } else {
-    s.left_wing = target;  // exact equation values
+  // The event in force and its blend weight α (spec §7, event_at): the
+  // timeline runs in frames for paper, seconds otherwise.
+  const double position = time * f.timeline_scale;
+  const auto it = std::upper_bound(f.events.begin(), f.events.end(), position,
+                                   [](double t, const ModeEvent& ev) { return t < ev.start; });
+  const int e = std::max(0, static_cast<int>(it - f.events.begin()) - 1);
+  const ModeEvent& event = f.events[e];
+  const double alpha =
+      e > 0 ? std::clamp(event.rate * (position - event.start + f.timeline_lead), 0.0, 1.0) : 1.0;
+  const bool blending = e > 0 && alpha < 1;
+  const WingAngles target = wing_angles(event.target, ph.phi, ph.sin_phi, ph.cos_phi);
+  const ArmJoints joints =
+      blending ? blended_joints(f, e, alpha, ph, joints_of(target)) : joints_of(target);
+  WingAngles left_wing = target;  // unblended: the exact equation values
+  if (blending) {
+    decompose_joint(joints.arm1, left_wing.arm1_flap, left_wing.arm1_sweep);
+    decompose_joint(joints.arm2, left_wing.arm2_flap, left_wing.arm2_sweep);
   }
 
   // Forward kinematics (spec §2): Body → Head, Tail, Arm1 → Arm2.
   const Rig& rig = sp.rig;
-  const glm::dquat arm1_left = f.stroke_offset * joints.arm1;
-  auto& w = p.part_to_world;
+  // The stroke offset is a rotation about Z: (w, 0, 0, z).
+  const glm::dquat arm1_left = z_rotation_times(f.stroke_offset.w, f.stroke_offset.z, joints.arm1);
   // Where the heading is the direction's own (not borrowed from a nearby
   // point of a vertical stretch), the rotation comes from the direction.
-  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, s.bank)
-                                            : body_rotation(s.heading, s.climb, s.bank);
-  w[index(Part::Body)] = {body, s.position};
-  const RigidTransform& root = w[index(Part::Body)];
-  auto child = [&](Part part, Part parent, const glm::dquat& q) {
-    w[index(part)] = w[index(parent)] * RigidTransform{q, rig.pivot[index(part)]};
-  };
+  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
+                                            : body_rotation(heading, climb, bank);
+  const glm::dvec3& origin = r.position;
   // Head and tail are fixed to the body: its rotation, at their pivots (the
   // product with an identity rotation would only cost time).
-  for (Part part : {Part::Head, Part::Tail})
-    w[index(part)] = {root.rotation, root.rotation * rig.pivot[index(part)] + root.translation};
-  child(Part::LeftArm1, Part::Body, arm1_left);
-  child(Part::LeftArm2, Part::LeftArm1, joints.arm2);
-  child(Part::RightArm1, Part::Body, mirror(arm1_left));
-  child(Part::RightArm2, Part::RightArm1, mirror(joints.arm2));
-  p.tip_left = w[index(Part::LeftArm2)].apply({rig.arm2_length, 0, 0});
-  p.tip_right = w[index(Part::RightArm2)].apply({-rig.arm2_length, 0, 0});
-  return p;
+  const glm::dvec3 head = body * rig.pivot[index(Part::Head)] + origin;
+  const glm::dvec3 tail = body * rig.pivot[index(Part::Tail)] + origin;
+  // Each arm: Arm1 at the shoulder in Body's frame, Arm2 at the wrist, a
+  // distance along Arm1's +X (−X on the right), the tip as far along Arm2's.
+  const glm::dquat left1 = body * arm1_left;
+  const glm::dvec3 left1_at = body * rig.pivot[index(Part::LeftArm1)] + origin;
+  const glm::dquat left2 = left1 * joints.arm2;
+  const glm::dvec3 left2_at = rotate_x_axis(left1, rig.pivot[index(Part::LeftArm2)].x) + left1_at;
+  const glm::dquat right1 = body * mirror(arm1_left);
+  const glm::dvec3 right1_at = body * rig.pivot[index(Part::RightArm1)] + origin;
+  const glm::dquat right2 = right1 * mirror(joints.arm2);
+  const glm::dvec3 right2_at =
+      rotate_x_axis(right1, rig.pivot[index(Part::RightArm2)].x) + right1_at;
+
+  return Pose{
+      BirdState{.time = time,
+                .u = r.u,
+                .position = r.position,
+                .speed = r.speed,
+                .heading = heading,
+                .climb = climb,
+                .bank = bank,
+                .mode = event.target,
+                .from_mode = blending ? std::optional<Mode>(f.events[e - 1].target) : std::nullopt,
+                .alpha = blending ? alpha : 0.0,
+                .phase = phase,
+                .left_wing = left_wing},
+      {{{body, origin},
+        {body, head},
+        {body, tail},
+        {left1, left1_at},
+        {left2, left2_at},
+        {right1, right1_at},
+        {right2, right2_at}}},
+      rotate_x_axis(left2, rig.arm2_length) + left2_at,
+      rotate_x_axis(right2, -rig.arm2_length) + right2_at};
 }
 
 }  // namespace wingbeat::motion

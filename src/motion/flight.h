@@ -40,8 +40,8 @@ struct FlightDesc {
   bool in_place = false;
   glm::dvec3 position{0};
   double heading_rad = 0;
-  std::optional<Mode> forced_mode;          // one motion for the whole clip, no mode choice
-  std::optional<double> frozen_phase_rad;   // a still pose: the phase stops here
+  std::optional<Mode> forced_mode;         // one motion for the whole clip, no mode choice
+  std::optional<double> frozen_phase_rad;  // a still pose: the phase stops here
 };
 
 // What the bird is doing at one instant (the per-frame record of spec §10).
@@ -49,12 +49,12 @@ struct BirdState {
   double time = 0;
   double u = 0;  // route parameter
   glm::dvec3 position{0};
-  double speed = 0;  // m/s along the route
+  double speed = 0;                         // m/s along the route
   double heading = 0, climb = 0, bank = 0;  // radians; bank > 0 = right wing down
   Mode mode = Mode::Level;
   std::optional<Mode> from_mode;  // set while a blend runs
   double alpha = 0;
-  double phase = 0;   // radians in [0, 2π)
+  double phase = 0;      // radians in [0, 2π)
   WingAngles left_wing;  // decomposed, before the stroke offset (spec §10)
 };
 
@@ -71,6 +71,7 @@ struct ModeEvent {
   double start = 0;  // seconds (natural) or frame index from 0 (paper)
   Mode target = Mode::Level;
   double source_alpha = 1;
+  double rate = 0;  // blend_rate(flight, target): α per unit of the timeline
 };
 
 struct Flight {
@@ -79,7 +80,7 @@ struct Flight {
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   double frequency_hz = 0;
   double speed_mps = 0;
-  std::vector<ModeEvent> events;   // events[0] is the initial mode at start 0
+  std::vector<ModeEvent> events;  // events[0] is the initial mode at start 0
   // natural: smoothed coordinated-turn bank sampled every bank_step seconds
   // from bank_t0 on.
   std::vector<double> bank_table;
@@ -87,6 +88,13 @@ struct Flight {
   // The arm1 joint's fixed dihedral offset (natural: the species' stroke
   // offset, else none), the same at every instant.
   glm::dquat stroke_offset{1, 0, 0, 0};
+  // Constants of pose() that plan() works out once. Phase (spec §3):
+  // φ = phase_rate·τ + phase_base, phase_rate = 2π·frequency (0 for a frozen
+  // phase), phase_base = the frozen phase + the offset.
+  double phase_rate = 0, phase_base = 0;
+  // The blend timeline's position = timeline_scale·τ (frames for paper), and
+  // what a blend's elapsed time adds (paper: the first frame shows one step).
+  double timeline_scale = 1, timeline_lead = 0;
 };
 
 Flight plan(const FlightDesc& desc, const Clip& clip);

@@ -34,13 +34,14 @@ std::vector<ModeEvent> choose_modes(const Flight& flight) {
   constexpr double kBeforeEverything = -std::numeric_limits<double>::max();
   std::vector<ModeEvent> events;
   if (flight.desc.model == Model::Keyframe || flight.desc.forced_mode) {
-    const Mode only = flight.desc.model == Model::Keyframe ? Mode::Keyframe : *flight.desc.forced_mode;
-    events.push_back({kBeforeEverything, only, 1});
+    const Mode only =
+        flight.desc.model == Model::Keyframe ? Mode::Keyframe : *flight.desc.forced_mode;
+    events.push_back({kBeforeEverything, only, 1, blend_rate(flight, only)});
     return events;
   }
   auto push = [&](double start, Mode mode) {
     if (events.empty()) {
-      events.push_back({kBeforeEverything, mode, 1});
+      events.push_back({kBeforeEverything, mode, 1, blend_rate(flight, mode)});
       return;
     }
     if (events.back().target == mode) return;
@@ -49,7 +50,7 @@ std::vector<ModeEvent> choose_modes(const Flight& flight) {
       const ModeEvent& prev = events.back();
       alpha = std::min(1.0, blend_rate(flight, prev.target) * (start - prev.start));
     }
-    events.push_back({start, mode, alpha});
+    events.push_back({start, mode, alpha, blend_rate(flight, mode)});
   };
   if (flight.desc.model == Model::Paper) {
     const int n = flight.clip.frame_count;

@@ -8,9 +8,11 @@ namespace wingbeat::motion {
 namespace {
 
 constexpr int kArcSamplesPerSegment = 256;
-// Cells of the inverse table per segment: fine enough that the cubic's error
-// (~h⁴) stays near the searched inverse's own (1e-12 of the route).
-constexpr int kInverseCellsPerSegment = 1024;
+// Cells of the inverse table per segment: fine enough that the quintic's
+// error (~h⁶) stays near the searched inverse's own (1e-12 of the route).
+constexpr int kInverseCellsPerSegment = 128;
+// Points per cell where build_inverse checks the interpolant (interior ones).
+constexpr int kInverseChecks = 8;
 
 bool finite(const glm::dvec3& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
@@ -28,10 +30,11 @@ Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
   for (int i = 0; i < n; ++i) {
     const double a = i * h;
     const double mid = a + h / 2;
-    const double len = h * (5 * glm::length(derivative(mid - g * h)) +
-                            8 * glm::length(derivative(mid)) +
-                            5 * glm::length(derivative(mid + g * h))) /
-                       18;
+    const double len =
+        h *
+        (5 * glm::length(derivative(mid - g * h)) + 8 * glm::length(derivative(mid)) +
+         5 * glm::length(derivative(mid + g * h))) /
+        18;
     arc_[i + 1] = arc_[i] + len;
   }
   build_inverse();
@@ -40,25 +43,46 @@ Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
 void Route::build_inverse() {
   const int n = segment_count() * kInverseCellsPerSegment;
   const double total = length();
-  inverse_.assign(n + 1, glm::dvec2(0));
   inverse_step_ = total > 0 ? total / n : 1;
   inverse_scale_ = 1 / inverse_step_;
+  const double h = inverse_step_;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  // Per node u, and du/ds, d²u/ds² times h and h² (the cell-local f's
+  // derivatives): du/ds = 1/|P′|, d²u/ds² = −(P′·P″)/|P′|⁴. A vanishing
+  // tangent leaves NaN.
+  std::vector<glm::dvec3> node(n + 1);
   for (int k = 0; k <= n; ++k) {
-    const double u = k == n ? 1.0 : u_at_distance_searched(k * inverse_step_);
-    const double speed = glm::length(derivative(u));  // ds/du
-    inverse_[k] = {u, speed > 1e-9 ? 1 / speed : std::numeric_limits<double>::quiet_NaN()};
+    const double u = k == n ? 1.0 : u_at_distance_searched(k * h);
+    const glm::dvec3 d1 = derivative(u), d2 = second_derivative(u);
+    const double speed = glm::length(d1);  // ds/du
+    if (speed > 1e-9) {
+      const double du = 1 / speed;
+      node[k] = {u, h * du, -h * h * glm::dot(d1, d2) * du * du * du * du};
+    } else {
+      node[k] = {u, kNaN, kNaN};
+    }
   }
-  // A cell is interpolated only where the interpolation holds at its middle,
-  // the worst place for a cubic between matching ends.
-  constexpr double kTolerance = 1e-11;
+  inverse_.assign(n, InverseCell{});
   for (int k = 0; k < n; ++k) {
-    if (std::isnan(inverse_[k].y) || std::isnan(inverse_[k + 1].y)) continue;
-    glm::dvec2& a = inverse_[k];
-    const glm::dvec2& b = inverse_[k + 1];
-    const double h = inverse_step_;
-    const double mid = 0.5 * (a.x + b.x) + 0.125 * h * (a.y - b.y);
-    if (std::abs(mid - u_at_distance_searched((k + 0.5) * h)) > kTolerance)
-      a.y = std::numeric_limits<double>::quiet_NaN();
+    const glm::dvec3 a = node[k], b = node[k + 1];
+    InverseCell& c = inverse_[k];
+    // p(f) = Σ c_i f^i with p, p′, p″ matching the nodes at f = 0 and 1.
+    c.c[0] = a.x, c.c[1] = a.y, c.c[2] = 0.5 * a.z;
+    const double ea = b.x - (c.c[0] + c.c[1] + c.c[2]);
+    const double eb = b.y - (c.c[1] + 2 * c.c[2]);
+    const double ec = b.z - 2 * c.c[2];
+    c.c[3] = 10 * ea - 4 * eb + 0.5 * ec;
+    c.c[4] = -15 * ea + 7 * eb - ec;
+    c.c[5] = 6 * ea - 3 * eb + 0.5 * ec;
+    // A cell is interpolated only where the interpolant holds inside it
+    // (a NaN node propagates into c[5] by itself).
+    constexpr double kTolerance = 1e-11;
+    for (int j = 1; j < kInverseChecks && !std::isnan(c.c[5]); ++j) {
+      const double f = double(j) / kInverseChecks;
+      const double u =
+          c.c[0] + f * (c.c[1] + f * (c.c[2] + f * (c.c[3] + f * (c.c[4] + f * c.c[5]))));
+      if (!(std::abs(u - u_at_distance_searched((k + f) * h)) <= kTolerance)) c.c[5] = kNaN;
+    }
   }
 }
 
@@ -68,7 +92,8 @@ Route Route::from_control_points(std::vector<glm::dvec3> points) {
     throw RouteError("needs 4 or 3n+1 points, got " + std::to_string(n));
   for (size_t i = 0; i < n; ++i)
     if (!finite(points[i])) throw RouteError("point " + std::to_string(i) + " is not finite");
-  if (std::all_of(points.begin(), points.end(), [&](const glm::dvec3& p) { return p == points[0]; }))
+  if (std::all_of(points.begin(), points.end(),
+                  [&](const glm::dvec3& p) { return p == points[0]; }))
     throw RouteError("all points are equal: the route has no length");
   return Route(std::move(points));
 }
@@ -93,13 +118,6 @@ Route Route::through_waypoints(const std::vector<glm::dvec3>& w) {
 Route Route::make(RouteKind kind, std::vector<glm::dvec3> points) {
   return kind == RouteKind::Bezier ? from_control_points(std::move(points))
                                    : through_waypoints(points);
-}
-
-void Route::locate(double u, int& segment, double& t) const {
-  const int n = segment_count();
-  const double x = std::clamp(u, 0.0, 1.0) * n;
-  segment = std::min(static_cast<int>(x), n - 1);
-  t = x - segment;
 }
 
 glm::dvec3 Route::position(double u) const {
@@ -135,17 +153,6 @@ glm::dvec3 Route::derivative(double u) const {
   return 3.0 * segment_count() * velocity(u);
 }
 
-void Route::position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const {
-  int s;
-  double t;
-  locate(u, s, t);
-  const glm::dvec3* b = &points_[3 * s];
-  const double m = 1 - t;
-  position = m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
-  derivative = 3.0 * segment_count() *
-               (m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]));
-}
-
 glm::dvec3 Route::second_derivative(double u) const {
   const double n = segment_count();
   return 6.0 * n * n * acceleration(u);
@@ -159,26 +166,11 @@ double Route::distance_at(double u) const {
   const double a = i * h, du = (x - i) * h;
   // Gauss–Legendre over the partial interval [a, u].
   const double mid = a + du / 2, g = std::sqrt(0.6) / 2;
-  return arc_[i] + du * (5 * glm::length(derivative(mid - g * du)) +
-                         8 * glm::length(derivative(mid)) +
-                         5 * glm::length(derivative(mid + g * du))) /
-                       18;
-}
-
-double Route::u_at_distance(double s) const {
-  if (s <= 0) return 0;
-  if (s >= length()) return 1;
-  const double x = s * inverse_scale_;
-  const size_t k = std::min(static_cast<size_t>(x), inverse_.size() - 2);
-  const glm::dvec2 a = inverse_[k], b = inverse_[k + 1];
-  // A NaN slope at either end (the flag, or a vanishing tangent) propagates.
-  if (std::isnan(a.y + b.y)) return u_at_distance_searched(s);
-  // Cubic Hermite on the cell: values and slopes du/ds at both ends.
-  const double f = x - static_cast<double>(k), h = inverse_step_;
-  const double f2 = f * f, f3 = f2 * f;
-  const double u = (2 * f3 - 3 * f2 + 1) * a.x + (f3 - 2 * f2 + f) * h * a.y +
-                   (3 * f2 - 2 * f3) * b.x + (f3 - f2) * h * b.y;
-  return std::clamp(u, 0.0, 1.0);
+  return arc_[i] +
+         du *
+             (5 * glm::length(derivative(mid - g * du)) + 8 * glm::length(derivative(mid)) +
+              5 * glm::length(derivative(mid + g * du))) /
+             18;
 }
 
 double Route::u_at_distance_searched(double s) const {

@@ -1,6 +1,8 @@
 // The flight route (paper §4.4, spec §4): a chain of cubic Béziers.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -29,33 +31,68 @@ class Route {
 
   // u in [0, 1] over the whole chain, each segment an equal share (the
   // paper's uniform t). Values outside are clamped.
-  glm::dvec3 position(double u) const;      // eq. 4.6
-  glm::dvec3 velocity(double u) const;      // eq. 4.7: P'(t)/3 of the segment
-  glm::dvec3 acceleration(double u) const;  // eq. 4.8: P''(t)/6 of the segment
+  glm::dvec3 position(double u) const;           // eq. 4.6
+  glm::dvec3 velocity(double u) const;           // eq. 4.7: P'(t)/3 of the segment
+  glm::dvec3 acceleration(double u) const;       // eq. 4.8: P''(t)/6 of the segment
   glm::dvec3 derivative(double u) const;         // dP/du
   glm::dvec3 second_derivative(double u) const;  // d²P/du²
   // position(u) and derivative(u) to the bit, locating the segment once.
-  void position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const;
+  void position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const {
+    int s;
+    double t;
+    locate(u, s, t);
+    const glm::dvec3* b = &points_[3 * s];
+    const double m = 1 - t;
+    // eq. 4.6, and 3n times eq. 4.7
+    position = m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
+    derivative = 3.0 * segment_count() *
+                 (m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]));
+  }
 
   // Arc length, from a table built once (natural timing).
   double length() const { return arc_.back(); }
   double distance_at(double u) const;
-  double u_at_distance(double s) const;
+  double u_at_distance(double s) const {
+    if (s <= 0) return 0;
+    if (s >= length()) return 1;
+    const double x = s * inverse_scale_;
+    const size_t k = std::min(static_cast<size_t>(x), inverse_.size() - 1);
+    const InverseCell& c = inverse_[k];
+    // A NaN coefficient flags a cell (near a cusp, a vanishing tangent or a
+    // segment join) where the interpolant does not hold: search there.
+    if (std::isnan(c.c[5])) return u_at_distance_searched(s);
+    // The cell's quintic Hermite interpolant of u(s), in powers of the
+    // cell-local f ∈ [0, 1].
+    const double f = x - static_cast<double>(k);
+    const double u =
+        c.c[0] + f * (c.c[1] + f * (c.c[2] + f * (c.c[3] + f * (c.c[4] + f * c.c[5]))));
+    return std::clamp(u, 0.0, 1.0);
+  }
 
  private:
   explicit Route(std::vector<glm::dvec3> points);
-  void locate(double u, int& segment, double& t) const;
+  void locate(double u, int& segment, double& t) const {
+    const int n = segment_count();
+    const double x = std::clamp(u, 0.0, 1.0) * n;
+    segment = std::min(static_cast<int>(x), n - 1);
+    t = x - segment;
+  }
   // u_at_distance by search and one Newton step on the arc table; what the
   // inverse table below is built from and falls back on.
   double u_at_distance_searched(double s) const;
   void build_inverse();
   std::vector<glm::dvec3> points_;
   std::vector<double> arc_;  // arc length at u = i / (arc_.size() - 1)
-  // The inverse, u(s), at s = k · inverse_step_: u and du/ds per node for
-  // cubic Hermite interpolation, which matches the searched inverse to ~1e-13
-  // where the route is smooth at a tenth of its cost. A NaN slope marks a
-  // cell (near a cusp or a vanishing tangent) where the search is used.
-  std::vector<glm::dvec2> inverse_;
+  // The inverse, u(s), on cells of inverse_step_ metres: per cell the
+  // quintic Hermite interpolant of u, du/ds and d²u/ds² at its two ends, as
+  // polynomial coefficients in the cell-local f. It matches the searched
+  // inverse to ~1e-13 where the route is smooth, from a table small enough to
+  // stay in cache (48 bytes a cell, a few dozen cells a segment). A NaN
+  // coefficient marks a cell where the search is used.
+  struct InverseCell {
+    double c[6];
+  };
+  std::vector<InverseCell> inverse_;
   double inverse_step_ = 1, inverse_scale_ = 1;  // metres per cell, and its reciprocal
 };
 

@@ -23,20 +23,41 @@ double wrap(double phi) {
 }
 
 // A sine whose amplitude differs between the down- and up-stroke halves, the
-// shape shared by eqs. 4.2, 4.3 and 4.5.
-double split_sine(double phi, double first_half, double second_half) {
-  const double p = wrap(phi);
-  return (p < kPi ? first_half : second_half) * fast::sin(p);
+// shape shared by eqs. 4.2, 4.3 and 4.5; p in [0, 2π), sin_p its sine.
+double split_sine(double p, double sin_p, double first_half, double second_half) {
+  return (p < kPi ? first_half : second_half) * sin_p;
+}
+
+// The equations on a wrapped phase p with its sine (or cosine) given.
+// eq. 4.2, g(φ): down to −60°, up to +30°.
+double g_of(double p, double sin_p) {
+  return split_sine(p, sin_p, -kPi / 3.0, -kPi / 6.0);
+}
+// eq. 4.3, h(φ): −80° and +50°.
+double h_of(double p, double sin_p) {
+  return split_sine(p, sin_p, -4.0 * kPi / 9.0, -5.0 * kPi / 18.0);
+}
+// eq. 4.4: ±1° flutter of the inner wing.
+double arm1_flutter(double sin_p) {
+  return (kPi / 180.0) * sin_p;
+}
+// eq. 4.5: −5° and +2° flutter of the hand wing.
+double arm2_flutter(double p, double sin_p) {
+  return split_sine(p, sin_p, -kPi / 36.0, -kPi / 90.0);
 }
 
 }  // namespace
 
 std::string_view mode_name(Mode mode) {
   switch (mode) {
-    case Mode::Level: return "level";
-    case Mode::Ascent: return "ascent";
-    case Mode::Descent: return "descent";
-    case Mode::Keyframe: return "keyframe";
+    case Mode::Level:
+      return "level";
+    case Mode::Ascent:
+      return "ascent";
+    case Mode::Descent:
+      return "descent";
+    case Mode::Keyframe:
+      return "keyframe";
   }
   return "?";
 }
@@ -56,64 +77,70 @@ double level_arm1_flap(double phi) {
   return (2.0 / 3.0) * p - (4.0 / 3.0) * kPi;
 }
 
-// eq. 4.2, g(φ): down to −60°, up to +30°.
-double level_arm2_flap(double phi) { return split_sine(phi, -kPi / 3.0, -kPi / 6.0); }
-double ascent_arm1_flap(double phi) { return level_arm2_flap(phi); }
-// eq. 4.3, h(φ): −80° and +50°.
-double ascent_arm2_flap(double phi) { return split_sine(phi, -4.0 * kPi / 9.0, -5.0 * kPi / 18.0); }
-// eq. 4.4: ±1° flutter of the inner wing.
-double descent_arm1_sweep(double phi) { return (kPi / 180.0) * fast::sin(wrap(phi)); }
-// eq. 4.5: −5° and +2° flutter of the hand wing.
-double descent_arm2_sweep(double phi) { return split_sine(phi, -kPi / 36.0, -kPi / 90.0); }
+double level_arm2_flap(double phi) {
+  const double p = wrap(phi);
+  return g_of(p, fast::sin(p));
+}
+double ascent_arm1_flap(double phi) {
+  return level_arm2_flap(phi);
+}
+double ascent_arm2_flap(double phi) {
+  const double p = wrap(phi);
+  return h_of(p, fast::sin(p));
+}
+double descent_arm1_sweep(double phi) {
+  return arm1_flutter(fast::sin(wrap(phi)));
+}
+double descent_arm2_sweep(double phi) {
+  const double p = wrap(phi);
+  return arm2_flutter(p, fast::sin(p));
+}
 
-WingAngles keyframe_angles(double phi) {
+namespace {
+// The keyframe baseline on a wrapped phase, given its cosine.
+WingAngles keyframe_of(double cos_p) {
   // Two keys an animator would set: wings up (+35°, hand +15°) at φ = 0 and
   // wings down (−45°, hand −25°) at φ = π, eased by a cosine in between.
   constexpr double kDeg = kPi / 180.0;
-  const double down = 0.5 * (1.0 - fast::cos(wrap(phi)));
+  const double down = 0.5 * (1.0 - cos_p);
   WingAngles a;
   a.arm1_flap = (35.0 + (-45.0 - 35.0) * down) * kDeg;
   a.arm2_flap = (15.0 + (-25.0 - 15.0) * down) * kDeg;
   return a;
 }
+}  // namespace
 
-WingAngles wing_angles(Mode mode, double phi) {
+WingAngles keyframe_angles(double phi) {
+  return keyframe_of(fast::cos(wrap(phi)));
+}
+
+WingAngles wing_angles(Mode mode, double phi, double sin_phi, double cos_phi) {
   WingAngles a;
   switch (mode) {
     case Mode::Level:
-      a.arm1_flap = level_arm1_flap(phi);
-      a.arm2_flap = level_arm2_flap(phi);
+      a.arm1_flap = level_arm1_flap(phi);  // eq. 4.1
+      a.arm2_flap = g_of(phi, sin_phi);    // eq. 4.2
       break;
     case Mode::Ascent:
-      a.arm1_flap = ascent_arm1_flap(phi);
-      a.arm2_flap = ascent_arm2_flap(phi);
+      a.arm1_flap = g_of(phi, sin_phi);  // eq. 4.2
+      a.arm2_flap = h_of(phi, sin_phi);  // eq. 4.3
       break;
     case Mode::Descent:
-      a.arm1_sweep = descent_arm1_sweep(phi);
-      a.arm2_sweep = descent_arm2_sweep(phi);
+      a.arm1_sweep = arm1_flutter(sin_phi);       // eq. 4.4
+      a.arm2_sweep = arm2_flutter(phi, sin_phi);  // eq. 4.5
       break;
-    case Mode::Keyframe: a = keyframe_angles(phi); break;
+    case Mode::Keyframe:
+      a = keyframe_of(cos_phi);
+      break;
   }
   return a;
 }
 
-glm::dquat axis_rotation(double angle, const glm::dvec3& axis) {
-  // As glm::angleAxis. A zero angle (a level wing's sweep, a descending
-  // wing's flap, straight level flight's climb and bank) needs no sine.
-  if (angle == 0) return {1.0, axis * (angle * 0.5)};
+WingAngles wing_angles(Mode mode, double phi) {
+  const double p = wrap(phi);
   double s, c;
-  fast::sincos(angle * 0.5, s, c);
-  return {c, axis * s};
-}
-
-glm::dquat joint_rotation(double flap, double sweep, bool left) {
-  // Left wing along +X: flap is a rotation about +Z (positive lifts the tip),
-  // sweep about +Y by −sweep (positive brings the tip forward, +Z). The right
-  // wing is the mirror image: both angles change sign.
-  const double s = left ? 1.0 : -1.0;
-  const glm::dquat q_flap = axis_rotation(s * flap, glm::dvec3(0, 0, 1));
-  const glm::dquat q_sweep = axis_rotation(-s * sweep, glm::dvec3(0, 1, 0));
-  return q_sweep * q_flap;
+  fast::sincos(p, s, c);
+  return wing_angles(mode, p, s, c);
 }
 
 void decompose_joint(const glm::dquat& q, double& flap, double& sweep) {
@@ -133,10 +160,14 @@ glm::dquat nlerp(const glm::dquat& qa, glm::dquat qb, double alpha) {
 
 double blend_rate_per_frame(Mode target) {
   switch (target) {
-    case Mode::Level: return 0.016;
-    case Mode::Ascent: return 0.036;
-    case Mode::Descent: return 0.032;
-    case Mode::Keyframe: return 1.0;
+    case Mode::Level:
+      return 0.016;
+    case Mode::Ascent:
+      return 0.036;
+    case Mode::Descent:
+      return 0.032;
+    case Mode::Keyframe:
+      return 1.0;
   }
   return 1.0;
 }
