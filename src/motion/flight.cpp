@@ -20,7 +20,7 @@ struct ArmJoints {
   glm::dquat arm1, arm2;  // left wing
 };
 
-ArmJoints joints_of(const WingAngles& a) {
+[[gnu::always_inline]] inline ArmJoints joints_of(const WingAngles& a) {
   return {joint_rotation(a.arm1_flap, a.arm1_sweep, true),
           joint_rotation(a.arm2_flap, a.arm2_sweep, true)};
 }
@@ -129,15 +129,30 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   f.frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   f.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
   f.events = choose_modes(f);
-  // φ = 2π f τ + offset (spec §3); a frozen phase stops at its value.
-  f.phase_rate = desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz;
-  f.phase_base = desc.frozen_phase_rad ? *desc.frozen_phase_rad + desc.phase_offset_rad
-                                       : desc.phase_offset_rad;
-  // The blend timeline runs in frames for paper, seconds otherwise.
-  f.timeline_scale = desc.model == Model::Paper ? clip.fps : 1.0;
-  f.timeline_lead = desc.model == Model::Paper ? 1.0 : 0.0;
   f.stroke_offset =
       joint_rotation(desc.model == Model::Natural ? desc.species.stroke_offset_rad : 0.0, 0, true);
+  // What pose() reads, together (PoseConstants).
+  PoseConstants& h = f.hot;
+  const Rig& rig = desc.species.rig;
+  h.head = rig.pivot[index(Part::Head)];
+  h.tail = rig.pivot[index(Part::Tail)];
+  h.left_shoulder = rig.pivot[index(Part::LeftArm1)];
+  h.right_shoulder = rig.pivot[index(Part::RightArm1)];
+  h.left_wrist_x = rig.pivot[index(Part::LeftArm2)].x;
+  h.right_wrist_x = rig.pivot[index(Part::RightArm2)].x;
+  h.arm2_length = rig.arm2_length;
+  h.stroke_w = f.stroke_offset.w;
+  h.stroke_z = f.stroke_offset.z;
+  // φ = 2π f τ + offset (spec §3); a frozen phase stops at its value.
+  h.phase_rate = desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz;
+  h.phase_base = desc.frozen_phase_rad ? *desc.frozen_phase_rad + desc.phase_offset_rad
+                                       : desc.phase_offset_rad;
+  // The blend timeline runs in frames for paper, seconds otherwise.
+  h.timeline_scale = desc.model == Model::Paper ? clip.fps : 1.0;
+  h.timeline_lead = desc.model == Model::Paper ? 1.0 : 0.0;
+  h.speed_mps = f.speed_mps;
+  h.model = desc.model;
+  h.in_place = desc.in_place;
   if (desc.model == Model::Natural) {
     // One second either side covers any shutter interval.
     f.bank_t0 = -1.0;
@@ -152,15 +167,29 @@ Pose pose(const Flight& f, double time) {
   // The record and the transforms are built in locals and the Pose made from
   // them, member by member, at the end: filling a default-constructed Pose
   // first would store its 600 bytes twice.
-  const Species& sp = f.desc.species;
-  const RouteSample r = sample_route(f, time);
+  const PoseConstants& h = f.hot;
+  // sample_route, its arc-length case written out on the constants above.
+  RouteSample r;
+  if (h.model != Model::Paper && !h.in_place) {
+    const Route& route = f.route;
+    const double s = h.speed_mps * time;
+    r.u = route.u_at_distance(s);
+    glm::dvec3 p, d;
+    route.position_and_derivative(r.u, p, d);
+    r.direction = travel_direction(route, r.u, d);
+    r.speed = h.speed_mps;
+    const double past = s < 0 ? s : std::max(0.0, s - route.length());
+    r.position = p + r.direction * past;
+  } else {
+    r = sample_route(f, time);
+  }
   // A unit vector's components cannot overflow: no need for hypot's care.
   const double horizontal =
       std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
   const double heading = heading_at(f.route, r.u, r.direction, horizontal);
   const double climb = climb_of(r.direction, horizontal);
   double bank = 0;  // keyframe: none
-  switch (f.desc.model) {
+  switch (h.model) {
     case Model::Paper:
       bank = paper_bank(f.route, r.u);
       break;
@@ -180,7 +209,7 @@ Pose pose(const Flight& f, double time) {
   }
 
   // Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f.
-  const double running = f.phase_rate * time + f.phase_base;
+  const double running = h.phase_rate * time + h.phase_base;
   // Reduced by a multiple of 2π rather than fmod (a slow exact remainder);
   // the difference is a rounding of 2π·n, 1e-14 rad after a thousand beats.
   double phase = running - kTwoPi * floor_of(running / kTwoPi);
@@ -191,13 +220,13 @@ Pose pose(const Flight& f, double time) {
 
   // The event in force and its blend weight α (spec §7, event_at): the
   // timeline runs in frames for paper, seconds otherwise.
-  const double position = time * f.timeline_scale;
+  const double position = time * h.timeline_scale;
   const auto it = std::upper_bound(f.events.begin(), f.events.end(), position,
                                    [](double t, const ModeEvent& ev) { return t < ev.start; });
   const int e = std::max(0, static_cast<int>(it - f.events.begin()) - 1);
   const ModeEvent& event = f.events[e];
   const double alpha =
-      e > 0 ? std::clamp(event.rate * (position - event.start + f.timeline_lead), 0.0, 1.0) : 1.0;
+      e > 0 ? std::clamp(event.rate * (position - event.start + h.timeline_lead), 0.0, 1.0) : 1.0;
   const bool blending = e > 0 && alpha < 1;
   const WingAngles target = wing_angles(event.target, ph.phi, ph.sin_phi, ph.cos_phi);
   const ArmJoints joints =
@@ -209,9 +238,8 @@ Pose pose(const Flight& f, double time) {
   }
 
   // Forward kinematics (spec §2): Body → Head, Tail, Arm1 → Arm2.
-  const Rig& rig = sp.rig;
   // The stroke offset is a rotation about Z: (w, 0, 0, z).
-  const glm::dquat arm1_left = z_rotation_times(f.stroke_offset.w, f.stroke_offset.z, joints.arm1);
+  const glm::dquat arm1_left = z_rotation_times(h.stroke_w, h.stroke_z, joints.arm1);
   // Where the heading is the direction's own (not borrowed from a nearby
   // point of a vertical stretch), the rotation comes from the direction.
   const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
@@ -219,19 +247,18 @@ Pose pose(const Flight& f, double time) {
   const glm::dvec3& origin = r.position;
   // Head and tail are fixed to the body: its rotation, at their pivots (the
   // product with an identity rotation would only cost time).
-  const glm::dvec3 head = body * rig.pivot[index(Part::Head)] + origin;
-  const glm::dvec3 tail = body * rig.pivot[index(Part::Tail)] + origin;
+  const glm::dvec3 head = body * h.head + origin;
+  const glm::dvec3 tail = body * h.tail + origin;
   // Each arm: Arm1 at the shoulder in Body's frame, Arm2 at the wrist, a
   // distance along Arm1's +X (−X on the right), the tip as far along Arm2's.
   const glm::dquat left1 = body * arm1_left;
-  const glm::dvec3 left1_at = body * rig.pivot[index(Part::LeftArm1)] + origin;
+  const glm::dvec3 left1_at = body * h.left_shoulder + origin;
   const glm::dquat left2 = left1 * joints.arm2;
-  const glm::dvec3 left2_at = rotate_x_axis(left1, rig.pivot[index(Part::LeftArm2)].x) + left1_at;
+  const glm::dvec3 left2_at = rotate_x_axis(left1, h.left_wrist_x) + left1_at;
   const glm::dquat right1 = body * mirror(arm1_left);
-  const glm::dvec3 right1_at = body * rig.pivot[index(Part::RightArm1)] + origin;
+  const glm::dvec3 right1_at = body * h.right_shoulder + origin;
   const glm::dquat right2 = right1 * mirror(joints.arm2);
-  const glm::dvec3 right2_at =
-      rotate_x_axis(right1, rig.pivot[index(Part::RightArm2)].x) + right1_at;
+  const glm::dvec3 right2_at = rotate_x_axis(right1, h.right_wrist_x) + right1_at;
 
   return Pose{
       BirdState{.time = time,
@@ -253,8 +280,8 @@ Pose pose(const Flight& f, double time) {
         {left2, left2_at},
         {right1, right1_at},
         {right2, right2_at}}},
-      rotate_x_axis(left2, rig.arm2_length) + left2_at,
-      rotate_x_axis(right2, -rig.arm2_length) + right2_at};
+      rotate_x_axis(left2, h.arm2_length) + left2_at,
+      rotate_x_axis(right2, -h.arm2_length) + right2_at};
 }
 
 }  // namespace wingbeat::motion

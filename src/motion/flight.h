@@ -74,27 +74,42 @@ struct ModeEvent {
   double rate = 0;  // blend_rate(flight, target): α per unit of the timeline
 };
 
-struct Flight {
-  FlightDesc desc;
-  Clip clip;
-  Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
-  double frequency_hz = 0;
+// What pose() reads of a Flight besides its tables, copied there by plan()
+// into a few adjacent cache lines: a flock's poses visit many flights in
+// turn, and each line they touch is a likely cache (and TLB) miss.
+struct PoseConstants {
+  // The rig's pivots (spec §2) in the parent's frame, and the wing lengths
+  // along ±X: the wrist's x in Arm1's frame, Arm2's reach to the tip.
+  glm::dvec3 head{0}, tail{0}, left_shoulder{0}, right_shoulder{0};
+  double left_wrist_x = 0, right_wrist_x = 0, arm2_length = 0;
+  // The stroke offset, a rotation about Z: (w, 0, 0, z).
+  double stroke_w = 1, stroke_z = 0;
+  // Phase (spec §3): φ = phase_rate·τ + phase_base, phase_rate = 2π·frequency
+  // (0 for a frozen phase), phase_base = the frozen phase + the offset.
+  double phase_rate = 0, phase_base = 0;
+  // The blend timeline's position = timeline_scale·τ (frames for paper), and
+  // what a blend's elapsed time adds (paper: the first frame shows one step).
+  double timeline_scale = 1, timeline_lead = 0;
   double speed_mps = 0;
+  Model model = Model::Natural;
+  bool in_place = false;
+};
+
+struct Flight {
+  PoseConstants hot;              // first: with the members below, pose()'s lines
   std::vector<ModeEvent> events;  // events[0] is the initial mode at start 0
   // natural: smoothed coordinated-turn bank sampled every bank_step seconds
   // from bank_t0 on.
   std::vector<double> bank_table;
   double bank_t0 = 0, bank_step = 1;
+  Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
+  FlightDesc desc;
+  Clip clip;
+  double frequency_hz = 0;
+  double speed_mps = 0;
   // The arm1 joint's fixed dihedral offset (natural: the species' stroke
   // offset, else none), the same at every instant.
   glm::dquat stroke_offset{1, 0, 0, 0};
-  // Constants of pose() that plan() works out once. Phase (spec §3):
-  // φ = phase_rate·τ + phase_base, phase_rate = 2π·frequency (0 for a frozen
-  // phase), phase_base = the frozen phase + the offset.
-  double phase_rate = 0, phase_base = 0;
-  // The blend timeline's position = timeline_scale·τ (frames for paper), and
-  // what a blend's elapsed time adds (paper: the first frame shows one step).
-  double timeline_scale = 1, timeline_lead = 0;
 };
 
 Flight plan(const FlightDesc& desc, const Clip& clip);

@@ -37,6 +37,7 @@ Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
         18;
     arc_[i + 1] = arc_[i] + len;
   }
+  length_ = arc_.back();
   build_inverse();
 }
 

@@ -50,7 +50,7 @@ class Route {
   }
 
   // Arc length, from a table built once (natural timing).
-  double length() const { return arc_.back(); }
+  double length() const { return length_; }
   double distance_at(double u) const;
   double u_at_distance(double s) const {
     if (s <= 0) return 0;
@@ -81,8 +81,9 @@ class Route {
   // inverse table below is built from and falls back on.
   double u_at_distance_searched(double s) const;
   void build_inverse();
+  // Members in the order a pose reads them (points, inverse table, its
+  // scale, the length), then the rest.
   std::vector<glm::dvec3> points_;
-  std::vector<double> arc_;  // arc length at u = i / (arc_.size() - 1)
   // The inverse, u(s), on cells of inverse_step_ metres: per cell the
   // quintic Hermite interpolant of u, du/ds and d²u/ds² at its two ends, as
   // polynomial coefficients in the cell-local f. It matches the searched
@@ -93,7 +94,10 @@ class Route {
     double c[6];
   };
   std::vector<InverseCell> inverse_;
-  double inverse_step_ = 1, inverse_scale_ = 1;  // metres per cell, and its reciprocal
+  double inverse_scale_ = 1;  // cells per metre
+  double length_ = 0;         // arc_.back()
+  std::vector<double> arc_;   // arc length at u = i / (arc_.size() - 1)
+  double inverse_step_ = 1;   // metres per cell
 };
 
 }  // namespace wingbeat::motion
