@@ -86,10 +86,11 @@ class Route {
   std::vector<glm::dvec3> points_;
   // The inverse, u(s), on cells of inverse_step_ metres: per cell the
   // quintic Hermite interpolant of u, du/ds and d²u/ds² at its two ends, as
-  // polynomial coefficients in the cell-local f. It matches the searched
-  // inverse to ~1e-13 where the route is smooth, from a table small enough to
-  // stay in cache (48 bytes a cell, a few dozen cells a segment). A NaN
-  // coefficient marks a cell where the search is used.
+  // polynomial coefficients in the cell-local f. build_inverse keeps a cell
+  // only where it matches the searched inverse within 1e-11 of u (a few
+  // 1e-12 on smooth routes), from a table small enough to stay in cache (48
+  // bytes a cell, 128 cells a segment). A NaN coefficient marks a cell where
+  // the search is used.
   struct InverseCell {
     double c[6];
   };

@@ -28,7 +28,7 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
 }
 
 // paper: u = τ / clip duration (uniform t); natural and keyframe: arc length
-// at the given speed. Inline: pose() keeps the sample in registers.
+// at the given speed. Inline, so that a caller keeps the sample in registers.
 [[gnu::always_inline]] inline RouteSample sample_route(const Flight& flight, double time) {
   const Route& route = flight.route;
   RouteSample r;
