@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <glm/geometric.hpp>
@@ -10,6 +11,7 @@
 #include "image/frame_reader.h"
 #include "image/frame_writer.h"
 #include "render/renderer.h"
+#include "render/sample_rays.h"
 
 using namespace wingbeat;
 
@@ -187,4 +189,34 @@ TEST(Render, MotionBlurredWingsCoverMorePixels) {
   EXPECT_GT(sharp, 20);
   EXPECT_GT(blurred, 1.3 * sharp) << "sharp " << sharp << " blurred " << blurred;
   std::printf("wing pixels: sharp %d, blurred %d\n", sharp, blurred);
+}
+
+TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
+  render::ShutterCameras cams;
+  cams.open = render::Camera::look_at({1, 2, 3}, {0, 1.5, -4}, {0, 1, 0}, 0.6, 16.0 / 9.0);
+  cams.close = render::Camera::look_at({1.3, 2.1, 2.6}, {0.2, 1.4, -4}, {0, 1, 0}, 0.6, 16.0 / 9.0);
+  render::IntegratorSettings st;
+  st.width = 97;
+  st.height = 45;
+  for (bool moving : {true, false})
+    for (bool blur : {true, false}) {
+      cams.moving = moving;
+      st.motion_blur = blur;
+      for (int y = 0; y < st.height; y += 11)
+        for (int x = 0; x < st.width; x += 8) {
+          const int count = std::min(8, st.width - x);
+          std::vector<render::PixelSampler> samplers;
+          for (int i = 0; i < count; ++i)
+            samplers.emplace_back(7u, 3u, std::uint32_t(x + i), std::uint32_t(y));
+          for (std::uint32_t s = 0; s < 5; ++s) {
+            render::Ray batch[8];
+            render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
+            for (int i = 0; i < count; ++i) {
+              const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);
+              ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(render::Ray)), 0)
+                  << x + i << ", " << y << ", " << s;
+            }
+          }
+        }
+    }
 }

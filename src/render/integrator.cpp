@@ -92,9 +92,8 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
     const int count = std::min(kLanes, x_end - x);
     for (int s = 0; s < spp; ++s) {
       const size_t first = item(x, count, s, 0);
-      for (int i = 0; i < count; ++i)
-        w.prim[first + i] =
-            primary_ray(cams, st, w.samplers[x - x0 + i], x + i, y, static_cast<std::uint32_t>(s));
+      primary_rays(cams, st, &w.samplers[x - x0], x, y, static_cast<std::uint32_t>(s), count,
+                   &w.prim[first]);
       world.intersect8(&w.prim[first], count, &w.hits[first]);
     }
   }
@@ -152,8 +151,9 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
 
 }  // namespace
 
-image::FrameImage integrate(const World& world, const ShutterCameras& camera, const Environment& env,
-                            const IntegratorSettings& st, RenderStats& stats) {
+image::FrameImage integrate(const World& world, const ShutterCameras& camera,
+                            const Environment& env, const IntegratorSettings& st,
+                            RenderStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   image::FrameImage img;
   img.width = st.width;
