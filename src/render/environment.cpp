@@ -43,15 +43,4 @@ glm::vec3 Environment::sky_radiance(const glm::vec3& dir) const {
   return albedo * irradiance / kPi;
 }
 
-float Environment::intersect_ground(const glm::vec3& org, const glm::vec3& dir) const {
-  if (!ground || dir.y >= 0 || org.y <= ground_height) return -1;
-  return (ground_height - org.y) / dir.y;
-}
-
-glm::vec3 Environment::ground_albedo(const glm::vec3& p) const {
-  if (!checker) return ground_color;
-  const auto cell = [&](float x) { return static_cast<long long>(std::floor(x / checker_size)); };
-  return ((cell(p.x) + cell(p.z)) & 1) ? ground_color2 : ground_color;
-}
-
 }  // namespace wingbeat::render

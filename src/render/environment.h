@@ -41,9 +41,17 @@ struct Environment {
     return glm::normalize(sun_direction * cos_t +
                           (sun_tangent * std::cos(phi) + sun_bitangent * std::sin(phi)) * sin_t);
   }
-  // Ground hit distance along a ray, or a negative number.
-  float intersect_ground(const glm::vec3& org, const glm::vec3& dir) const;
-  glm::vec3 ground_albedo(const glm::vec3& p) const;
+  // Ground hit distance along a ray, or a negative number. Inline, as
+  // ground_albedo: once per sample.
+  float intersect_ground(const glm::vec3& org, const glm::vec3& dir) const {
+    if (!ground || dir.y >= 0 || org.y <= ground_height) return -1;
+    return (ground_height - org.y) / dir.y;
+  }
+  glm::vec3 ground_albedo(const glm::vec3& p) const {
+    if (!checker) return ground_color;
+    const auto cell = [&](float x) { return static_cast<long long>(std::floor(x / checker_size)); };
+    return ((cell(p.x) + cell(p.z)) & 1) ? ground_color2 : ground_color;
+  }
 };
 
 // An orthonormal basis around n (Duff et al. 2017), no branches on n.
