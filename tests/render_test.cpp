@@ -220,3 +220,43 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
         }
     }
 }
+
+TEST(Render, BatchedShadowRaysMatchTheScalarOnesToTheBit) {
+  scene::SceneDesc sc = side_view();
+  sc.sun.angular_diameter_rad = 0.05;
+  const render::Environment env = render::Environment::from(sc);
+  std::vector<render::Lane> lanes(64);
+  std::vector<render::PixelSampler> samplers;
+  for (size_t i = 0; i < lanes.size(); ++i) {
+    samplers.emplace_back(1u, 2u, std::uint32_t(i), 7u);
+    const float a = 0.37f * float(i), b = 0.11f * float(i) - 3.0f;
+    lanes[i].hit = true;
+    lanes[i].position = {40.0f * std::sin(a), 0.5f * float(i), -3.0f * b};
+    lanes[i].surface.normal = i % 3 == 0
+                                  ? glm::vec3(0, 1, 0)
+                                  : glm::normalize(glm::vec3(std::cos(a) * std::cos(b), std::sin(b),
+                                                             std::sin(a) * std::cos(b)));
+  }
+  lanes[5].surface.normal = {0, 0, -1};
+  lanes[7].surface.normal = {0, -0.0f, 1};
+  for (int n = 1; n <= 4; ++n)
+    for (size_t first = 0; first + n <= lanes.size(); first += n)
+      for (std::uint32_t s = 0; s < 3; ++s) {
+        const render::Lane* lp[4];
+        const render::PixelSampler* sp[4];
+        std::uint32_t ss[4];
+        float times[4];
+        for (int i = 0; i < n; ++i)
+          lp[i] = &lanes[first + i], sp[i] = &samplers[first + i], ss[i] = s + i,
+          times[i] = 0.1f * float(i);
+        render::Ray sun[4], sky[4];
+        render::shadow_rays4(env, lp, sp, ss, times, n, sun, sky);
+        for (int i = 0; i < n; ++i) {
+          render::Ray one_sun, one_sky;
+          render::shadow_rays(env, lanes[first + i], samplers[first + i], ss[i], times[i], one_sun,
+                              one_sky);
+          ASSERT_EQ(std::memcmp(&one_sun, &sun[i], sizeof(render::Ray)), 0) << first + i;
+          ASSERT_EQ(std::memcmp(&one_sky, &sky[i], sizeof(render::Ray)), 0) << first + i;
+        }
+      }
+}

@@ -97,6 +97,19 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
       world.intersect8(&w.prim[first], count, &w.hits[first]);
     }
   }
+  // Lit items four at a time: shadow_rays4 does each batch's arithmetic in
+  // SSE lanes.
+  const Lane* batch_lane[4];
+  const PixelSampler* batch_sampler[4];
+  std::uint32_t batch_s[4];
+  float batch_time[4];
+  int batched = 0;
+  auto flush = [&] {
+    const size_t first = shadows - static_cast<size_t>(batched);
+    shadow_rays4(env, batch_lane, batch_sampler, batch_s, batch_time, batched, &w.sun[first],
+                 &w.sky[first]);
+    batched = 0;
+  };
   for (int x = x0; x < x_end; x += kLanes) {
     const int count = std::min(kLanes, x_end - x);
     for (int s = 0; s < spp; ++s)
@@ -105,11 +118,16 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
         w.shadow[k] = -1;
         if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
         w.shadow[k] = static_cast<int>(shadows);
-        shadow_rays(env, w.lanes[k], w.samplers[x - x0 + i], static_cast<std::uint32_t>(s),
-                    w.prim[k].time, w.sun[shadows], w.sky[shadows]);
+        batch_lane[batched] = &w.lanes[k];
+        batch_sampler[batched] = &w.samplers[x - x0 + i];
+        batch_s[batched] = static_cast<std::uint32_t>(s);
+        batch_time[batched] = w.prim[k].time;
+        ++batched;
         ++shadows;
+        if (batched == 4) flush();
       }
   }
+  if (batched > 0) flush();
   w.sun_blocked.resize(items);
   w.sky_blocked.resize(items);
   world.occluded_many(w.sun.data(), shadows, w.sun_blocked.data());

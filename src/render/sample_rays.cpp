@@ -3,6 +3,9 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
 
 namespace wingbeat::render {
 namespace {
@@ -108,6 +111,79 @@ void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
     return __builtin_cpu_supports("avx") != 0;
   }();
   (avx ? rays_avx : rays_sse2)(cams, st, samplers, x, y, s, count, out);
+}
+
+namespace {
+
+using F4 = float __attribute__((vector_size(16)));  // __m128, with + − × ÷
+
+[[gnu::always_inline]] inline F4 sqrt_ps(F4 v) {
+  return _mm_sqrt_ps(v);
+}
+// std::max(a, b) is (a < b) ? b : a, which is maxps(b, a).
+[[gnu::always_inline]] inline F4 max_of(F4 a, F4 b) {
+  return _mm_max_ps(b, a);
+}
+// glm::normalize: v · (1 / sqrt(v · v)).
+[[gnu::always_inline]] inline void normalize4f(F4& x, F4& y, F4& z) {
+  const F4 inv = 1.0f / sqrt_ps((x * x + y * y) + z * z);
+  x = x * inv, y = y * inv, z = z * inv;
+}
+
+}  // namespace
+
+void shadow_rays4(const Environment& env, const Lane* const* lane,
+                  const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
+                  int n, Ray* sun, Ray* sky) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
+  F4 px, py, pz, nx, ny, nz, u1x, u1y, u2x, u2y;
+  for (int l = 0; l < 4; ++l) {
+    const int k = std::min(l, n - 1);  // lanes past the end repeat the last one
+    const Lane& a = *lane[k];
+    px[l] = a.position.x, py[l] = a.position.y, pz[l] = a.position.z;
+    nx[l] = a.surface.normal.x, ny[l] = a.surface.normal.y, nz[l] = a.surface.normal.z;
+    const glm::vec2 u1 = sampler[k]->get2(s[k], 1), u2 = sampler[k]->get2(s[k], 2);
+    u1x[l] = u1.x, u1y[l] = u1.y, u2x[l] = u2.x, u2y[l] = u2.y;
+  }
+  const F4 zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
+  // offset_scale and the origin.
+  const auto fabs4 = [](F4 v) { return F4(_mm_andnot_ps(F4{-0.0f, -0.0f, -0.0f, -0.0f}, v)); };
+  const F4 m = max_of(max_of(fabs4(px), fabs4(py)), fabs4(pz));
+  const F4 off = 1e-4f * max_of(one, m * 0.1f);
+  const F4 ox = px + nx * off, oy = py + ny * off, oz = pz + nz * off;
+  // Environment::sample_sun.
+  const F4 cos_t = 1.0f - u1x * (1.0f - env.sun_cos_radius);
+  const F4 sin_t = sqrt_ps(max_of(zero, 1.0f - cos_t * cos_t));
+  const F4 phi1 = kTwoPi * u1y, phi2 = kTwoPi * u2y;
+  F4 c1, s1, c2, s2;
+  for (int l = 0; l < 4; ++l) {
+    c1[l] = std::cos(phi1[l]), s1[l] = std::sin(phi1[l]);
+    c2[l] = std::cos(phi2[l]), s2[l] = std::sin(phi2[l]);
+  }
+  const glm::vec3 &sd = env.sun_direction, &st = env.sun_tangent, &sb = env.sun_bitangent;
+  F4 sx = sd.x * cos_t + (st.x * c1 + sb.x * s1) * sin_t;
+  F4 sy = sd.y * cos_t + (st.y * c1 + sb.y * s1) * sin_t;
+  F4 sz = sd.z * cos_t + (st.z * c1 + sb.z * s1) * sin_t;
+  normalize4f(sx, sy, sz);
+  // sample_cosine_hemisphere, with basis().
+  const F4 r = sqrt_ps(u2x);
+  const F4 sign = F4(_mm_or_ps(_mm_and_ps(F4{-0.0f, -0.0f, -0.0f, -0.0f}, nz), one));
+  const F4 a = -1.0f / (sign + nz);
+  const F4 c = nx * ny * a;
+  const F4 tx = 1.0f + sign * nx * nx * a, ty = sign * c, tz = -sign * nx;
+  const F4 bx = c, by = sign + ny * ny * a, bz = -ny;
+  const F4 z = sqrt_ps(max_of(zero, 1.0f - u2x));
+  const F4 rc = r * c2, rs = r * s2;
+  F4 hx = (tx * rc + bx * rs) + nx * z;
+  F4 hy = (ty * rc + by * rs) + ny * z;
+  F4 hz = (tz * rc + bz * rs) + nz * z;
+  normalize4f(hx, hy, hz);
+  for (int l = 0; l < n; ++l) {
+    const glm::vec3 org(ox[l], oy[l], oz[l]);
+    sun[l] = {org, glm::vec3(sx[l], sy[l], sz[l]), 0, kInf, time[l]};
+    sky[l] = {org, glm::vec3(hx[l], hy[l], hz[l]), 0, kInf, time[l]};
+  }
 }
 
 }  // namespace wingbeat::render

@@ -86,4 +86,12 @@ inline void shadow_rays(const Environment& env, const Lane& l, const PixelSample
   sky = {org, sample_cosine_hemisphere(l.surface.normal, sampler.get2(s, 2)), 0, kInf, time};
 }
 
+// shadow_rays of n ≤ 4 lit lanes, to the bit: the same float operations
+// in the same order, four lanes per SSE instruction (the sines and cosines
+// still one lane at a time, from the same libm calls). sampler[i], s[i] and
+// time[i] belong to lane[i]; ray i goes to sun[i] and sky[i].
+void shadow_rays4(const Environment& env, const Lane* const* lane,
+                  const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
+                  int n, Ray* sun, Ray* sky);
+
 }  // namespace wingbeat::render
