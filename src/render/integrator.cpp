@@ -26,22 +26,67 @@ constexpr int kLanes = 8;  // pixels per primary packet
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+using F4 = float __attribute__((vector_size(16)));  // __m128, with + − × ÷
+
+// std::max(a, b) is (a < b) ? b : a, which is maxps(b, a).
+inline F4 max_of(F4 a, F4 b) {
+  return _mm_max_ps(b, a);
+}
+
 // Diffuse plus a soft normalised Blinn–Phong lobe under the sun, and the sky
-// seen along a cosine-weighted direction (its pdf cancels the cosine).
-glm::vec3 shade(const Environment& env, const Lane& l, const glm::vec3& wo, const glm::vec3& wsun,
-                bool sun_visible, const glm::vec3& wsky, bool sky_visible) {
-  const SurfaceHit& s = l.surface;
-  glm::vec3 c(0);
-  const float cos_sun = glm::dot(s.normal, wsun);
-  if (sun_visible && cos_sun > 0) {
-    const glm::vec3 h = glm::normalize(wsun + wo);
-    const float shininess = 2.0f / std::max(1e-3f, s.roughness * s.roughness) - 2.0f;
-    const float spec = s.specular * (shininess + 8) / (8 * kPi) *
-                       std::pow(std::max(0.0f, glm::dot(s.normal, h)), shininess);
-    c += (s.albedo / kPi + spec) * env.sun_irradiance * cos_sun;
+// seen along a cosine-weighted direction (its pdf cancels the cosine), for
+// n ≤ 4 lit samples: lane[i], wo[i] (towards the eye) … belong to sample i,
+// its colour goes to out[i]. Four lanes per SSE instruction, with the float
+// operations, their order and the powf calls of the one-sample version it
+// replaced (images unchanged to the bit).
+void shade4(const Environment& env, const Lane* const* lane, const glm::vec3* wo,
+            const glm::vec3* wsun, const unsigned char* sun_blocked, const glm::vec3* wsky,
+            const unsigned char* sky_blocked, int n, glm::vec3* out) {
+  F4 nx, ny, nz, ax, ay, az, spec, rough, sx, sy, sz, ox, oy, oz, ky;
+  for (int i = 0; i < 4; ++i) {
+    const int k = std::min(i, n - 1);  // lanes past the end repeat the last one
+    const SurfaceHit& h = lane[k]->surface;
+    nx[i] = h.normal.x, ny[i] = h.normal.y, nz[i] = h.normal.z;
+    ax[i] = h.albedo.x, ay[i] = h.albedo.y, az[i] = h.albedo.z;
+    spec[i] = h.specular, rough[i] = h.roughness;
+    sx[i] = wsun[k].x, sy[i] = wsun[k].y, sz[i] = wsun[k].z;
+    ox[i] = wo[k].x, oy[i] = wo[k].y, oz[i] = wo[k].z;
+    ky[i] = wsky[k].y;
   }
-  if (sky_visible) c += s.albedo * env.sky_radiance(wsky);
-  return c;
+  const F4 zero = {0, 0, 0, 0};
+  const F4 cos_sun = (nx * sx + ny * sy) + nz * sz;
+  F4 hx = sx + ox, hy = sy + oy, hz = sz + oz;
+  const F4 inv = 1.0f / F4(_mm_sqrt_ps((hx * hx + hy * hy) + hz * hz));
+  hx = hx * inv, hy = hy * inv, hz = hz * inv;
+  const F4 shininess = 2.0f / max_of(F4{1e-3f, 1e-3f, 1e-3f, 1e-3f}, rough * rough) - 2.0f;
+  const F4 lobe = spec * (shininess + 8) / (8 * kPi);
+  const F4 cos_h = max_of(zero, (nx * hx + ny * hy) + nz * hz);
+  bool lit[4];
+  F4 power = zero;
+  for (int i = 0; i < n; ++i) {
+    lit[i] = !sun_blocked[i] && cos_sun[i] > 0;
+    if (lit[i]) power[i] = std::pow(cos_h[i], shininess[i]);
+  }
+  const F4 sp = lobe * power;
+  const glm::vec3& e = env.sun_irradiance;
+  const F4 tx = ((ax / kPi + sp) * e.x) * cos_sun, ty = ((ay / kPi + sp) * e.y) * cos_sun,
+           tz = ((az / kPi + sp) * e.z) * cos_sun;
+  // Environment::sky_radiance: above the horizon per lane, below a constant.
+  const glm::vec3 dz = env.zenith - env.horizon, below = env.sky_radiance({0, -1, 0});
+  const F4 root = _mm_sqrt_ps(max_of(zero, ky));  // only read where ky ≥ 0
+  const F4 rx = env.horizon.x + dz.x * root, ry = env.horizon.y + dz.y * root,
+           rz = env.horizon.z + dz.z * root;
+  for (int i = 0; i < n; ++i) {
+    glm::vec3 c(0);
+    if (lit[i]) c += glm::vec3(tx[i], ty[i], tz[i]);
+    if (!sky_blocked[i]) {
+      const glm::vec3 sky = !env.sky     ? glm::vec3(0)
+                            : ky[i] >= 0 ? glm::vec3(rx[i], ry[i], rz[i])
+                                         : below;
+      c += lane[i]->surface.albedo * sky;
+    }
+    out[i] = c;
+  }
 }
 
 struct Pixel {
@@ -63,7 +108,9 @@ struct RowWork {
   std::vector<Ray> prim;
   std::vector<SurfaceHit> hits;
   std::vector<Lane> lanes;
-  std::vector<int> shadow;  // item → its sun and sky rays' index, −1 where it sees the sky
+  std::vector<int> shadow;       // item → its sun and sky rays' index, −1 where it sees the sky
+  std::vector<int> lit;          // the other way: shadow ray index → item
+  std::vector<glm::vec3> color;  // per shadow ray index: the sample's shaded colour
   std::vector<Ray> sun, sky;
   std::vector<unsigned char> sun_blocked, sky_blocked;
 };
@@ -83,6 +130,8 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
   w.shadow.resize(items);
   w.sun.resize(items);  // at most one of each per item; `shadows` are in use
   w.sky.resize(items);
+  w.lit.resize(items);
+  w.color.resize(items);
   size_t shadows = 0;
   // Item index of (pixel i of the run starting at x, sample s).
   auto item = [&](int x, int count, int s, int i) {
@@ -118,6 +167,7 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
         w.shadow[k] = -1;
         if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
         w.shadow[k] = static_cast<int>(shadows);
+        w.lit[shadows] = static_cast<int>(k);
         batch_lane[batched] = &w.lanes[k];
         batch_sampler[batched] = &w.samplers[x - x0 + i];
         batch_s[batched] = static_cast<std::uint32_t>(s);
@@ -133,6 +183,20 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
   world.occluded_many(w.sun.data(), shadows, w.sun_blocked.data());
   world.occluded_many(w.sky.data(), shadows, w.sky_blocked.data());
   rays += static_cast<double>(items + 2 * shadows);
+  for (size_t first = 0; first < shadows; first += 4) {
+    const int n = static_cast<int>(std::min<size_t>(4, shadows - first));
+    const Lane* lane[4];
+    glm::vec3 wo[4], wsun[4], wsky[4];
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(w.lit[first + i]);
+      lane[i] = &w.lanes[k];
+      wo[i] = -w.prim[k].dir;
+      wsun[i] = w.sun[first + i].dir;
+      wsky[i] = w.sky[first + i].dir;
+    }
+    shade4(env, lane, wo, wsun, &w.sun_blocked[first], wsky, &w.sky_blocked[first], n,
+           &w.color[first]);
+  }
 
   const float inv_spp = 1.0f / static_cast<float>(spp);
   for (int x = x0; x < x_end; x += kLanes) {
@@ -149,8 +213,7 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
           continue;
         }
         const size_t r = static_cast<size_t>(w.shadow[k]);
-        const glm::vec3 c = shade(env, l, -prim.dir, w.sun[r].dir, !w.sun_blocked[r], w.sky[r].dir,
-                                  !w.sky_blocked[r]);
+        const glm::vec3& c = w.color[r];
         // A NaN never reaches the film: a degenerate normal drops one sample.
         if (std::isfinite(c.r + c.g + c.b)) px.rgb += c * inv_spp;
         px.alpha += inv_spp;
