@@ -260,3 +260,24 @@ TEST(Render, BatchedShadowRaysMatchTheScalarOnesToTheBit) {
         }
       }
 }
+
+TEST(Render, SamplerPairsMatchTheirScalarFormula) {
+  auto fract = [](double x) {
+    const float f = static_cast<float>(x - static_cast<double>(static_cast<std::int64_t>(x)));
+    return f < 1.0f ? f : 0.0f;
+  };
+  constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;
+  for (std::uint32_t px = 0; px < 64; ++px) {
+    const render::PixelSampler sp(3u, 9u, px, 5u);
+    for (std::uint32_t pair = 0; pair < 5; ++pair) {
+      // The offsets as get2 draws them: sample −1 + 1 = 0 steps.
+      const glm::vec2 o = sp.get2(0xffffffffu, pair);
+      for (std::uint32_t s :
+           {0u, 1u, 2u, 15u, 16u, 255u, 65535u, 1000000u, (1u << 30) - 1, 1u << 30, 4000000000u}) {
+        const glm::vec2 g = sp.get2(s, pair);
+        const glm::vec2 want(fract(double(o.x) + a1 * (s + 1)), fract(double(o.y) + a2 * (s + 1)));
+        ASSERT_EQ(std::memcmp(&g, &want, sizeof g), 0) << px << " " << pair << " " << s;
+      }
+    }
+  }
+}

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <glm/vec2.hpp>
 
 namespace wingbeat::render {
@@ -52,6 +55,17 @@ class PixelSampler {
       const std::uint32_t r = hash_combine(key_, 2 * pair + 1);
       ox = to_unit_float(r), oy = to_unit_float(hash32(r));
     }
+#ifdef __SSE2__
+    // Both dimensions in one SSE2 register. fract's int64 truncation is the
+    // int32 one here: 0 ≤ ox + a·n < 2³¹ for n < 2³⁰.
+    if (sample < (1u << 30)) {
+      const double n = sample + 1;
+      const __m128d x = _mm_set_pd(oy + a2 * n, ox + a1 * n);
+      const __m128 f = _mm_cvtpd_ps(_mm_sub_pd(x, _mm_cvtepi32_pd(_mm_cvttpd_epi32(x))));
+      const float fx = _mm_cvtss_f32(f), fy = _mm_cvtss_f32(_mm_shuffle_ps(f, f, 1));
+      return {fx < 1.0f ? fx : 0.0f, fy < 1.0f ? fy : 0.0f};
+    }
+#endif
     return {fract(ox + a1 * (sample + 1)), fract(oy + a2 * (sample + 1))};
   }
   float get1(std::uint32_t sample, std::uint32_t dim) const {
