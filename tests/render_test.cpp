@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <glm/geometric.hpp>
@@ -10,6 +11,7 @@
 #include "image/frame_reader.h"
 #include "image/frame_writer.h"
 #include "render/renderer.h"
+#include "render/sample_rays.h"
 
 using namespace wingbeat;
 
@@ -187,4 +189,95 @@ TEST(Render, MotionBlurredWingsCoverMorePixels) {
   EXPECT_GT(sharp, 20);
   EXPECT_GT(blurred, 1.3 * sharp) << "sharp " << sharp << " blurred " << blurred;
   std::printf("wing pixels: sharp %d, blurred %d\n", sharp, blurred);
+}
+
+TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
+  render::ShutterCameras cams;
+  cams.open = render::Camera::look_at({1, 2, 3}, {0, 1.5, -4}, {0, 1, 0}, 0.6, 16.0 / 9.0);
+  cams.close = render::Camera::look_at({1.3, 2.1, 2.6}, {0.2, 1.4, -4}, {0, 1, 0}, 0.6, 16.0 / 9.0);
+  render::IntegratorSettings st;
+  st.width = 97;
+  st.height = 45;
+  for (bool moving : {true, false})
+    for (bool blur : {true, false}) {
+      cams.moving = moving;
+      st.motion_blur = blur;
+      for (int y = 0; y < st.height; y += 11)
+        for (int x = 0; x < st.width; x += 8) {
+          const int count = std::min(8, st.width - x);
+          std::vector<render::PixelSampler> samplers;
+          for (int i = 0; i < count; ++i)
+            samplers.emplace_back(7u, 3u, std::uint32_t(x + i), std::uint32_t(y));
+          for (std::uint32_t s = 0; s < 5; ++s) {
+            render::Ray batch[8];
+            render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
+            for (int i = 0; i < count; ++i) {
+              const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);
+              ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(render::Ray)), 0)
+                  << x + i << ", " << y << ", " << s;
+            }
+          }
+        }
+    }
+}
+
+TEST(Render, BatchedShadowRaysMatchTheScalarOnesToTheBit) {
+  scene::SceneDesc sc = side_view();
+  sc.sun.angular_diameter_rad = 0.05;
+  const render::Environment env = render::Environment::from(sc);
+  std::vector<render::Lane> lanes(64);
+  std::vector<render::PixelSampler> samplers;
+  for (size_t i = 0; i < lanes.size(); ++i) {
+    samplers.emplace_back(1u, 2u, std::uint32_t(i), 7u);
+    const float a = 0.37f * float(i), b = 0.11f * float(i) - 3.0f;
+    lanes[i].hit = true;
+    lanes[i].position = {40.0f * std::sin(a), 0.5f * float(i), -3.0f * b};
+    lanes[i].surface.normal = i % 3 == 0
+                                  ? glm::vec3(0, 1, 0)
+                                  : glm::normalize(glm::vec3(std::cos(a) * std::cos(b), std::sin(b),
+                                                             std::sin(a) * std::cos(b)));
+  }
+  lanes[5].surface.normal = {0, 0, -1};
+  lanes[7].surface.normal = {0, -0.0f, 1};
+  for (int n = 1; n <= 4; ++n)
+    for (size_t first = 0; first + n <= lanes.size(); first += n)
+      for (std::uint32_t s = 0; s < 3; ++s) {
+        const render::Lane* lp[4];
+        const render::PixelSampler* sp[4];
+        std::uint32_t ss[4];
+        float times[4];
+        for (int i = 0; i < n; ++i)
+          lp[i] = &lanes[first + i], sp[i] = &samplers[first + i], ss[i] = s + i,
+          times[i] = 0.1f * float(i);
+        render::Ray sun[4], sky[4];
+        render::shadow_rays4(env, lp, sp, ss, times, n, sun, sky);
+        for (int i = 0; i < n; ++i) {
+          render::Ray one_sun, one_sky;
+          render::shadow_rays(env, lanes[first + i], samplers[first + i], ss[i], times[i], one_sun,
+                              one_sky);
+          ASSERT_EQ(std::memcmp(&one_sun, &sun[i], sizeof(render::Ray)), 0) << first + i;
+          ASSERT_EQ(std::memcmp(&one_sky, &sky[i], sizeof(render::Ray)), 0) << first + i;
+        }
+      }
+}
+
+TEST(Render, SamplerPairsMatchTheirScalarFormula) {
+  auto fract = [](double x) {
+    const float f = static_cast<float>(x - static_cast<double>(static_cast<std::int64_t>(x)));
+    return f < 1.0f ? f : 0.0f;
+  };
+  constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;
+  for (std::uint32_t px = 0; px < 64; ++px) {
+    const render::PixelSampler sp(3u, 9u, px, 5u);
+    for (std::uint32_t pair = 0; pair < 5; ++pair) {
+      // The offsets as get2 draws them: sample −1 + 1 = 0 steps.
+      const glm::vec2 o = sp.get2(0xffffffffu, pair);
+      for (std::uint32_t s :
+           {0u, 1u, 2u, 15u, 16u, 255u, 65535u, 1000000u, (1u << 30) - 1, 1u << 30, 4000000000u}) {
+        const glm::vec2 g = sp.get2(s, pair);
+        const glm::vec2 want(fract(double(o.x) + a1 * (s + 1)), fract(double(o.y) + a2 * (s + 1)));
+        ASSERT_EQ(std::memcmp(&g, &want, sizeof g), 0) << px << " " << pair << " " << s;
+      }
+    }
+  }
 }

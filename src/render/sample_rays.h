@@ -39,6 +39,15 @@ inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
   return r;
 }
 
+// Sample `s` of the `count` (≤ 8) pixels x, x + 1, … of row y, sampler[i]
+// being pixel x + i's: primary_ray of each, to the bit (the same IEEE double
+// operations in the same order, no fused multiply-add), four pixels at a time
+// in packed doubles (AVX where the CPU has it, else pairs of SSE2). A moving
+// camera's ray costs three square roots and five divisions in a dependent
+// chain, which scalar code pays one pixel after the other.
+void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
+                  const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out);
+
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
 // whichever is nearer. False where it sees the sky.
 inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit,
@@ -76,5 +85,13 @@ inline void shadow_rays(const Environment& env, const Lane& l, const PixelSample
   sun = {org, env.sample_sun(sampler.get2(s, 1)), 0, kInf, time};
   sky = {org, sample_cosine_hemisphere(l.surface.normal, sampler.get2(s, 2)), 0, kInf, time};
 }
+
+// shadow_rays of n ≤ 4 lit lanes, to the bit: the same float operations
+// in the same order, four lanes per SSE instruction (the sines and cosines
+// still one lane at a time, from the same libm calls). sampler[i], s[i] and
+// time[i] belong to lane[i]; ray i goes to sun[i] and sky[i].
+void shadow_rays4(const Environment& env, const Lane* const* lane,
+                  const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
+                  int n, Ray* sun, Ray* sky);
 
 }  // namespace wingbeat::render
