@@ -168,21 +168,10 @@ Pose pose(const Flight& f, double time) {
   // them, member by member, at the end: filling a default-constructed Pose
   // first would store its 600 bytes twice.
   const PoseConstants& h = f.hot;
-  // sample_route, its arc-length case written out on the constants above.
-  RouteSample r;
-  if (h.model != Model::Paper && !h.in_place) {
-    const Route& route = f.route;
-    const double s = h.speed_mps * time;
-    r.u = route.u_at_distance(s);
-    glm::dvec3 p, d;
-    route.position_and_derivative(r.u, p, d);
-    r.direction = travel_direction(route, r.u, d);
-    r.speed = h.speed_mps;
-    const double past = s < 0 ? s : std::max(0.0, s - route.length());
-    r.position = p + r.direction * past;
-  } else {
-    r = sample_route(f, time);
-  }
+  // sample_route, its arc-length case on the constants above.
+  const RouteSample r = h.model != Model::Paper && !h.in_place
+                            ? sample_at_distance(f.route, h.speed_mps, time)
+                            : sample_route(f, time);
   // A unit vector's components cannot overflow: no need for hypot's care.
   const double horizontal =
       std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);

@@ -27,6 +27,23 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
   return travel_direction_by_differences(route, u);
 }
 
+// Arc-length timing (natural, keyframe): the point speed·τ metres along the
+// route, flying straight on along the end tangent past either end.
+[[gnu::always_inline]] inline RouteSample sample_at_distance(const Route& route, double speed_mps,
+                                                             double time) {
+  RouteSample r;
+  const double s = speed_mps * time;
+  r.u = route.u_at_distance(s);
+  glm::dvec3 p, d;
+  route.position_and_derivative(r.u, p, d);
+  r.direction = travel_direction(route, r.u, d);
+  r.speed = speed_mps;
+  const double past = s < 0 ? s : std::max(0.0, s - route.length());
+  r.on_route = past == 0;
+  r.position = p + r.direction * past;
+  return r;
+}
+
 // paper: u = τ / clip duration (uniform t); natural and keyframe: arc length
 // at the given speed. Inline, so that a caller keeps the sample in registers.
 [[gnu::always_inline]] inline RouteSample sample_route(const Flight& flight, double time) {
@@ -49,15 +66,7 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
     r.on_route = u == r.u;
     r.position = p + d * (u - r.u);
   } else {
-    const double s = flight.speed_mps * time;
-    r.u = route.u_at_distance(s);
-    glm::dvec3 p, d;
-    route.position_and_derivative(r.u, p, d);
-    r.direction = travel_direction(route, r.u, d);
-    r.speed = flight.speed_mps;
-    const double past = s < 0 ? s : std::max(0.0, s - route.length());
-    r.on_route = past == 0;
-    r.position = p + r.direction * past;
+    r = sample_at_distance(route, flight.speed_mps, time);
   }
   return r;
 }
