@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
 
@@ -48,7 +48,8 @@ int centre_frame(const scene::SceneDesc& sc) {
 }
 
 float id_at(const image::FrameImage& img, glm::dvec2 px) {
-  const int x = std::clamp(int(px.x), 0, img.width - 1), y = std::clamp(int(px.y), 0, img.height - 1);
+  const int x = std::clamp(int(px.x), 0, img.width - 1),
+            y = std::clamp(int(px.y), 0, img.height - 1);
   return img.id[size_t(y) * img.width + x];
 }
 
@@ -72,7 +73,8 @@ TEST(Render, BirdPixelsWhereTheForwardKinematicsProjectIt) {
   EXPECT_EQ(id_at(img, body), float(motion::index(motion::Part::Body) + 1));
   // Along each wing, halfway out on the hand wing, the pixel shows that wing.
   for (motion::Part part : {motion::Part::LeftArm2, motion::Part::RightArm2}) {
-    const double len = sc.birds[0].species.rig.arm2_length * (part == motion::Part::LeftArm2 ? 0.5 : -0.5);
+    const double len =
+        sc.birds[0].species.rig.arm2_length * (part == motion::Part::LeftArm2 ? 0.5 : -0.5);
     const glm::dvec3 mid = p.part_to_world[motion::index(part)].apply({len, 0, 0});
     glm::dvec2 px;
     ASSERT_TRUE(cam.project(mid, img.width, img.height, px));
@@ -81,7 +83,8 @@ TEST(Render, BirdPixelsWhereTheForwardKinematicsProjectIt) {
     float id = 0;
     for (int dy = -2; dy <= 2; ++dy)
       for (int dx = -2; dx <= 2; ++dx) id = std::max(id, id_at(img, px + glm::dvec2(dx, dy)));
-    EXPECT_GE(id, float(motion::index(motion::Part::LeftArm1) + 1)) << motion::part_name(part);  // a wing part
+    EXPECT_GE(id, float(motion::index(motion::Part::LeftArm1) + 1))
+        << motion::part_name(part);  // a wing part
   }
   // Where nothing is, the sky: top-left corner, no id, infinite depth, opaque sky.
   EXPECT_EQ(img.id[0], 0.0f);
@@ -108,14 +111,16 @@ TEST(Render, ShadowFallsOnTheGroundAwayFromTheSun) {
   const glm::dvec3 sun = sc.sun.direction();
   // The shadow of the body: from the bird away from the sun down to y = 0.
   const glm::dvec3 shadow = p.state.position - sun * (p.state.position.y / sun.y);
-  const glm::dvec3 mirror = {2 * p.state.position.x - shadow.x, 0, shadow.z};  // same spot, sun side
+  const glm::dvec3 mirror = {2 * p.state.position.x - shadow.x, 0,
+                             shadow.z};  // same spot, sun side
   ASSERT_LT(shadow.x, p.state.position.x);
   const render::Camera cam = r.camera_for_frame(frame);
   glm::dvec2 ps, pm;
   ASSERT_TRUE(cam.project(shadow, img.width, img.height, ps));
   ASSERT_TRUE(cam.project(mirror, img.width, img.height, pm));
   EXPECT_EQ(id_at(img, ps), 0.0f);  // ground there, not the bird
-  const float dark = luminance(img, int(ps.x), int(ps.y)), lit = luminance(img, int(pm.x), int(pm.y));
+  const float dark = luminance(img, int(ps.x), int(ps.y)),
+              lit = luminance(img, int(pm.x), int(pm.y));
   EXPECT_LT(dark, 0.6f * lit) << "shadow " << dark << " vs lit ground " << lit;
 }
 
@@ -139,7 +144,10 @@ TEST(Render, ExrCarriesNamedAovsWithPlausibleValues) {
   render::Renderer r(sc);
   render::FrameTiming t;
   const image::FrameImage img = r.render_frame(centre_frame(sc), t);
-  const std::filesystem::path dir = std::filesystem::path(std::getenv("WINGBEAT_TEST_TMP") ? std::getenv("WINGBEAT_TEST_TMP") : "/tmp") / "render_exr";
+  const std::filesystem::path dir =
+      std::filesystem::path(std::getenv("WINGBEAT_TEST_TMP") ? std::getenv("WINGBEAT_TEST_TMP")
+                                                             : "/tmp") /
+      "render_exr";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "f.0001.exr").string();
   image::write_frame(path, img, {});
@@ -174,15 +182,17 @@ TEST(Render, MotionBlurredWingsCoverMorePixels) {
     sc.birds[0].route_points = {{-2, 5, 0}, {-0.5, 5, 0}, {0.5, 5, 0}, {2, 5, 0}};
     sc.render.shutter = shutter;
     // Frame the bird where it is at frame 9, from 0.8 m behind and above.
-    const glm::dvec3 at = motion::pose(motion::plan(sc.birds[0], sc.clip), sc.clip.time_of_frame(9)).state.position;
+    const glm::dvec3 at =
+        motion::pose(motion::plan(sc.birds[0], sc.clip), sc.clip.time_of_frame(9)).state.position;
     sc.camera.look_at = at;
     sc.camera.position = at + glm::dvec3(0, 0.5, 0.6);
     render::Renderer r(sc);
     render::FrameTiming t;
     const image::FrameImage img = r.render_frame(9, t);  // mid route, sparrow beating 14 Hz
     int n = 0;
-    for (float id : img.id) n += id == float(motion::index(motion::Part::LeftArm2) + 1) ||
-                                 id == float(motion::index(motion::Part::RightArm2) + 1);
+    for (float id : img.id)
+      n += id == float(motion::index(motion::Part::LeftArm2) + 1) ||
+           id == float(motion::index(motion::Part::RightArm2) + 1);
     return n;
   };
   const int sharp = wing_pixels(0), blurred = wing_pixels(1.0);

@@ -14,7 +14,8 @@ Camera Camera::look_at(const glm::dvec3& eye, const glm::dvec3& target, const gl
   glm::dvec3 f = target - eye;
   c.forward = glm::length(f) > 1e-12 ? glm::normalize(f) : glm::dvec3(0, 0, -1);
   glm::dvec3 r = glm::cross(c.forward, up_hint);
-  if (glm::length(r) < 1e-9) r = glm::cross(c.forward, glm::dvec3(0, 0, 1));  // looking straight up/down
+  if (glm::length(r) < 1e-9)
+    r = glm::cross(c.forward, glm::dvec3(0, 0, 1));  // looking straight up/down
   c.right = glm::normalize(r);
   c.up = glm::cross(c.right, c.forward);
   c.tan_half_fov = std::tan(fov_rad / 2);
@@ -68,7 +69,8 @@ Camera auto_frame(const scene::CameraDesc& desc, const Bounds& b, double aspect)
   const double dist = 1.25 * std::max(width / 2 / (t * aspect), e.y / 2 / t) + depth / 2;
   const double elevation = 8.0 * std::numbers::pi / 180;
   const glm::dvec3 back = along_x ? glm::dvec3(0, 0, 1) : glm::dvec3(-1, 0, 0);
-  const glm::dvec3 eye = c + dist * (std::cos(elevation) * back + glm::dvec3(0, std::sin(elevation), 0));
+  const glm::dvec3 eye =
+      c + dist * (std::cos(elevation) * back + glm::dvec3(0, std::sin(elevation), 0));
   return Camera::look_at(eye, c, desc.up, desc.fov_rad, aspect);
 }
 
@@ -114,9 +116,11 @@ Camera camera_at(const scene::CameraDesc& desc, double time,
       // orbit step before the first.
       const double duration =
           flights.empty() ? 1.0 : flights[0].clip.frame_count / flights[0].clip.fps;
-      const double a = desc.orbit_start_rad + 2 * std::numbers::pi * desc.orbit_turns * time / duration;
-      const glm::dvec3 eye = desc.orbit_center + glm::dvec3(desc.orbit_radius * std::sin(a), desc.orbit_height,
-                                                             desc.orbit_radius * std::cos(a));
+      const double a =
+          desc.orbit_start_rad + 2 * std::numbers::pi * desc.orbit_turns * time / duration;
+      const glm::dvec3 eye =
+          desc.orbit_center + glm::dvec3(desc.orbit_radius * std::sin(a), desc.orbit_height,
+                                         desc.orbit_radius * std::cos(a));
       return Camera::look_at(eye, desc.orbit_center, desc.up, desc.fov_rad, aspect);
     }
   }

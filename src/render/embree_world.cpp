@@ -52,11 +52,13 @@ std::vector<glm::vec3> split_route(const std::vector<glm::vec3>& b) {
   for (size_t s = 0; s + 3 < b.size(); s += 3) {
     auto p = [&](float t) {
       const float m = 1 - t;
-      return m * m * m * b[s] + 3 * t * m * m * b[s + 1] + 3 * t * t * m * b[s + 2] + t * t * t * b[s + 3];
+      return m * m * m * b[s] + 3 * t * m * m * b[s + 1] + 3 * t * t * m * b[s + 2] +
+             t * t * t * b[s + 3];
     };
     auto d = [&](float t) {
       const float m = 1 - t;
-      return 3.0f * (m * m * (b[s + 1] - b[s]) + 2 * t * m * (b[s + 2] - b[s + 1]) + t * t * (b[s + 3] - b[s + 2]));
+      return 3.0f * (m * m * (b[s + 1] - b[s]) + 2 * t * m * (b[s + 2] - b[s + 1]) +
+                     t * t * (b[s + 3] - b[s + 2]));
     };
     const float h = 1.0f / kRouteSplit;
     for (int k = 0; k < kRouteSplit; ++k) {
@@ -361,7 +363,8 @@ struct World::Impl {
       const glm::uvec3 tri = p.mesh->triangles[prim];
       const float w = 1 - u - v;
       ns = w * p.mesh->normals[tri.x] + u * p.mesh->normals[tri.y] + v * p.mesh->normals[tri.z];
-      hit.albedo = w * p.mesh->colors[tri.x] + u * p.mesh->colors[tri.y] + v * p.mesh->colors[tri.z];
+      hit.albedo =
+          w * p.mesh->colors[tri.x] + u * p.mesh->colors[tri.y] + v * p.mesh->colors[tri.z];
       hit.specular = p.material.specular;
       hit.roughness = p.material.roughness;
       // Normals come back in the part's frame: rotate them by the part's

@@ -28,7 +28,8 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant)
     wd.birds.push_back(model.get());
     if (scene_.render.draw_route) {
       RouteCurve rc;
-      for (const glm::dvec3& p : flights_.back().route.control_points()) rc.control_points.emplace_back(p);
+      for (const glm::dvec3& p : flights_.back().route.control_points())
+        rc.control_points.emplace_back(p);
       rc.radius = static_cast<float>(scene_.render.route_radius);
       rc.control_polygon = scene_.render.draw_control_points;
       wd.routes.push_back(std::move(rc));
