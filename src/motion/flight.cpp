@@ -126,12 +126,13 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
                                  desc.position + heading_step(desc.heading_rad, 2),
                                  desc.position + heading_step(desc.heading_rad, 3)})
                           : Route::make(desc.route_kind, desc.route_points);
-  f.frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
-  f.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
-  f.events = choose_modes(f);
-  f.stroke_offset =
+  const double frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
+  // The arm1 joint's fixed dihedral offset (natural: the species' stroke
+  // offset, else none), the same at every instant.
+  const glm::dquat stroke_offset =
       joint_rotation(desc.model == Model::Natural ? desc.species.stroke_offset_rad : 0.0, 0, true);
-  // What pose() reads, together (PoseConstants).
+  // What pose() reads, together (PoseConstants); mode choice samples the
+  // route through it too, so it is filled first.
   PoseConstants& h = f.hot;
   const Rig& rig = desc.species.rig;
   h.head = rig.pivot[index(Part::Head)];
@@ -141,18 +142,19 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   h.left_wrist_x = rig.pivot[index(Part::LeftArm2)].x;
   h.right_wrist_x = rig.pivot[index(Part::RightArm2)].x;
   h.arm2_length = rig.arm2_length;
-  h.stroke_w = f.stroke_offset.w;
-  h.stroke_z = f.stroke_offset.z;
+  h.stroke_w = stroke_offset.w;
+  h.stroke_z = stroke_offset.z;
   // φ = 2π f τ + offset (spec §3); a frozen phase stops at its value.
-  h.phase_rate = desc.frozen_phase_rad ? 0.0 : kTwoPi * f.frequency_hz;
+  h.phase_rate = desc.frozen_phase_rad ? 0.0 : kTwoPi * frequency_hz;
   h.phase_base = desc.frozen_phase_rad ? *desc.frozen_phase_rad + desc.phase_offset_rad
                                        : desc.phase_offset_rad;
   // The blend timeline runs in frames for paper, seconds otherwise.
   h.timeline_scale = desc.model == Model::Paper ? clip.fps : 1.0;
   h.timeline_lead = desc.model == Model::Paper ? 1.0 : 0.0;
-  h.speed_mps = f.speed_mps;
+  h.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
   h.model = desc.model;
   h.in_place = desc.in_place;
+  f.events = choose_modes(f);
   if (desc.model == Model::Natural) {
     // One second either side covers any shutter interval.
     f.bank_t0 = -1.0;

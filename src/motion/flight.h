@@ -105,11 +105,6 @@ struct Flight {
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   FlightDesc desc;
   Clip clip;
-  double frequency_hz = 0;
-  double speed_mps = 0;
-  // The arm1 joint's fixed dihedral offset (natural: the species' stroke
-  // offset, else none), the same at every instant.
-  glm::dquat stroke_offset{1, 0, 0, 0};
 };
 
 Flight plan(const FlightDesc& desc, const Clip& clip);

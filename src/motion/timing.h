@@ -66,7 +66,7 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
     r.on_route = u == r.u;
     r.position = p + d * (u - r.u);
   } else {
-    r = sample_at_distance(route, flight.speed_mps, time);
+    r = sample_at_distance(route, flight.hot.speed_mps, time);
   }
   return r;
 }
