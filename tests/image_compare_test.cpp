@@ -17,6 +17,7 @@
 #include "image/compare_run.h"
 #include "image/compare_sequence.h"
 #include "image/frame_reader.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace wingbeat::image;
@@ -24,15 +25,7 @@ using namespace wingbeat::image;
 namespace {
 
 fs::path test_dir() {
-  const char* root = std::getenv("WINGBEAT_TEST_TMP");
-  const fs::path base =
-      root && *root ? fs::path(root) : fs::temp_directory_path() / "wingbeat-test";
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      base / "compare" / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return wingbeat::testing::test_case_dir("compare");
 }
 
 StoredImage image(int w, int h, std::vector<std::string> channels, float value = 0.5f) {

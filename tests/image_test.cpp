@@ -21,22 +21,15 @@
 #include "image/plot_axis.h"
 #include "image/progress.h"
 #include "image/text.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace wingbeat::image;
 
 namespace {
 
-// A fresh folder per test under $WINGBEAT_TEST_TMP (set by ctest).
 fs::path test_dir() {
-  const char* root = std::getenv("WINGBEAT_TEST_TMP");
-  const fs::path base =
-      root && *root ? fs::path(root) : fs::temp_directory_path() / "wingbeat-test";
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = base / "image" / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return wingbeat::testing::test_case_dir("image");
 }
 
 std::vector<std::string> listing(const fs::path& dir) {

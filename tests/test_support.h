@@ -1,6 +1,8 @@
-// Helpers shared by the tests that run the real `wingbeat` command.
+// Helpers shared by the tests: scratch folders, and running the real
+// `wingbeat` command.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -34,13 +36,20 @@ inline std::string source_path(const std::string& rel) {
   return std::string(WINGBEAT_SOURCE_DIR) + "/" + rel;
 }
 
-// A fresh, empty folder for one test.
+// A fresh, empty folder for one test, under $WINGBEAT_TEST_TMP (set by ctest).
 inline std::filesystem::path temp_dir(const std::string& name) {
   const char* base = std::getenv("WINGBEAT_TEST_TMP");
-  std::filesystem::path p = std::filesystem::path(base ? base : "/tmp/wingbeat-test") / name;
+  std::filesystem::path p =
+      std::filesystem::path(base && *base ? base : "/tmp/wingbeat-test") / name;
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+// temp_dir named after the running test: <group>/<Suite>.<Test>.
+inline std::filesystem::path test_case_dir(const std::string& group) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return temp_dir(group + "/" + info->test_suite_name() + "." + info->name());
 }
 
 inline std::string read_text(const std::filesystem::path& p) {

@@ -8,12 +8,7 @@ bin=$1 scratch=$3  # $2, the source dir, is not needed
 rm -rf "$scratch"
 mkdir -p "$scratch/in"
 work=$scratch/out
-failures=0
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib/report.sh"
 
 # A scene whose clip is 12 frames long, its length set on line 2.
 good=$scratch/in/good.toml
@@ -105,5 +100,4 @@ else
   echo "bad_input: running as root; the unreadable-file case is left to non-root runs"
 fi
 
-echo "bad_input: $failures failure(s)"
-((failures == 0))
+finish bad_input

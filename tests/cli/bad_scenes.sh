@@ -8,12 +8,8 @@ bin=$1 src=$2 scratch=$3
 rm -rf "$scratch"
 mkdir -p "$scratch"
 work=$scratch/out
-failures=0 checked=0
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib/report.sh"
+checked=0
 
 for scene in "$src"/tests/bad_scenes/*.toml; do
   name=$(basename "$scene")
@@ -45,5 +41,4 @@ for scene in "$src"/tests/bad_scenes/*.toml; do
 done
 
 ((checked >= 60)) || fail "only $checked runs; expected at least 30 bad scenes, each run twice"
-echo "bad_scenes: $checked runs, $failures failure(s)"
-((failures == 0))
+finish bad_scenes "$checked runs"

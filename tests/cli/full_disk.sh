@@ -10,11 +10,7 @@ bin=$(realpath "$1") scratch=$(realpath -m "$3")  # $2, the source dir, is not n
 rm -rf "$scratch"
 mkdir -p "$scratch"
 cd "$scratch" || exit 1
-failures=0
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib/report.sh"
 
 # PNG frames of about 60-90 KB: a 200 KiB disk holds two or three of them.
 cat >clip.toml <<'EOF'
@@ -80,5 +76,4 @@ fi
 rc=$?
 check_failed_write limited limited.log "File too large"
 
-echo "full_disk: $failures failure(s)"
-((failures == 0))
+finish full_disk

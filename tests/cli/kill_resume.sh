@@ -9,11 +9,7 @@ set -uo pipefail
 bin=$(realpath "$1") scratch=$(realpath -m "$3")  # $2, the source dir, is not needed
 rm -rf "$scratch"
 mkdir -p "$scratch"
-failures=0
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib/report.sh"
 
 # 12 frames of about 0.1 s each (Release; several times that under ASan), so
 # there is time to stop the render between frames and inside one.
@@ -146,5 +142,4 @@ for signal in INT TERM; do
   frames_match_reference "$dir" "after SIG$signal and --resume"
 done
 
-echo "kill_resume: $failures failure(s)"
-((failures == 0))
+finish kill_resume

@@ -8,12 +8,7 @@ bin=$1 scratch=$3  # $2, the source dir, is not needed
 rm -rf "$scratch"
 mkdir -p "$scratch/in"
 work=$scratch/out
-failures=0
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib/report.sh"
 
 scene=$scratch/in/scene.toml
 cat >"$scene" <<'EOF'
@@ -91,5 +86,4 @@ else
     fail "unwritable folder: exit $rc: $err"
 fi
 
-echo "preflight: $failures failure(s)"
-((failures == 0))
+finish preflight
