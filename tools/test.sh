@@ -14,9 +14,12 @@ ctest --test-dir build --output-on-failure -j "$jobs"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWINGBEAT_SANITIZE=ON
 cmake --build build-asan -j "$jobs"
 # tests/lsan.supp: leaks inside libraries (each with its reason), not ours.
+# Tests labelled real_tool drive outside programs (Blender, Slurm, the glTF
+# validator, Chromium): they check wingbeat's files, not its memory, and run
+# once, under the Release build above.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
-  ctest --test-dir build-asan --output-on-failure -j "$jobs"
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE real_tool
 
 if [ -f tests/fuzz/run.sh ]; then
   bash tests/fuzz/run.sh "${WINGBEAT_FUZZ_SECONDS:-60}"
