@@ -10,13 +10,13 @@
 #include <limits>
 #include <sstream>
 
-#include "image/compare.h"
-#include "image/compare_diff.h"
-#include "image/compare_image.h"
-#include "image/compare_json.h"
-#include "image/compare_run.h"
-#include "image/compare_sequence.h"
-#include "image/frame_reader.h"
+#include "frames/frame_reader.h"
+#include "regress/compare.h"
+#include "regress/compare_diff.h"
+#include "regress/compare_image.h"
+#include "regress/compare_json.h"
+#include "regress/compare_run.h"
+#include "regress/compare_sequence.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

@@ -13,14 +13,14 @@
 #include <limits>
 #include <numbers>
 
-#include "image/atomic_file.h"
-#include "image/frame_pattern.h"
-#include "image/frame_reader.h"
-#include "image/frame_writer.h"
-#include "image/plot.h"
-#include "image/plot_axis.h"
-#include "image/progress.h"
-#include "image/text.h"
+#include "app/progress.h"
+#include "figure/plot.h"
+#include "figure/plot_axis.h"
+#include "figure/text.h"
+#include "frames/atomic_file.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_reader.h"
+#include "frames/frame_writer.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

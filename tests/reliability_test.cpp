@@ -17,7 +17,7 @@
 #include "app/preflight.h"
 #include "app/scene_options.h"
 #include "app/stale_temps.h"
-#include "image/atomic_file.h"
+#include "frames/atomic_file.h"
 #include "scene/scene.h"
 #include "test_support.h"
 

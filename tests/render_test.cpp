@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <glm/geometric.hpp>
 
-#include "image/frame_reader.h"
-#include "image/frame_writer.h"
+#include "frames/frame_reader.h"
+#include "frames/frame_writer.h"
 #include "render/renderer.h"
 #include "render/sample_rays.h"
 

@@ -4,15 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <numeric>
 #include <set>
 
-#include "image/frame_reader.h"
-#include "image/panel_grid.h"
+#include "figure/panel_grid.h"
+#include "frames/frame_reader.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "test_support.h"
-#include <glm/geometric.hpp>
 
 using namespace wingbeat;
 using namespace wingbeat::testing;

@@ -11,8 +11,8 @@
 #include "app/motion_command.h"
 #include "app/render_command.h"
 #include "app/still_command.h"
-#include "image/plot.h"
-#include "image/text.h"
+#include "figure/plot.h"
+#include "figure/text.h"
 
 namespace wingbeat::app {
 

@@ -16,9 +16,9 @@
 #include "app/bench_result.h"
 #include "app/cli_error.h"
 #include "app/scene_options.h"
-#include "image/atomic_file.h"
-#include "image/frame_pattern.h"
-#include "image/frame_writer.h"
+#include "frames/atomic_file.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_writer.h"
 #include "render/bench_rays.h"
 #include "render/renderer.h"
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "app/bench_result.h"
-#include "image/json_text.h"
+#include "util/json_text.h"
 
 namespace wingbeat::app {
 namespace {

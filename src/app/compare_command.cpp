@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "app/cli_error.h"
-#include "image/atomic_file.h"
-#include "image/compare_json.h"
-#include "image/compare_run.h"
-#include "image/compare_text.h"
-#include "image/frame_pattern.h"
-#include "image/frame_reader.h"
+#include "frames/atomic_file.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_reader.h"
+#include "regress/compare_json.h"
+#include "regress/compare_run.h"
+#include "regress/compare_text.h"
 
 namespace wingbeat::app {
 namespace {

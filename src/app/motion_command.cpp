@@ -8,10 +8,10 @@
 
 #include "app/cli_error.h"
 #include "app/scene_options.h"
-#include "image/atomic_file.h"
-#include "image/frame_pattern.h"
-#include "image/plot.h"
-#include "image/write_error.h"
+#include "figure/plot.h"
+#include "frames/atomic_file.h"
+#include "frames/frame_pattern.h"
+#include "frames/write_error.h"
 #include "motion/record.h"
 
 namespace wingbeat::app {

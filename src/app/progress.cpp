@@ -1,4 +1,4 @@
-#include "image/progress.h"
+#include "app/progress.h"
 
 #include <unistd.h>
 

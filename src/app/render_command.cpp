@@ -7,15 +7,15 @@
 
 #include "app/cli_error.h"
 #include "app/preflight.h"
+#include "app/progress.h"
 #include "app/scene_options.h"
 #include "app/signals.h"
 #include "app/stale_temps.h"
-#include "image/frame_pattern.h"
-#include "image/frame_reader.h"
-#include "image/frame_writer.h"
-#include "image/preview.h"
-#include "image/progress.h"
-#include "image/write_error.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_reader.h"
+#include "frames/frame_writer.h"
+#include "frames/preview.h"
+#include "frames/write_error.h"
 #include "render/renderer.h"
 
 namespace wingbeat::app {

@@ -3,7 +3,7 @@
 #include <charconv>
 
 #include "app/cli_error.h"
-#include "image/frame_pattern.h"
+#include "frames/frame_pattern.h"
 #include "scene/scene.h"
 
 namespace wingbeat::app {

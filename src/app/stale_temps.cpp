@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <map>
 
-#include "image/atomic_file.h"
+#include "frames/atomic_file.h"
 
 namespace wingbeat::app {
 namespace fs = std::filesystem;

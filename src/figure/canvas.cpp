@@ -1,9 +1,9 @@
-#include "image/canvas.h"
+#include "figure/canvas.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "image/srgb.h"
+#include "frames/srgb.h"
 
 namespace wingbeat::image {
 namespace {

@@ -9,8 +9,8 @@
 #include <span>
 #include <vector>
 
-#include "image/frame_image.h"
-#include "image/text.h"
+#include "figure/text.h"
+#include "frames/frame_image.h"
 
 namespace wingbeat::image {
 

@@ -1,4 +1,4 @@
-#include "image/panel_grid.h"
+#include "figure/panel_grid.h"
 
 #include <OpenImageIO/imagebuf.h>
 
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "image/text.h"
+#include "figure/text.h"
 
 namespace wingbeat::image {
 namespace {

@@ -1,14 +1,14 @@
-#include "image/plot.h"
+#include "figure/plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "image/canvas.h"
-#include "image/frame_writer.h"
-#include "image/plot_axis.h"
-#include "image/plot_modes.h"
-#include "image/text.h"
+#include "figure/canvas.h"
+#include "figure/plot_axis.h"
+#include "figure/plot_modes.h"
+#include "figure/text.h"
+#include "frames/frame_writer.h"
 
 namespace wingbeat::image {
 namespace {

@@ -1,4 +1,4 @@
-#include "image/plot_axis.h"
+#include "figure/plot_axis.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "image/plot_modes.h"
+#include "figure/plot_modes.h"
 
 namespace wingbeat::image {
 

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <utility>
 
-#include "image/text.h"
+#include "figure/text.h"
 
 namespace wingbeat::image {
 

@@ -1,4 +1,4 @@
-#include "image/text.h"
+#include "figure/text.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/strutil.h>
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "image/text_symbols.h"
+#include "figure/text_symbols.h"
 
 namespace wingbeat::image {
 namespace {

@@ -1,4 +1,4 @@
-#include "image/text_symbols.h"
+#include "figure/text_symbols.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "image/text.h"
+#include "figure/text.h"
 
 namespace wingbeat::image {
 

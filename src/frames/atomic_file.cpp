@@ -1,4 +1,4 @@
-#include "image/atomic_file.h"
+#include "frames/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string_view>
 
-#include "image/write_error.h"
+#include "frames/write_error.h"
 
 namespace wingbeat::image {
 namespace fs = std::filesystem;

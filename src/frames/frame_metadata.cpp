@@ -1,4 +1,4 @@
-#include "image/frame_metadata.h"
+#include "frames/frame_metadata.h"
 
 #include <charconv>
 

@@ -1,4 +1,4 @@
-#include "image/frame_pattern.h"
+#include "frames/frame_pattern.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "image/frame_reader.h"
+#include "frames/frame_reader.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "image/srgb.h"
+#include "frames/srgb.h"
 
 namespace wingbeat::image {
 namespace {

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "image/frame_image.h"
-#include "image/frame_metadata.h"
+#include "frames/frame_image.h"
+#include "frames/frame_metadata.h"
 
 namespace wingbeat::image {
 

@@ -1,4 +1,4 @@
-#include "image/frame_writer.h"
+#include "frames/frame_writer.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -9,10 +9,10 @@
 #include <optional>
 #include <vector>
 
-#include "image/atomic_file.h"
-#include "image/frame_pattern.h"
-#include "image/frame_reader.h"
-#include "image/srgb.h"
+#include "frames/atomic_file.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_reader.h"
+#include "frames/srgb.h"
 
 #ifndef WINGBEAT_VERSION
 #error "WINGBEAT_VERSION must be defined by the build (CMake sets it from the project version)"

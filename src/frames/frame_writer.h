@@ -3,9 +3,9 @@
 
 #include <string>
 
-#include "image/frame_image.h"
-#include "image/frame_metadata.h"
-#include "image/write_error.h"
+#include "frames/frame_image.h"
+#include "frames/frame_metadata.h"
+#include "frames/write_error.h"
 
 namespace wingbeat::image {
 

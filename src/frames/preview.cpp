@@ -1,4 +1,4 @@
-#include "image/preview.h"
+#include "frames/preview.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -10,10 +10,10 @@
 #include <cstring>
 #include <filesystem>
 
-#include "image/atomic_file.h"
-#include "image/frame_pattern.h"
-#include "image/srgb.h"
-#include "image/write_error.h"
+#include "frames/atomic_file.h"
+#include "frames/frame_pattern.h"
+#include "frames/srgb.h"
+#include "frames/write_error.h"
 
 namespace wingbeat::image {
 namespace fs = std::filesystem;

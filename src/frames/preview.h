@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "image/frame_image.h"
+#include "frames/frame_image.h"
 
 namespace wingbeat::image {
 

@@ -1,4 +1,4 @@
-#include "image/srgb.h"
+#include "frames/srgb.h"
 
 #include <algorithm>
 #include <cmath>

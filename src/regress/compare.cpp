@@ -1,4 +1,4 @@
-#include "image/compare.h"
+#include "regress/compare.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "image/compare_image.h"
+#include "regress/compare_image.h"
 
 namespace wingbeat::image {
 

@@ -1,10 +1,10 @@
-#include "image/compare_diff.h"
+#include "regress/compare_diff.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "image/compare_display.h"
+#include "regress/compare_display.h"
 
 namespace wingbeat::image {
 namespace {

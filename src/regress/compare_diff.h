@@ -5,8 +5,8 @@
 #include <memory>
 #include <optional>
 
-#include "image/canvas.h"
-#include "image/compare.h"
+#include "figure/canvas.h"
+#include "regress/compare.h"
 
 namespace wingbeat::image {
 

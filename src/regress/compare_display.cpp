@@ -1,12 +1,12 @@
-#include "image/compare_display.h"
+#include "regress/compare_display.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "image/frame_pattern.h"
-#include "image/frame_writer.h"
-#include "image/srgb.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_writer.h"
+#include "frames/srgb.h"
 
 namespace wingbeat::image {
 namespace {

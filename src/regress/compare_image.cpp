@@ -1,11 +1,11 @@
-#include "image/compare_image.h"
+#include "regress/compare_image.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <filesystem>
 #include <memory>
 
-#include "image/frame_reader.h"
+#include "frames/frame_reader.h"
 
 namespace wingbeat::image {
 namespace {

@@ -1,10 +1,10 @@
-#include "image/compare_json.h"
+#include "regress/compare_json.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "image/compare_text.h"
-#include "image/json_text.h"
+#include "regress/compare_text.h"
+#include "util/json_text.h"
 
 namespace wingbeat::image {
 namespace {

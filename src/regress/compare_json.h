@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "image/compare_run.h"
+#include "regress/compare_run.h"
 
 namespace wingbeat::image {
 

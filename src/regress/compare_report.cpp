@@ -1,16 +1,16 @@
-#include "image/compare_report.h"
+#include "regress/compare_report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
-#include "image/atomic_file.h"
-#include "image/compare_diff.h"
-#include "image/compare_display.h"
-#include "image/compare_run.h"
-#include "image/compare_text.h"
-#include "image/write_error.h"
+#include "frames/atomic_file.h"
+#include "frames/write_error.h"
+#include "regress/compare_diff.h"
+#include "regress/compare_display.h"
+#include "regress/compare_run.h"
+#include "regress/compare_text.h"
 
 namespace fs = std::filesystem;
 

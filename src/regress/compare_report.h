@@ -6,8 +6,8 @@
 #include <map>
 #include <string>
 
-#include "image/canvas.h"
-#include "image/compare_image.h"
+#include "figure/canvas.h"
+#include "regress/compare_image.h"
 
 namespace wingbeat::image {
 

@@ -1,11 +1,11 @@
-#include "image/compare_run.h"
+#include "regress/compare_run.h"
 
 #include <memory>
 
-#include "image/compare_display.h"
-#include "image/compare_report.h"
-#include "image/frame_pattern.h"
-#include "image/frame_reader.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_reader.h"
+#include "regress/compare_display.h"
+#include "regress/compare_report.h"
 
 namespace wingbeat::image {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "image/compare.h"
-#include "image/compare_diff.h"
-#include "image/compare_sequence.h"
+#include "regress/compare.h"
+#include "regress/compare_diff.h"
+#include "regress/compare_sequence.h"
 
 namespace wingbeat::image {
 

@@ -1,4 +1,4 @@
-#include "image/compare_sequence.h"
+#include "regress/compare_sequence.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <set>
 
-#include "image/frame_pattern.h"
-#include "image/frame_reader.h"
+#include "frames/frame_pattern.h"
+#include "frames/frame_reader.h"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "image/compare_text.h"
+#include "regress/compare_text.h"
 
 #include <cmath>
 #include <cstdio>

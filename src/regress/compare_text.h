@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "image/compare_run.h"
+#include "regress/compare_run.h"
 
 namespace wingbeat::image {
 

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "image/frame_image.h"
+#include "frames/frame_image.h"
 #include "render/camera.h"
 #include "render/environment.h"
 #include "render/world.h"

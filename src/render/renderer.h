@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "frames/frame_image.h"
 #include "geometry/bird_mesh.h"
-#include "image/frame_image.h"
 #include "motion/flight.h"
 #include "render/camera.h"
 #include "render/environment.h"
