@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "render/raw_trace.h"
 #include "render/sample_rays.h"
 
 namespace wingbeat::render {
@@ -114,7 +115,7 @@ EmbreeLimit measure_embree_limit(Renderer& renderer, int frame, const LimitOptio
     k.rays = set.size();
     for (const Way& w : ways) {
       const double seconds =
-          renderer.world().time_raw_trace(set, w.how, options.threads, options.seconds_per_method);
+          time_raw_trace(renderer.world(), set, w.how, options.threads, options.seconds_per_method);
       k.methods.push_back({w.name, seconds > 0 ? double(set.size()) / seconds * 1e-6 : 0.0});
       if (k.methods.back().mrays > k.methods[k.best].mrays) k.best = k.methods.size() - 1;
     }

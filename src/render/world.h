@@ -1,6 +1,6 @@
 // The ray-tracing world: bird-part prototypes instanced per bird, the routes
-// as curves. All Embree code lives in embree_world.cpp; nothing here exposes
-// an Embree type.
+// as curves. All Embree code lives in the embree_*.cpp files; nothing here
+// exposes an Embree type.
 #pragma once
 
 #include <array>
@@ -21,6 +21,8 @@ struct Ray {
   float tfar = 1e30f;
   float time = 0.5f;  // position inside the shutter, [0, 1]
 };
+
+struct RawTrace;  // render/raw_trace.h
 
 struct SurfaceHit {
   enum class Kind { None, Bird, Route, ControlPoint };
@@ -44,17 +46,6 @@ struct RouteCurve {
 
 // One part's transform at each motion-blur time step.
 using PartSteps = std::vector<motion::RigidTransform>;
-
-// How the benchmark asks Embree itself to trace a set of rays: `width` rays
-// per call (1 = rtcIntersect1/rtcOccluded1; 4, 8, 16 = packets), or, with
-// `stream`, rtcIntersect1M/rtcOccluded1M over runs of rays.
-struct RawTrace {
-  enum class Query { Intersect, Occluded };
-  Query query = Query::Intersect;
-  int width = 8;
-  bool stream = false;
-  bool coherent = true;  // RTC_INTERSECT_CONTEXT_FLAG_COHERENT
-};
 
 struct WorldDesc {
   std::vector<const geometry::BirdModel*> birds;  // one per bird; models may be shared
@@ -86,17 +77,12 @@ class World {
   // something lies between rays[i].tnear and tfar.
   void occluded_many(const Ray* rays, size_t count, unsigned char* blocked) const;
 
-  // The best time, in seconds, that Embree alone takes to trace `rays` as
-  // `how` says on `threads` threads (0 = all), over passes lasting at least
-  // `min_seconds` together. The rays are laid out in Embree's structures and
-  // reset between passes outside the clock: only Embree's calls are timed.
-  double time_raw_trace(const std::vector<Ray>& rays, const RawTrace& how, int threads,
-                        double min_seconds) const;
-
   std::string embree_version() const;
   std::string isa() const;  // the ISA in use ("avx2", or "avx2 (auto)")
 
  private:
+  friend double time_raw_trace(const World& world, const std::vector<Ray>& rays,
+                               const RawTrace& how, int threads, double min_seconds);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,154 @@
+// World::Impl, shared by the three files that speak Embree (as Mitsuba
+// keeps its backend in scene_embree.inl): embree_world.cpp builds and
+// traces the scene, embree_parts.cpp is the bird parts' user geometry
+// (its callbacks and motion bounds), embree_raw_trace.cpp the benchmark's
+// raw tracing. Private to src/render: no header outside these includes it.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <glm/gtc/quaternion.hpp>
+#include <map>
+#include <vector>
+
+#include "render/world.h"
+
+namespace wingbeat::render {
+
+inline constexpr unsigned kInvalid = RTC_INVALID_GEOMETRY_ID;
+
+// One lane of an Embree ray structure: element i of a packet's arrays, or
+// the single ray's own field (RTCRay, RTCHit).
+template <class T>
+T& lane(T& field, int) {
+  return field;
+}
+template <class T, std::size_t N>
+T& lane(T (&field)[N], int i) {
+  return field[i];
+}
+
+// The one copy of a Ray into Embree's ray: lane i of RTCRay4/8/16 or the
+// RTCRay itself (i = 0). The id is the lane.
+template <class R>
+void copy_ray(R& r, int i, const Ray& ray) {
+  lane(r.org_x, i) = ray.org.x, lane(r.org_y, i) = ray.org.y, lane(r.org_z, i) = ray.org.z;
+  lane(r.dir_x, i) = ray.dir.x, lane(r.dir_y, i) = ray.dir.y, lane(r.dir_z, i) = ray.dir.z;
+  lane(r.tnear, i) = ray.tnear, lane(r.tfar, i) = ray.tfar, lane(r.time, i) = ray.time;
+  lane(r.mask, i) = ~0u, lane(r.flags, i) = 0, lane(r.id, i) = static_cast<unsigned>(i);
+}
+
+// A hit record (lane i) that says "nothing hit yet".
+template <class H>
+void clear_hit(H& h, int i) {
+  lane(h.geomID, i) = kInvalid;
+  lane(h.instID[0], i) = kInvalid;
+}
+
+// Each bird part is one primitive of a single user geometry, not an Embree
+// instance: Embree bounds a quaternion-interpolated instance by root-finding
+// on every corner of every time segment (about 0.7 ms per part at 5 time
+// steps, 5 s a frame for 1000 birds), and its motion-blur builder splits in
+// time. Here a part's bound is its box over the whole shutter (the step boxes
+// and the sag of the rotation arcs between them), the top level is a static
+// BVH rebuilt in about a millisecond, and the part's intersector interpolates
+// its transform at the ray's time exactly as Embree's instances do: rotation
+// by slerp (on the sphere, so a fast wing does not shrink), translation
+// linearly. The ray then goes into the part's prototype scene, built once.
+struct World::Impl {
+  RTCDevice device = nullptr;
+  RTCScene top = nullptr;
+  std::string isa;
+  int time_steps = 1;
+  int threads = 0;
+
+  struct Prototype {
+    RTCScene scene = nullptr;
+    const geometry::Mesh* mesh = nullptr;
+    geometry::Material material;
+    glm::vec3 lo{0}, hi{0};  // the mesh's box in the part's frame
+    float radius = 0;        // farthest corner of that box from the pivot
+  };
+  std::vector<Prototype> prototypes;
+
+  struct Instance {
+    int bird = 0, part = 0, prototype = 0;
+  };
+  std::vector<Instance> instances;  // primitive ID = index (bird * 7 + part)
+  RTCGeometry parts = nullptr;      // the user geometry of all instances
+  unsigned parts_id = 0;
+
+  // Per instance and time step, the part's transform in float, each
+  // quaternion on the same hemisphere as the step before it.
+  std::vector<glm::quat> rotation;
+  std::vector<glm::vec3> translation;
+  // Per instance and time segment: the slerp angle θ and 1/sin θ (θ = 0:
+  // no rotation in the segment).
+  std::vector<glm::vec2> slerp;
+  std::vector<RTCBounds> bounds;  // per instance, over the whole shutter
+
+  struct Curve {
+    glm::vec3 color;
+    SurfaceHit::Kind kind;
+  };
+  std::map<unsigned, Curve> curves;  // geometry ID → route drawing
+
+  ~Impl() {
+    if (parts) rtcReleaseGeometry(parts);
+    for (Prototype& p : prototypes) rtcReleaseScene(p.scene);
+    if (top) rtcReleaseScene(top);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  // The part's transform (part → world) at shutter position `time` ∈ [0, 1],
+  // interpolated as Embree interpolates a quaternion-decomposed instance.
+  void transform_at(unsigned inst, float time, glm::quat& q, glm::vec3& t) const {
+    const size_t base = static_cast<size_t>(inst) * time_steps;
+    const int segments = time_steps - 1;
+    if (segments == 0) {
+      q = rotation[base];
+      t = translation[base];
+      return;
+    }
+    const float x = std::clamp(time, 0.0f, 1.0f) * static_cast<float>(segments);
+    const int s = std::min(static_cast<int>(x), segments - 1);
+    const float f = x - static_cast<float>(s);
+    const glm::quat& q0 = rotation[base + s];
+    const glm::quat& q1 = rotation[base + s + 1];
+    const glm::vec2 k = slerp[static_cast<size_t>(inst) * segments + s];
+    if (k.x > 0) {
+      const float a = std::sin((1 - f) * k.x) * k.y, b = std::sin(f * k.x) * k.y;
+      q = glm::quat(a * q0.w + b * q1.w, a * q0.x + b * q1.x, a * q0.y + b * q1.y,
+                    a * q0.z + b * q1.z);
+    } else {
+      q = q0;
+    }
+    const glm::vec3& t0 = translation[base + s];
+    t = t0 + (translation[base + s + 1] - t0) * f;
+  }
+
+  static void part_bounds(const RTCBoundsFunctionArguments* args);
+
+  // The part's prototype scene and the ray in the part's frame.
+  const Prototype& local_ray(unsigned inst, RTCRayN* rays, unsigned n, unsigned i,
+                             RTCRay& out) const;
+
+  static void part_intersect(const RTCIntersectFunctionNArguments* args);
+
+  static void part_occluded(const RTCOccludedFunctionNArguments* args);
+
+  // Steps, slerp angles and shutter box of instance `inst` from its poses.
+  void set_motion(unsigned inst, const PartSteps& steps);
+
+  Prototype build_prototype(const geometry::Mesh& mesh, const geometry::Material& material);
+
+  void add_route(const RouteCurve& r, unsigned id);
+
+  void resolve(unsigned geom, unsigned inst, unsigned prim, float u, float v, glm::vec3 ng,
+               const Ray& ray, float t, SurfaceHit& hit) const;
+};
+
+}  // namespace wingbeat::render
