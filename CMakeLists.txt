@@ -15,6 +15,7 @@ option(WINGBEAT_FUZZ "Build the libFuzzer scene target (needs clang)" OFF)
 find_package(glm REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
+find_package(GIF REQUIRED)  # giflib: per-frame delays of the GIF preview
 # Debian's OpenImageIO config lists /usr/include/opencv4 even without OpenCV
 # installed; keep only include folders that exist.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -71,7 +72,7 @@ endfunction()
 wingbeat_module(motion glm::glm)
 wingbeat_module(geometry wingbeat_motion)
 wingbeat_module(scene wingbeat_motion wingbeat_toml)
-wingbeat_module(image wingbeat_motion OpenImageIO::OpenImageIO)
+wingbeat_module(image wingbeat_motion OpenImageIO::OpenImageIO GIF::GIF)
 wingbeat_module(render wingbeat_geometry wingbeat_image embree TBB::tbb Threads::Threads)
 wingbeat_module(app wingbeat_render wingbeat_scene wingbeat_image CLI11::CLI11)
 

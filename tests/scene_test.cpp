@@ -71,8 +71,10 @@ TEST(Scene, MinimalSceneHasDefaults) {
   EXPECT_EQ(s.birds[0].route_points.size(), 4u);
   EXPECT_EQ(s.birds[0].speed_mps, 0);  // 0 = the species' cruise speed
   EXPECT_FALSE(s.birds[0].frequency_hz.has_value());
-  EXPECT_EQ(s.camera.mode, CameraDesc::Mode::Fixed);
-  EXPECT_TRUE(s.camera.auto_frame);
+  // No [camera]: follow the first bird at the offset scaled to its span.
+  EXPECT_EQ(s.camera.mode, CameraDesc::Mode::Follow);
+  EXPECT_EQ(s.camera.follow_bird, 0);
+  EXPECT_FALSE(s.camera.follow_offset.has_value());
   EXPECT_NEAR(s.camera.fov_rad, 40 * kDeg, 1e-12);
   EXPECT_EQ(s.render.width, 960);
   EXPECT_EQ(s.render.height, 540);
@@ -383,6 +385,35 @@ TEST(Scene, FollowCameraNeedsAnExistingBird) {
   EXPECT_EQ(s.camera.follow_bird, 1);
   EXPECT_ERROR(kBird + "[camera]\nmode = \"follow\"\nbird = 1\n",
                ":5:8: error: camera.bird: no bird 1; the scene has 1 (0 to 0)");
+}
+
+// Issue 19: a bird flapping in place has no route; the orbit's default
+// centre is where it stands (it was the origin, at ground level).
+TEST(Scene, OrbitCameraCentresOnBirdsInPlace) {
+  const SceneDesc s = parse_scene(
+      "[[bird]]\nposition = [0, 1.5, 0]\n[camera]\nmode = \"orbit\"\nradius = 3.5\n", "t.toml");
+  EXPECT_EQ(s.camera.orbit_center, glm::dvec3(0, 1.5, 0));
+  const SceneDesc two = parse_scene(kBird +
+                                        "[[bird]]\nposition = [4, 2, 40]\n[camera]\n"
+                                        "mode = \"orbit\"\nradius = 3.5\n",
+                                    "t.toml");
+  EXPECT_EQ(two.camera.orbit_center, glm::dvec3(2, 1, 20));  // route [0,0,0..30] and [4,2,40]
+}
+
+// Issue 19: a paper bird (5 s whatever the route) set against a natural one
+// made the natural bird run off its route for the rest of the clip; the
+// natural bird's flight decides.
+TEST(Scene, NaturalBirdsDecideTheDerivedDuration) {
+  const std::string natural =
+      "[[bird]]\nmodel = \"natural\"\nspeed = 10\nroute = [[0,0,0],[0,0,10],[0,0,20],[0,0,35]]\n";
+  const std::string paper =
+      "[[bird]]\nmodel = \"paper\"\nroute = [[0,0,0],[0,0,10],[0,0,20],[0,0,35]]\n";
+  const SceneDesc s = parse_scene(paper + natural, "p.toml");
+  EXPECT_TRUE(s.duration_derived);
+  EXPECT_EQ(s.clip.frame_count, 84);  // 35 m at 10 m/s = 3.5 s at 24 fps
+  const SceneDesc in_place = parse_scene("[[bird]]\nposition = [0, 1, 0]\n" + natural, "q.toml");
+  EXPECT_EQ(in_place.clip.frame_count, 84);
+  EXPECT_EQ(parse_scene(paper, "r.toml").clip.frame_count, 120);  // paper alone: 5 s
 }
 
 TEST(Scene, OrbitCameraCentresOnTheRoutes) {

@@ -7,6 +7,7 @@
 
 #include "app/bench_command.h"
 #include "app/cli_error.h"
+#include "app/cli_suggest.h"
 #include "app/compare_command.h"
 #include "app/motion_command.h"
 #include "app/render_command.h"
@@ -30,7 +31,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "wingbeat: error: %s\n", e.what());
+    std::fprintf(stderr, "wingbeat: error: %s\n", with_suggestions(app, e).c_str());
     return kBadInput;
   }
   try {

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "app/cli_error.h"
+#include "app/preflight.h"
 #include "app/scene_options.h"
 #include "image/atomic_file.h"
 #include "image/frame_pattern.h"
@@ -88,13 +89,14 @@ int run_motion(const MotionArgs& args) {
   const scene::SceneDesc sc = load_scene_or_throw(args.scene);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const size_t plot_bird = find_bird(sc, args.bird);
+  // Bad output paths are bad arguments: exit 2 before any work, as render does.
+  if (!args.plot.empty() && image::output_format(args.plot) != "png")
+    throw UsageError("--plot: expected a .png file, got '" + args.plot + "'");
+  if (!args.csv.empty()) check_output_folder(args.csv);
+  if (!args.plot.empty()) check_output_folder(args.plot);
   std::vector<motion::Flight> flights;
   for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
   try {
-    if (!args.plot.empty()) {
-      if (image::output_format(args.plot) != "png")
-        throw UsageError("--plot: expected a .png file, got '" + args.plot + "'");
-    }
     if (args.csv.empty() && args.plot.empty()) {
       std::cout << csv_text(sc, flights, frames);
       return kOk;

@@ -17,6 +17,7 @@
 #include "image/progress.h"
 #include "image/write_error.h"
 #include "render/renderer.h"
+#include "scene/output_pattern.h"
 
 namespace wingbeat::app {
 namespace {
@@ -99,6 +100,8 @@ int run_render(const RenderArgs& args) {
     if (!image::output_format(*args.out))
       throw UsageError("--out: unknown image format '" + *args.out +
                        "' (use .exr, .png, .tif or .jpg)");
+    if (const std::string why = scene::pattern_problem(*args.out); !why.empty())
+      throw UsageError("--out: " + why);  // the rule of output.pattern
     sc.output.pattern = *args.out;
   }
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
@@ -118,6 +121,7 @@ int run_render(const RenderArgs& args) {
     } catch (const image::PreviewError& e) {
       throw UsageError(e.what());
     }
+    check_output_folder(*args.preview);  // before the first frame, not after the last
     const double scale = std::min(1.0, double(kPreviewWidth) / sc.render.width);
     memory.preview_frames = static_cast<int>(frames.size());
     memory.preview_width = std::max(1, static_cast<int>(sc.render.width * scale));

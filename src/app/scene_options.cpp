@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "app/cli_error.h"
+#include "app/scene_warnings.h"
 #include "image/frame_pattern.h"
 #include "scene/scene.h"
 
@@ -64,6 +65,22 @@ void QualityFlags::apply(scene::SceneDesc& scene) const {
   }
 }
 
+namespace {
+
+// Where the clip's length comes from, so a wrong frame can be put right in
+// whichever place is wrong.
+std::string clip_length_source(const scene::SceneDesc& scene) {
+  if (scene.duration_derived)
+    return " (the clip lasts as long as its slowest bird's flight; " + scene.path + ")";
+  std::string where = scene.path;
+  if (scene.clip_pos.known())
+    where +=
+        ":" + std::to_string(scene.clip_pos.line) + ":" + std::to_string(scene.clip_pos.column);
+  return " (the clip's length is set at " + where + ")";
+}
+
+}  // namespace
+
 std::vector<int> frames_or_throw(const scene::SceneDesc& scene,
                                  const std::optional<std::string>& spec) {
   const int last = scene.clip.frame_count;
@@ -71,29 +88,29 @@ std::vector<int> frames_or_throw(const scene::SceneDesc& scene,
     return image::parse_frame_spec(spec.value_or("1-" + std::to_string(last)), 1, last);
   } catch (const image::FrameSpecError& e) {
     std::string message = std::string("--frames: ") + e.what();
-    // Say where the clip's length comes from, so a wrong range can be put
-    // right in whichever place is wrong.
-    if (message.find("outside the clip") != std::string::npos) {
-      if (scene.duration_derived) {
-        message += " (the clip lasts as long as its slowest bird's flight; " + scene.path + ")";
-      } else {
-        std::string where = scene.path;
-        if (scene.clip_pos.known())
-          where += ":" + std::to_string(scene.clip_pos.line) + ":" +
-                   std::to_string(scene.clip_pos.column);
-        message += " (the clip's length is set at " + where + ")";
-      }
-    }
+    if (message.find("outside the clip") != std::string::npos) message += clip_length_source(scene);
     throw UsageError(message);
   }
 }
 
+int frame_or_throw(const scene::SceneDesc& scene, int frame, const std::string& flag) {
+  const int last = scene.clip.frame_count;
+  if (frame < 1 || frame > last)
+    throw UsageError(flag + ": frame " + std::to_string(frame) +
+                     " is outside the clip's frames 1-" + std::to_string(last) +
+                     clip_length_source(scene));
+  return frame;
+}
+
 scene::SceneDesc load_scene_or_throw(const std::string& path) {
+  scene::SceneDesc scene;
   try {
-    return scene::load_scene(path);
+    scene = scene::load_scene(path);
   } catch (const scene::SceneError& e) {
     throw UsageError(e.what());
   }
+  print_scene_warnings(scene);
+  return scene;
 }
 
 }  // namespace wingbeat::app

@@ -33,7 +33,12 @@ std::optional<std::pair<long long, long long>> parse_resolution(const std::strin
 std::vector<int> frames_or_throw(const scene::SceneDesc& scene,
                                  const std::optional<std::string>& spec);
 
-// Loads a scene, turning every SceneError into a UsageError.
+// `frame` when it is one of the clip's frames; otherwise the UsageError
+// frames_or_throw gives, under the name `flag` ("--frame").
+int frame_or_throw(const scene::SceneDesc& scene, int frame, const std::string& flag);
+
+// Loads a scene, turning every SceneError into a UsageError, and prints its
+// warnings (app/scene_warnings.h) to stderr.
 scene::SceneDesc load_scene_or_throw(const std::string& path);
 
 }  // namespace wingbeat::app

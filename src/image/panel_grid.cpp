@@ -8,12 +8,15 @@
 #include <stdexcept>
 
 #include "image/text.h"
+#include "image/text_fit.h"
 
 namespace wingbeat::image {
 namespace {
 
 constexpr float kBackground = 0.012f;  // linear: a dark grey that does not compete
-constexpr int kLineHeight = kLabelSize + 6;
+int line_height(int label_size) {
+  return label_size + 6;
+}
 
 OIIO::ImageBuf to_buffer(const FrameImage& img) {
   OIIO::ImageBuf buf(OIIO::ImageSpec(img.width, img.height, 4, OIIO::TypeDesc::FLOAT));
@@ -34,10 +37,13 @@ GridLayout grid_layout(int count, int panel_w, int panel_h, int label_lines, int
   g.columns = columns > 0 ? std::min(columns, count)
                           : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count))));
   g.rows = (count + g.columns - 1) / g.columns;
-  const int label_h = label_lines * kLineHeight + (label_lines > 0 ? 4 : 0);
-  const int title_h = title ? kTitleSize + 2 * kGridMargin : 0;
-  const int cell_w = panel_w + kGridMargin, cell_h = panel_h + label_h + kGridMargin;
+  g.label_size = label_size_for(panel_w);
+  const int cell_w = panel_w + kGridMargin;
   g.width = g.columns * cell_w + kGridMargin;
+  g.title_size = title_size_for(g.width);
+  const int label_h = label_lines * line_height(g.label_size) + (label_lines > 0 ? 4 : 0);
+  const int title_h = title ? g.title_size + 2 * kGridMargin : 0;
+  const int cell_h = panel_h + label_h + kGridMargin;
   g.height = title_h + g.rows * cell_h + kGridMargin;
   g.title = {kGridMargin, kGridMargin, g.width - 2 * kGridMargin, title_h};
   for (int i = 0; i < count; ++i) {
@@ -80,13 +86,16 @@ FrameImage compose_grid(const std::vector<Panel>& panels, int columns, const std
   const Rgb ink = {0.9f, 0.9f, 0.9f}, title_ink = {1, 1, 1};
   for (size_t i = 0; i < panels.size(); ++i) {
     const PanelRect& box = g.label_boxes[i];
+    const int lh = line_height(g.label_size);
     for (size_t l = 0; l < panels[i].labels.size(); ++l)
-      draw_text(buf, box.x + 2, box.y + 4 + int(l) * kLineHeight + kLineHeight / 2, panels[i].labels[l],
-                kLabelSize, ink, Align::Left, Anchor::Middle);
+      draw_text(buf, box.x + 2, box.y + 4 + int(l) * lh + lh / 2,
+                fit_text(panels[i].labels[l], g.label_size, box.width - 4), g.label_size, ink,
+                Align::Left, Anchor::Middle);
   }
   if (!title.empty())
-    draw_text(buf, g.title.x, g.title.y + g.title.height / 2 - kGridMargin / 2, title, kTitleSize,
-              title_ink, Align::Left, Anchor::Middle);
+    draw_text(buf, g.title.x, g.title.y + g.title.height / 2 - kGridMargin / 2,
+              fit_text(title, g.title_size, g.title.width), g.title_size, title_ink, Align::Left,
+              Anchor::Middle);
   from_buffer(buf, out);
   return out;
 }
@@ -94,8 +103,11 @@ FrameImage compose_grid(const std::vector<Panel>& panels, int columns, const std
 void draw_title(FrameImage& image, const std::string& title) {
   if (title.empty()) return;
   OIIO::ImageBuf buf = to_buffer(image);
-  draw_label(buf, kGridMargin, kGridMargin + kTitleSize, title, kTitleSize, {1, 1, 1},
-             {0.02f, 0.02f, 0.025f}, 6);
+  const int size = title_size_for(image.width), padding = 6;
+  const std::string fitted = fit_text(title, size, image.width - 2 * (kGridMargin + padding));
+  if (fitted.empty()) return;
+  draw_label(buf, kGridMargin, kGridMargin + size, fitted, size, {1, 1, 1}, {0.02f, 0.02f, 0.025f},
+             padding);
   from_buffer(buf, image);
 }
 

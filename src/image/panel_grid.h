@@ -24,10 +24,11 @@ struct GridLayout {
   std::vector<PanelRect> panels;      // where each panel's image sits
   std::vector<PanelRect> label_boxes; // where its labels are written
   PanelRect title;
+  int label_size = 15, title_size = 22;  // px, sized to the panels and the still
 };
 
 inline constexpr int kGridMargin = 10;
-inline constexpr int kLabelSize = 15;  // px
+inline constexpr int kLabelSize = 15;  // px, the largest (image::label_size_for)
 inline constexpr int kTitleSize = 22;
 
 // Where everything goes for `count` panels of panel_w × panel_h with
@@ -36,11 +37,13 @@ GridLayout grid_layout(int count, int panel_w, int panel_h, int label_lines, int
                        bool title);
 
 // The panels composed on a dark background, labels in white, the title on
-// top. The result keeps each panel's ID channel in place (other AOVs are
-// dropped). Throws FontError when the label font is missing.
+// top; labels and title sized to the panels and cut with "…" to their
+// boxes, an empty title leaves no title row. The result keeps each panel's ID channel in place
+// (other AOVs are dropped). Throws FontError when the label font is missing.
 FrameImage compose_grid(const std::vector<Panel>& panels, int columns, const std::string& title);
 
-// A title written onto a single render (a strobe), in its top-left corner.
+// A title written onto a single render (a strobe), in its top-left corner,
+// sized to the image and cut with "…" to its width; "" draws none.
 void draw_title(FrameImage& image, const std::string& title);
 
 }  // namespace wingbeat::image

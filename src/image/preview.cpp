@@ -12,6 +12,7 @@
 
 #include "image/atomic_file.h"
 #include "image/frame_pattern.h"
+#include "image/gif_delays.h"
 #include "image/srgb.h"
 #include "image/write_error.h"
 
@@ -120,6 +121,8 @@ void Preview::finish() {
         throw WriteError(path_ + ": " + out->geterror());
     }
     if (!out->close()) throw WriteError(path_ + ": " + out->geterror());
+    // OIIO gives every frame round-down(100/fps) cs; each gets its own.
+    set_gif_delays(temp, gif_delays_cs(fps_, static_cast<int>(frames_.size())));
   });
 }
 

@@ -22,6 +22,10 @@ const SymbolGlyph kEnDash{0.5, {{0.04, kDash, 0.46, kDash}}, {}};
 const SymbolGlyph kTimes{
     0.838, {{0.22, kAxis - 0.2, 0.62, kAxis + 0.2}, {0.22, kAxis + 0.2, 0.62, kAxis - 0.2}}, {}};
 
+// Three dots on the baseline, each about as wide as the font's full stop.
+const SymbolGlyph kEllipsis{
+    1.0, {}, {{0.167, 0.07, 0.035}, {0.5, 0.07, 0.035}, {0.833, 0.07, 0.035}}};
+
 double stroke_width(int size) {
   return std::max(1.0, kWeight * size);
 }
@@ -57,6 +61,8 @@ const SymbolGlyph* symbol_glyph(char32_t c) {
       return &kEnDash;
     case U'\u00d7':
       return &kTimes;
+    case U'\u2026':
+      return &kEllipsis;
     default:
       return nullptr;
   }

@@ -1,4 +1,4 @@
-// The few non-ASCII symbols labels need (° − → — – ×), drawn as strokes.
+// The few non-ASCII symbols labels need (° − → — – × …), drawn as strokes.
 // OIIO 2.4.7's render_text decodes UTF-8 wrongly (Strutil::utf8_to_unicode
 // resets the code point at every byte, so "°" comes out as "0"); builds that
 // decode correctly draw these from the font instead (see text.cpp).

@@ -48,6 +48,11 @@ double paper_bank(const Route& route, double u) {
 }
 
 double coordinated_turn_bank(const Flight& flight, const RouteSample& s) {
+  const double limit = flight.desc.species.max_bank_rad;
+  return std::clamp(coordinated_turn_bank_needed(flight, s), -limit, limit);
+}
+
+double coordinated_turn_bank_needed(const Flight& flight, const RouteSample& s) {
   if (!s.on_route) return 0;  // straight flight past the route's ends
   const Route& route = flight.route;
   const glm::dvec3 d1 = route.derivative(s.u), d2 = route.second_derivative(s.u);
@@ -59,9 +64,7 @@ double coordinated_turn_bank(const Flight& flight, const RouteSample& s) {
   const glm::dvec3 curvature = (d2 - glm::dot(d2, t) * t) / n2;  // 1/m, towards the centre
   const glm::dvec3 left = glm::cross(glm::dvec3(0, 1, 0), h / hn);
   const double a_side = s.speed * s.speed * glm::dot(curvature, left);  // m/s², > 0 turning left
-  const double bank = -std::atan(a_side / kGravity);
-  const double limit = flight.desc.species.max_bank_rad;
-  return std::clamp(bank, -limit, limit);
+  return -std::atan(a_side / kGravity);
 }
 
 glm::dquat body_rotation(double heading, double climb, double bank) {

@@ -32,8 +32,13 @@ inline double climb_of(const glm::dvec3& d, double horizontal_length) {
 // into the turn.
 // paper, eq. 4.9: magnitude |arccos(Â·V̂) − π/2|, side from (V × A)_y.
 double paper_bank(const Route& route, double u);
-// natural: coordinated turn, tan(bank) = a⊥ / g, clamped to ±max_bank.
+// natural: coordinated turn, tan(bank) = a⊥ / g, clamped to ±max_bank (the
+// bank table of flight.cpp averages it over ±kBankSmoothing seconds).
+inline constexpr double kBankSmoothing = 0.25;
 double coordinated_turn_bank(const Flight& flight, const RouteSample& sample);
+// The same before the clamp: the bank the turn needs (the scene's warnings
+// say where it is more than the species' max_bank).
+double coordinated_turn_bank_needed(const Flight& flight, const RouteSample& sample);
 
 // Body orientation: heading about world up, then climb, then bank about the
 // forward axis.

@@ -13,7 +13,6 @@ namespace wingbeat::motion {
 namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
-constexpr double kBankSmoothing = 0.25;  // s, half-width of the natural bank's moving average
 constexpr int kMaxBlendDepth = 16;
 
 struct ArmJoints {

@@ -57,8 +57,6 @@ Bounds flight_bounds(const std::vector<motion::Flight>& flights) {
   return b;
 }
 
-namespace {
-
 // Side view of the bounds: the camera looks across the thinner horizontal
 // axis, a little from above, far enough back for everything to fit.
 Camera auto_frame(const scene::CameraDesc& desc, const Bounds& b, double aspect) {
@@ -73,6 +71,16 @@ Camera auto_frame(const scene::CameraDesc& desc, const Bounds& b, double aspect)
       c + dist * (std::cos(elevation) * back + glm::dvec3(0, std::sin(elevation), 0));
   return Camera::look_at(eye, c, desc.up, desc.fov_rad, aspect);
 }
+
+glm::dvec3 default_follow_offset(double span_m) {
+  constexpr double kSpans = 2.5;
+  constexpr double kAzimuth = std::numbers::pi / 4;     // from straight behind to the right
+  constexpr double kElevation = std::numbers::pi / 12;  // 15° above
+  const double d = kSpans * span_m, flat = d * std::cos(kElevation);
+  return {-flat * std::sin(kAzimuth), d * std::sin(kElevation), -flat * std::cos(kAzimuth)};
+}
+
+namespace {
 
 // The bird's position and horizontal heading averaged over `window` seconds
 // centred on τ (a box filter of poses: no lag on a straight line, pure in τ,
@@ -107,7 +115,8 @@ Camera camera_at(const scene::CameraDesc& desc, double time,
       glm::dvec3 p, fwd;
       smoothed_track(f, time, desc.follow_smoothing_s, p, fwd);
       const glm::dvec3 left = glm::cross(glm::dvec3(0, 1, 0), fwd);
-      const glm::dvec3 o = desc.follow_offset;
+      const glm::dvec3 o =
+          desc.follow_offset.value_or(default_follow_offset(f.desc.species.span_m));
       const glm::dvec3 eye = p + o.x * left + o.y * glm::dvec3(0, 1, 0) + o.z * fwd;
       return Camera::look_at(eye, p, desc.up, desc.fov_rad, aspect);
     }

@@ -61,6 +61,16 @@ struct Camera {
 // by the span), for auto framing.
 Bounds flight_bounds(const std::vector<motion::Flight>& flights);
 
+// Side view of the bounds, a little from above, far enough back for all of
+// them to fit: the camera of a fixed camera without position.
+Camera auto_frame(const scene::CameraDesc& desc, const Bounds& bounds, double aspect);
+
+// The follow camera's offset when the scene gives none, in the bird's heading
+// frame (+X left, +Y up, +Z forward): three-quarters behind on the bird's
+// right, 15° above, 2.5 spans away, so the bird is about a fifth of the frame
+// wide at the default 40° field of view whatever its size.
+glm::dvec3 default_follow_offset(double span_m);
+
 // The camera at clip time τ. `follow` and `orbit` read the flights; a fixed
 // camera without position frames the bounds from the side.
 Camera camera_at(const scene::CameraDesc& desc, double time,

@@ -162,6 +162,7 @@ void parse_birds(const std::string& file, const toml::node& node, SceneDesc& sce
       const double length = route_length(file, route);
       const double speed = bird.speed_mps > 0 ? bird.speed_mps : bird.species.cruise_mps;
       time.seconds = length / speed;
+      time.flies_route = true;
     }
 
     std::string name = read_name(t, "name", 64);

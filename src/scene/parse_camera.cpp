@@ -34,13 +34,18 @@ constexpr std::array<ModeKeys, 3> kModeKeys = {{
 
 const Range kCoordinate = Range::closed(-kMaxCoordinate, kMaxCoordinate);
 
-glm::dvec3 routes_centre(const SceneDesc& scene) {
+// The middle of what the birds occupy: route control points, and where a
+// bird flapping in place stands (it has no route; without it a turntable
+// would circle the origin and show only the shadow).
+glm::dvec3 birds_centre(const SceneDesc& scene) {
   glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL);
+  const auto add = [&](const glm::dvec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  };
   for (const auto& bird : scene.birds) {
-    for (const auto& p : bird.route_points) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
+    if (bird.in_place) add(bird.position);
+    for (const auto& p : bird.route_points) add(p);
   }
   return lo.x <= hi.x ? (lo + hi) * 0.5 : glm::dvec3(0);
 }
@@ -50,7 +55,10 @@ glm::dvec3 routes_centre(const SceneDesc& scene) {
 void parse_camera(const std::string& file, const toml::node* node, SceneDesc& scene) {
   CameraDesc& camera = scene.camera;
   if (!node) {
-    camera.auto_frame = true;
+    // No [camera]: ride with the first bird at the span-scaled offset, the
+    // one default that shows a sparrow and an albatross alike.
+    camera.mode = Mode::Follow;
+    camera.follow_bird = 0;
     return;
   }
   const TableReader t(file, expect_table(file, *node, "camera"), "camera", kCameraKeys);
@@ -102,15 +110,14 @@ void parse_camera(const std::string& file, const toml::node* node, SceneDesc& sc
                            std::to_string(scene.birds.size() - 1) + ")");
       }
       camera.follow_bird = static_cast<int>(bird);
-      camera.follow_offset =
-          t.vec3("offset", Range::closed(-1e4, 1e4)).value_or(camera.follow_offset);
+      camera.follow_offset = t.vec3("offset", Range::closed(-1e4, 1e4));
       camera.follow_smoothing_s =
           t.number("smoothing", Range::closed(0, 3600)).value_or(camera.follow_smoothing_s);
       break;
     }
     case Mode::Orbit: {
       if (!t.has("radius")) t.fail_table("mode \"orbit\" needs 'radius' (metres)");
-      camera.orbit_center = t.vec3("center", kCoordinate).value_or(routes_centre(scene));
+      camera.orbit_center = t.vec3("center", kCoordinate).value_or(birds_centre(scene));
       camera.orbit_radius = *t.number("radius", Range::above_to(0, kMaxCoordinate));
       camera.orbit_height = t.number("height", kCoordinate).value_or(0);
       camera.orbit_turns = t.number("turns", Range::closed(-1000, 1000)).value_or(1);

@@ -66,10 +66,18 @@ void finish_clip(const std::string& file, const ClipInput& in,
   } else if (in.duration) {
     scene.clip.frame_count = *frames_for(*in.duration, in.fps);
   } else {
-    // As long as the slowest bird takes to fly its route.
-    const auto longest = std::max_element(
-        timing.begin(), timing.end(),
-        [](const BirdTiming& a, const BirdTiming& b) { return a.seconds < b.seconds; });
+    // As long as the slowest bird takes to fly its route. Birds that fly a
+    // route at a speed (natural, keyframe) decide when there are any: a paper
+    // bird's uniform timing fits any length, and its 5 s would send a faster
+    // natural bird off the end of its route for the rest of the clip.
+    const bool any_route = std::any_of(timing.begin(), timing.end(),
+                                       [](const BirdTiming& b) { return b.flies_route; });
+    const auto longest = std::max_element(timing.begin(), timing.end(),
+                                          [any_route](const BirdTiming& a, const BirdTiming& b) {
+                                            if (any_route && a.flies_route != b.flies_route)
+                                              return !a.flies_route;
+                                            return a.seconds < b.seconds;
+                                          });
     const BirdTiming t = longest != timing.end() ? *longest : BirdTiming{kPaperSeconds, {}, ""};
     const auto frames = frames_for(t.seconds, in.fps);
     if (!frames) {

@@ -109,7 +109,8 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
   for (std::size_t i = 0; i < scene.bird_names.size(); ++i) taken.emplace(scene.bird_names[i], i);
 
   // Natural birds fly their route once, so the slowest decides.
-  BirdTiming longest{model == motion::Model::Paper ? kPaperSeconds : 0.0, route.pos, route.path};
+  BirdTiming longest{model == motion::Model::Paper ? kPaperSeconds : 0.0, route.pos, route.path,
+                     model != motion::Model::Paper};
   scene.birds.reserve(scene.birds.size() + static_cast<std::size_t>(count));
   for (std::int64_t k = 0; k < count; ++k) {
     const auto item = static_cast<std::uint64_t>(k);

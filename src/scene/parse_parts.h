@@ -40,6 +40,9 @@ struct BirdTiming {
   double seconds = 0;
   SourcePos pos;
   std::string path;
+  // Flies its route once at a speed (natural, keyframe): its seconds are the
+  // route's. Paper birds and birds in place fit any clip length.
+  bool flies_route = false;
 };
 
 const motion::Species& read_species(const TableReader& table, std::string_view key);

@@ -2,6 +2,7 @@
 #include <array>
 #include <utility>
 
+#include "scene/output_pattern.h"
 #include "scene/parse_parts.h"
 
 namespace wingbeat::scene::detail {
@@ -102,18 +103,7 @@ void parse_output(const std::string& file, const toml::node* node, const std::st
     if (const auto pattern = t.string("pattern")) {
       output.pattern = *pattern;
       output.pattern_pos = t.pos("pattern");
-      const auto first = pattern->find('#');
-      if (first == std::string::npos) {
-        t.fail("pattern",
-               "needs a run of '#' for the frame number, e.g. \"out/clip/frame.####.png\"");
-      }
-      const auto found_end = pattern->find_first_not_of('#', first);
-      const auto end = found_end == std::string::npos ? pattern->size() : found_end;
-      if (pattern->find('#', end) != std::string::npos) {
-        t.fail("pattern", "needs exactly one run of '#' for the frame number, found \"" +
-                              printable(*pattern) + "\"");
-      }
-      if (end - first > 9) t.fail("pattern", "at most 9 '#' (frame numbers have at most 7 digits)");
+      if (const std::string why = pattern_problem(*pattern); !why.empty()) t.fail("pattern", why);
     }
     alpha = t.boolean("alpha");
     const std::string ext = lowercase(extension_of(output.pattern));

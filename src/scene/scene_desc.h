@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,15 +38,19 @@ struct CameraDesc {
 
   // follow: the camera rides with a bird, `follow_offset` in the bird's heading
   // frame (+Z forward, +Y up, +X the bird's left), smoothed over
-  // `follow_smoothing_s` so wing beats and bank do not shake it.
+  // `follow_smoothing_s` so wing beats and bank do not shake it. Without an
+  // offset the renderer scales one to the bird's span
+  // (render::default_follow_offset), so every species fills the frame alike.
+  // A scene without a [camera] table follows bird 0 so.
   int follow_bird = 0;  // index into SceneDesc::birds, checked to exist
-  glm::dvec3 follow_offset{0, 1, -5};
+  std::optional<glm::dvec3> follow_offset;
   double follow_smoothing_s = 0.5;
 
   // orbit: circles `orbit_center` at `orbit_radius`, `orbit_height` above it,
   // `orbit_turns` times over the clip, starting at `orbit_start_rad` (measured
   // from +Z towards +X, as the sun's azimuth). The centre defaults to the middle
-  // of the routes' bounding box.
+  // of what the birds occupy: their routes' control points and the positions
+  // of birds flapping in place.
   glm::dvec3 orbit_center{0, 0, 0};
   double orbit_radius = 10;
   double orbit_height = 0;

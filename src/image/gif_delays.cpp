@@ -1,0 +1,102 @@
+#include "image/gif_delays.h"
+
+#include <gif_lib.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "image/write_error.h"
+
+namespace wingbeat::image {
+namespace {
+
+constexpr double kFastestGifFps = 50;  // 2 cs, the shortest delay browsers honour
+
+struct GifReader {
+  GifFileType* gif = nullptr;
+  ~GifReader() {
+    int error = 0;
+    if (gif) DGifCloseFile(gif, &error);
+  }
+};
+
+// The whole GIF in memory (giflib's slurp), or WriteError.
+void slurp(const std::string& path, GifReader& in) {
+  int error = 0;
+  in.gif = DGifOpenFileName(path.c_str(), &error);
+  if (!in.gif) throw WriteError(path + ": cannot read the GIF back: " + GifErrorString(error));
+  if (DGifSlurp(in.gif) != GIF_OK)
+    throw WriteError(path + ": cannot read the GIF back: " + GifErrorString(in.gif->Error));
+}
+
+}  // namespace
+
+std::vector<int> gif_delays_cs(double fps, int frames) {
+  const double rate = std::min(fps, kFastestGifFps);
+  std::vector<int> delays;
+  for (int i = 0; i < frames; ++i)
+    delays.push_back(
+        static_cast<int>(std::lround(100.0 * (i + 1) / rate) - std::lround(100.0 * i / rate)));
+  return delays;
+}
+
+void set_gif_delays(const std::string& path, const std::vector<int>& delays_cs) {
+  GifReader in;
+  slurp(path, in);
+  GifFileType* g = in.gif;
+  for (int i = 0; i < g->ImageCount; ++i) {
+    GraphicsControlBlock gcb{DISPOSAL_UNSPECIFIED, false, 0, NO_TRANSPARENT_COLOR};
+    DGifSavedExtensionToGCB(g, i, &gcb);  // keeps the frame's disposal and transparency
+    gcb.DelayTime = delays_cs.at(static_cast<std::size_t>(i));
+    if (EGifGCBToSavedExtension(&gcb, g, i) != GIF_OK)
+      throw WriteError(path + ": cannot set the GIF's frame delays");
+  }
+  // Written over the file read: the slurp holds all of it in memory. (The
+  // caller's file is the temporary of an atomic write.)
+  int error = 0;
+  GifFileType* out = EGifOpenFileName(path.c_str(), false, &error);
+  if (!out) throw WriteError(path + ": " + GifErrorString(error));
+  out->SWidth = g->SWidth;
+  out->SHeight = g->SHeight;
+  out->SColorResolution = g->SColorResolution;
+  out->SBackGroundColor = g->SBackGroundColor;
+  out->SColorMap =
+      g->SColorMap ? GifMakeMapObject(g->SColorMap->ColorCount, g->SColorMap->Colors) : nullptr;
+  // giflib 5.2's GifMakeSavedImage copies the image but not the extensions
+  // before it (the delays, the loop count): they are added one by one.
+  const auto copy_extensions = [](int count, const ExtensionBlock* from, int& to_count,
+                                  ExtensionBlock*& to) {
+    for (int k = 0; k < count; ++k)
+      GifAddExtensionBlock(&to_count, &to, from[k].Function, from[k].ByteCount, from[k].Bytes);
+  };
+  for (int i = 0; i < g->ImageCount; ++i) {
+    const SavedImage& from = g->SavedImages[i];
+    SavedImage* to = GifMakeSavedImage(out, &from);
+    if (!to) {
+      EGifCloseFile(out, &error);
+      throw WriteError(path + ": out of memory while setting the GIF's frame delays");
+    }
+    to->ExtensionBlockCount = 0;
+    to->ExtensionBlocks = nullptr;
+    copy_extensions(from.ExtensionBlockCount, from.ExtensionBlocks, to->ExtensionBlockCount,
+                    to->ExtensionBlocks);
+  }
+  copy_extensions(g->ExtensionBlockCount, g->ExtensionBlocks, out->ExtensionBlockCount,
+                  out->ExtensionBlocks);
+  if (EGifSpew(out) != GIF_OK)  // EGifSpew closes `out` either way
+    throw WriteError(path + ": cannot write the GIF with its frame delays");
+}
+
+std::vector<int> read_gif_delays(const std::string& path) {
+  GifReader in;
+  slurp(path, in);
+  std::vector<int> delays;
+  for (int i = 0; i < in.gif->ImageCount; ++i) {
+    GraphicsControlBlock gcb{DISPOSAL_UNSPECIFIED, false, 0, NO_TRANSPARENT_COLOR};
+    DGifSavedExtensionToGCB(in.gif, i, &gcb);
+    delays.push_back(gcb.DelayTime);
+  }
+  return delays;
+}
+
+}  // namespace wingbeat::image

@@ -1,0 +1,79 @@
+#include "motion/flight_checks.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "motion/attitude.h"
+#include "motion/timing.h"
+
+namespace wingbeat::motion {
+namespace {
+
+// The frames of the clip where `amount(t)` > 0: the first and last such
+// frame's times and the time of the largest amount.
+struct Stretch {
+  double from = 0, to = 0, peak_time = 0, peak = 0;
+};
+template <typename Amount>
+std::optional<Stretch> positive_stretch(const Flight& f, Amount amount) {
+  std::optional<Stretch> s;
+  for (int k = 1; k <= f.clip.frame_count; ++k) {
+    const double t = f.clip.time_of_frame(k);
+    const double a = amount(t);
+    if (!(a > 0)) continue;
+    if (!s) s = Stretch{t, t, t, a};
+    s->to = t;
+    if (a > s->peak) s->peak = a, s->peak_time = t;
+  }
+  return s;
+}
+
+// Each segment an equal share of u (route.h).
+int segment_at(const Route& route, double u) {
+  const int n = route.segment_count();
+  return std::min(static_cast<int>(std::clamp(u, 0.0, 1.0) * n), n - 1);
+}
+
+}  // namespace
+
+std::optional<RouteOverrun> route_overrun(const Flight& f) {
+  if (f.desc.in_place || f.desc.model == Model::Paper) return std::nullopt;
+  const double speed = f.hot.speed_mps;
+  const double end = f.route.length() / speed;
+  const double last = f.clip.duration();
+  // A millimetre's slack: the derived clip length rounds to whole frames.
+  if (!((last - end) * speed > 1e-3)) return std::nullopt;
+  return RouteOverrun{end, last - end, (last - end) * speed};
+}
+
+std::optional<BankShortfall> bank_shortfall(const Flight& f) {
+  if (f.desc.in_place || f.desc.model != Model::Natural) return std::nullopt;
+  const double limit = f.desc.species.max_bank_rad;
+  // The bank the turn needs, averaged as the shown bank is (over
+  // ±kBankSmoothing): a join of two segments can spike the curvature for an
+  // instant, which the bird never shows.
+  const auto needed = [&](double t) {
+    constexpr int kSamples = 25;
+    double sum = 0;
+    for (int i = 0; i < kSamples; ++i) {
+      const double at = t + kBankSmoothing * (2.0 * i / (kSamples - 1) - 1);
+      sum += coordinated_turn_bank_needed(f, sample_route(f, at));
+    }
+    return sum / kSamples;
+  };
+  const auto s = positive_stretch(f, [&](double t) { return std::abs(needed(t)) - limit; });
+  if (!s) return std::nullopt;
+  return BankShortfall{s->from,         s->to,
+                       s->peak_time,    segment_at(f.route, sample_route(f, s->peak_time).u),
+                       s->peak + limit, limit};
+}
+
+std::optional<BelowGround> below_ground(const Flight& f, double ground_y) {
+  const auto s =
+      positive_stretch(f, [&](double t) { return ground_y - sample_route(f, t).position.y; });
+  if (!s) return std::nullopt;
+  return BelowGround{s->from, s->to, s->peak_time,
+                     segment_at(f.route, sample_route(f, s->peak_time).u), s->peak};
+}
+
+}  // namespace wingbeat::motion

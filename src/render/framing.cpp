@@ -1,0 +1,27 @@
+#include "render/framing.h"
+
+namespace wingbeat::render {
+
+Bounds framing_bounds(const scene::SceneDesc& scene) {
+  std::vector<motion::Flight> flights;
+  for (const motion::FlightDesc& d : scene.birds) flights.push_back(motion::plan(d, scene.clip));
+  Bounds b = flight_bounds(flights);
+  // As the Renderer does: a drawn control polygon must fit too.
+  if (scene.render.draw_route && scene.render.draw_control_points)
+    for (const motion::Flight& f : flights)
+      for (const glm::dvec3& p : f.route.control_points()) b.add(p);
+  return b;
+}
+
+scene::CameraDesc fixed_camera_for(const scene::CameraDesc& desc, const Bounds& bounds,
+                                   double aspect) {
+  const Camera view = auto_frame(desc, bounds, aspect);
+  scene::CameraDesc fixed = desc;
+  fixed.mode = scene::CameraDesc::Mode::Fixed;
+  fixed.auto_frame = false;
+  fixed.position = view.position;
+  fixed.look_at = view.position + view.forward * glm::length(bounds.center() - view.position);
+  return fixed;
+}
+
+}  // namespace wingbeat::render

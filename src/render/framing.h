@@ -1,0 +1,20 @@
+// One framing for several renders: the stills whose panels must be seen at
+// one scale (compare --framing shared) frame the union of what their scenes'
+// birds fly through with one fixed camera, instead of each its own.
+#pragma once
+
+#include "render/camera.h"
+#include "scene/scene_desc.h"
+
+namespace wingbeat::render {
+
+// What the renderer's auto framing of this scene frames: every bird over the
+// clip, and the control polygon when it is drawn.
+Bounds framing_bounds(const scene::SceneDesc& scene);
+
+// The auto-framed view of `bounds`, written down as an explicit fixed camera
+// (position and look_at), with the field of view and up of `desc`.
+scene::CameraDesc fixed_camera_for(const scene::CameraDesc& desc, const Bounds& bounds,
+                                   double aspect);
+
+}  // namespace wingbeat::render
