@@ -2,9 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "app/cli_error.h"
 #include "app/preflight.h"
@@ -299,6 +300,23 @@ int run_still(StillArgs& a) {
   return kOk;
 }
 
+// An option that takes one of the `choices` by name and stores its enum: the
+// name is checked and mapped once, as CLI11 parses it.
+template <typename E>
+void add_choice(CLI::App& cmd, const std::string& flag, E& target,
+                const std::vector<std::pair<std::string, E>>& choices, const std::string& help) {
+  std::vector<std::string> names;
+  for (const auto& choice : choices) names.push_back(choice.first);
+  cmd.add_option_function<std::string>(
+         flag,
+         [&target, choices](const std::string& name) {
+           for (const auto& [n, value] : choices)
+             if (n == name) target = value;
+         },
+         help)
+      ->check(CLI::IsMember(names));
+}
+
 }  // namespace
 
 std::function<int()> add_still_command(CLI::App& app) {
@@ -308,22 +326,18 @@ std::function<int()> add_still_command(CLI::App& app) {
   cmd->add_option("scene", args->scenes, "scene file(s); compare takes two or more")->required();
   cmd->add_option("-o,--out", args->out, "the still: .png, .exr (with the ID channel), .tif, .jpg")
       ->required();
-  const std::map<std::string, Layout> layouts = {
-      {"strobe", Layout::Strobe}, {"sheet", Layout::Sheet}, {"compare", Layout::Compare}};
-  cmd->add_option("--layout", args->layout, "strobe | sheet | compare")
-      ->transform(CLI::CheckedTransformer(layouts));
+  add_choice(*cmd, "--layout", args->layout,
+             {{"strobe", Layout::Strobe}, {"sheet", Layout::Sheet}, {"compare", Layout::Compare}},
+             "strobe | sheet | compare");
   cmd->add_option("--count", args->count,
                   "exposures of a strobe, or frames of a sheet (default 8)");
   cmd->add_option("--frame", args->frame, "compare: the frame shown (default the middle)");
-  const std::map<std::string, PanelKind> panels = {{"frame", PanelKind::Frame},
-                                                   {"strobe", PanelKind::Strobe}};
-  cmd->add_option("--panel", args->panel, "compare: each panel a single frame or a strobe")
-      ->transform(CLI::CheckedTransformer(panels));
-  const std::map<std::string, Framing> framings = {{"shared", Framing::Shared},
-                                                   {"each", Framing::Each}};
-  cmd->add_option("--framing", args->framing,
-                  "compare: one auto framing for every panel (shared, the default) or each its own")
-      ->transform(CLI::CheckedTransformer(framings));
+  add_choice(*cmd, "--panel", args->panel,
+             {{"frame", PanelKind::Frame}, {"strobe", PanelKind::Strobe}},
+             "compare: each panel a single frame or a strobe");
+  add_choice(*cmd, "--framing", args->framing,
+             {{"shared", Framing::Shared}, {"each", Framing::Each}},
+             "compare: one auto framing for every panel (shared, the default) or each its own");
   cmd->add_option("--columns", args->columns, "panels per row (default: as square as fits)");
   cmd->add_option("--title", args->title, "title written on the still (\"\" for none)");
   args->quality.add_to(*cmd);

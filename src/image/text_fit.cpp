@@ -38,7 +38,7 @@ int label_size_for(int panel_width) {
 }
 
 int title_size_for(int image_width) {
-  return std::clamp(image_width / 20, 9, kTitleSize);
+  return std::clamp(image_width / 24, 9, kTitleSize);
 }
 
 }  // namespace wingbeat::image

@@ -13,7 +13,7 @@ namespace wingbeat::image {
 std::string fit_text(std::string_view text, int size, int max_width);
 
 // Label and title sizes for panels (or a still) `width` px wide: the full
-// sizes from 300 and 440 px up, smaller below so that a caption of a small
+// sizes from 300 and 528 px up, smaller below so that a caption of a small
 // panel keeps most of its words, never below 9 px.
 int label_size_for(int panel_width);
 int title_size_for(int image_width);
