@@ -234,3 +234,15 @@ TEST(FirstHour, CaptionsStayInsideTheirPanel) {
   EXPECT_EQ(margin_ink, 0);
   EXPECT_GT(edge_ink, 0);
 }
+
+// A flock's speeds are jittered on purpose, so most of its birds leave their
+// routes early: one line for the flock (how many, the farthest), not twelve.
+TEST(FirstHour, AFlockIsWarnedInOneLine) {
+  const CommandRun r = run_wingbeat("motion " + source_path("scenes/flock.toml") + " --frames 1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(count_of(r.output, "warning:"), 1) << r.output;
+  EXPECT_NE(r.output.find("flock.toml:10:1: warning: flock \"flock0\" to \"flock11\": 12 of the "
+                          "flock's 12 birds reach the end of their routes"),
+            std::string::npos)
+      << r.output;
+}

@@ -71,6 +71,70 @@ std::string ground_line(const scene::SceneDesc& sc, std::size_t b, const motion:
   return line;
 }
 
+// The birds of one [flock] share its table's position; a [[bird]] has its
+// own. The end of the run of birds that starts at `first`.
+std::size_t flock_end(const scene::SceneDesc& sc, std::size_t first) {
+  const auto same = [&](std::size_t b) {
+    return b < sc.bird_pos.size() && sc.bird_pos[b].line == sc.bird_pos[first].line &&
+           sc.bird_pos[b].column == sc.bird_pos[first].column;
+  };
+  std::size_t end = first + 1;
+  if (!sc.bird_pos.empty() && sc.bird_pos[first].known())
+    while (end < sc.birds.size() && same(end)) ++end;
+  return end;
+}
+
+// A flock's birds are jittered on purpose: one line per kind for the whole
+// flock (how many, and the worst), not one per bird.
+std::vector<std::string> flock_lines(const scene::SceneDesc& sc, std::size_t first, std::size_t end,
+                                     bool has_ground) {
+  int overruns = 0, banks = 0, grounds = 0;
+  std::size_t worst_overrun = first, worst_bank = first, worst_ground = first;
+  motion::RouteOverrun o_max;
+  motion::BankShortfall b_max;
+  motion::BelowGround g_max;
+  int b_segments = 1, g_segments = 1;
+  for (std::size_t b = first; b < end; ++b) {
+    const motion::Flight f = motion::plan(sc.birds[b], sc.clip);
+    if (const auto o = motion::route_overrun(f);
+        o && ++overruns && o->metres_past > o_max.metres_past)
+      o_max = *o, worst_overrun = b;
+    if (const auto s = motion::bank_shortfall(f); s && ++banks && s->needed_rad > b_max.needed_rad)
+      b_max = *s, worst_bank = b, b_segments = f.route.segment_count();
+    if (!has_ground) continue;
+    if (const auto g = motion::below_ground(f, sc.ground.height);
+        g && ++grounds && g->depth_m > g_max.depth_m)
+      g_max = *g, worst_ground = b, g_segments = f.route.segment_count();
+  }
+  const std::string of = " of the flock's " + std::to_string(end - first) + " birds ";
+  const auto head = [&](std::size_t b) {
+    std::string w = where(sc, b);
+    return w.substr(0, w.find("bird \"")) + "flock \"" + sc.bird_names[first] + "\" to \"" +
+           sc.bird_names[end - 1] + "\": ";
+  };
+  std::vector<std::string> lines;
+  if (overruns > 0)
+    lines.push_back(head(first) + std::to_string(overruns) + of +
+                    "reach the end of their routes before the clip's last frame at " +
+                    seconds(sc.clip.duration()) + "; the farthest, \"" +
+                    sc.bird_names[worst_overrun] + "\", flies on " + fixed(o_max.metres_past, 1) +
+                    " m from " + seconds(o_max.time_s));
+  if (banks > 0)
+    lines.push_back(head(first) + std::to_string(banks) + of +
+                    "need more bank than their species has; the most, \"" +
+                    sc.bird_names[worst_bank] + "\", " + fixed(b_max.needed_rad * kDeg, 0) +
+                    "° at " + seconds(b_max.peak_s) + " in route segment " +
+                    std::to_string(b_max.segment + 1) + " of " + std::to_string(b_segments) +
+                    " (its limit " + fixed(b_max.limit_rad * kDeg, 0) + "°)");
+  if (grounds > 0)
+    lines.push_back(head(first) + std::to_string(grounds) + of +
+                    "fly under the ground; the deepest, \"" + sc.bird_names[worst_ground] + "\", " +
+                    fixed(g_max.depth_m, 2) + " m at " + seconds(g_max.deepest_s) +
+                    " in route segment " + std::to_string(g_max.segment + 1) + " of " +
+                    std::to_string(g_segments));
+  return lines;
+}
+
 }  // namespace
 
 std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
@@ -78,13 +142,19 @@ std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
   Kind bank{"more birds need more bank than their species has", {}, 0};
   Kind ground{"more birds fly under the ground", {}, 0};
   const bool has_ground = sc.ground.kind != scene::GroundDesc::Kind::None;
-  for (std::size_t b = 0; b < sc.birds.size(); ++b) {
-    const motion::Flight f = motion::plan(sc.birds[b], sc.clip);
-    if (const auto o = motion::route_overrun(f)) overrun.add(overrun_line(sc, b, *o));
-    if (const auto s = motion::bank_shortfall(f)) bank.add(bank_line(sc, b, f, *s));
+  for (std::size_t first = 0, end = 0; first < sc.birds.size(); first = end) {
+    end = flock_end(sc, first);
+    if (end - first > 1) {
+      for (std::string& line : flock_lines(sc, first, end, has_ground))
+        overrun.lines.push_back(line);
+      continue;
+    }
+    const motion::Flight f = motion::plan(sc.birds[first], sc.clip);
+    if (const auto o = motion::route_overrun(f)) overrun.add(overrun_line(sc, first, *o));
+    if (const auto s = motion::bank_shortfall(f)) bank.add(bank_line(sc, first, f, *s));
     if (has_ground)
       if (const auto g = motion::below_ground(f, sc.ground.height))
-        ground.add(ground_line(sc, b, f, *g));
+        ground.add(ground_line(sc, first, f, *g));
   }
   std::vector<std::string> out;
   for (const Kind* k : {&overrun, &bank, &ground}) {
