@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "image/write_error.h"
 
@@ -60,10 +61,13 @@ void set_gif_delays(const std::string& path, const std::vector<int>& delays_cs) 
   out->SHeight = g->SHeight;
   out->SColorResolution = g->SColorResolution;
   out->SBackGroundColor = g->SBackGroundColor;
-  out->SColorMap =
-      g->SColorMap ? GifMakeMapObject(g->SColorMap->ColorCount, g->SColorMap->Colors) : nullptr;
-  // giflib 5.2's GifMakeSavedImage copies the image but not the extensions
-  // before it (the delays, the loop count): they are added one by one.
+  // EGifSpew hands this to EGifPutScreenDesc, which keeps its own copy (and
+  // frees it on close): the reader's map is lent, not copied.
+  out->SColorMap = g->SColorMap;
+  // GifMakeSavedImage copies the extension list of an image shallowly: its
+  // Bytes stay the reader's (Debian's 5.2.1 also zeroes the count). The list
+  // itself is freed, not its Bytes, and replaced by deep copies, so that the
+  // writer and the reader each free only their own.
   const auto copy_extensions = [](int count, const ExtensionBlock* from, int& to_count,
                                   ExtensionBlock*& to) {
     for (int k = 0; k < count; ++k)
@@ -76,6 +80,7 @@ void set_gif_delays(const std::string& path, const std::vector<int>& delays_cs) 
       EGifCloseFile(out, &error);
       throw WriteError(path + ": out of memory while setting the GIF's frame delays");
     }
+    std::free(to->ExtensionBlocks);
     to->ExtensionBlockCount = 0;
     to->ExtensionBlocks = nullptr;
     copy_extensions(from.ExtensionBlockCount, from.ExtensionBlocks, to->ExtensionBlockCount,
@@ -83,8 +88,18 @@ void set_gif_delays(const std::string& path, const std::vector<int>& delays_cs) 
   }
   copy_extensions(g->ExtensionBlockCount, g->ExtensionBlocks, out->ExtensionBlockCount,
                   out->ExtensionBlocks);
-  if (EGifSpew(out) != GIF_OK)  // EGifSpew closes `out` either way
-    throw WriteError(path + ": cannot write the GIF with its frame delays");
+  // EGifSpew closes `out` but leaves its images to the caller (giflib 5.2).
+  SavedImage* images = out->SavedImages;
+  const int image_count = out->ImageCount;
+  const bool ok = EGifSpew(out) == GIF_OK;
+  for (int i = 0; i < image_count; ++i) {
+    SavedImage& im = images[i];
+    if (im.ImageDesc.ColorMap) GifFreeMapObject(im.ImageDesc.ColorMap);
+    std::free(im.RasterBits);
+    GifFreeExtensions(&im.ExtensionBlockCount, &im.ExtensionBlocks);
+  }
+  std::free(images);
+  if (!ok) throw WriteError(path + ": cannot write the GIF with its frame delays");
 }
 
 std::vector<int> read_gif_delays(const std::string& path) {
