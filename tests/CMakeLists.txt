@@ -35,3 +35,10 @@ foreach(file ${cli_tests})
     COMMAND bash ${file} $<TARGET_FILE:wingbeat> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/${name})
 endforeach()
 add_subdirectory(references)
+
+# `wingbeat farm` on a real one-node Slurm (tools/slurm/cluster.sh): real_tool,
+# alone (it needs the machine's two CPUs for its two-at-a-time tasks).
+add_test(NAME farm.slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm.sh $<TARGET_FILE:wingbeat> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/test-tmp/farm_slurm)
+set_tests_properties(farm.slurm PROPERTIES LABELS real_tool RUN_SERIAL TRUE TIMEOUT 900)

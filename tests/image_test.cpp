@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <thread>
 
 #include "image/atomic_file.h"
 #include "image/frame_pattern.h"
@@ -370,8 +372,13 @@ TEST(WriteFrame, AtomicWriteLeavesNoTempAndReplacesAnOldFrame) {
 }
 
 TEST(WriteFrame, TempFileIsHiddenNextToTheFrameWithItsExtensionLast) {
-  EXPECT_EQ(temp_path_for("out/clip/frame.0001.png", 4242), "out/clip/.frame.0001.tmp4242.png");
-  EXPECT_EQ(temp_path_for("frame.exr", 7, 2), ".frame.tmp7-2.exr");
+  EXPECT_EQ(temp_path_for("out/clip/frame.0001.png", 4242, 0, "node7"),
+            "out/clip/.frame.0001.tmp4242@node7.png");
+  EXPECT_EQ(temp_path_for("frame.exr", 7, 2, "n"), ".frame.tmp7-2@n.exr");
+  // By default the name carries this machine's host name, cut at its first dot.
+  EXPECT_EQ(temp_path_for("frame.exr", 7), ".frame.tmp7@" + host_tag() + ".exr");
+  EXPECT_EQ(host_tag().find('.'), std::string::npos);
+  EXPECT_FALSE(host_tag().empty());
 }
 
 TEST(WriteFrame, UnwritableLocationThrowsAndLeavesNothing) {
@@ -712,8 +719,8 @@ TEST(Progress, LogGetsOneLinePerFrame) {
     progress.finish();
   }
   EXPECT_EQ(captured(f),
-            "frame 1/120 (out/gull.0001.exr) 3.51 s 3.2 Mrays/s\n"
-            "frame 2/120 2.00 s\n");
+            "frame 1 (1/120) out/gull.0001.exr 3.51 s 3.2 Mrays/s\n"
+            "frame 2 (2/120) 2.00 s\n");
   std::fclose(f);
 }
 
@@ -723,6 +730,65 @@ TEST(Progress, FrameSelectionsShowTheFrameNumber) {
   progress.frame_done(37, 1.0, 1e6);
   EXPECT_EQ(captured(f), "frame 37 (1/30) 1.00 s 1.0 Mrays/s\n");
   std::fclose(f);
+}
+
+// Issue 19: a run over frames 1, 2 and 31 printed "frame 1/3", "frame 2/3"
+// and then "frame 31 (3/3)"; every line now has one form.
+TEST(Progress, EveryLineHasTheSameForm) {
+  std::FILE* f = std::tmpfile();
+  {
+    Progress progress(3, false, f, false);
+    progress.frame_done(1, 1.0, 0);
+    progress.frame_skipped(2);
+    progress.frame_done(31, 1.0, 0);
+  }
+  EXPECT_EQ(captured(f),
+            "frame 1 (1/3) 1.00 s\n"
+            "frame 2 (2/3) complete on disk, skipped\n"
+            "frame 31 (3/3) 1.00 s\n");
+  std::fclose(f);
+}
+
+TEST(Progress, TilesInsideAFrameReachALogOncePerInterval) {
+  std::FILE* f = std::tmpfile();
+  {
+    Progress progress(4, false, f, false);
+    progress.frame_done(1, 1.0, 0);
+    // The default interval is a minute: 500 quick tiles print nothing.
+    for (int t = 1; t <= 500; ++t) progress.tiles_done(2, t, 1000);
+    EXPECT_EQ(captured(f), "frame 1 (1/4) 1.00 s\n");
+    progress.set_log_interval(0);
+    progress.tiles_done(2, 501, 1000);
+  }
+  const std::string text = captured(f);
+  // The frame being rendered (the 2nd of 4), the tiles, and an ETA.
+  EXPECT_NE(text.find("\nframe 2 (2/4) tiles 501/1000 elapsed 0:00 ETA "), std::string::npos)
+      << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2);
+  std::fclose(f);
+}
+
+TEST(Progress, TerminalShowsTilesOnTheBarsLine) {
+  std::FILE* f = std::tmpfile();
+  {
+    Progress progress(2, false, f, true);
+    progress.tiles_done(1, 10, 40);  // the first call after 0.25 s
+  }
+  const std::string text = captured(f);
+  // Sooner than 0.25 s after the start: nothing, then the line ended.
+  EXPECT_EQ(text.find("tiles"), std::string::npos) << text;
+  std::fclose(f);
+  std::FILE* g = std::tmpfile();
+  {
+    Progress progress(2, false, g, true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    progress.tiles_done(1, 10, 40);
+  }
+  const std::string shown = captured(g);
+  EXPECT_NE(shown.find("\rframe 1 (1/2) tiles 10/40  elapsed 0:00  ETA 0:0"), std::string::npos)
+      << shown;
+  EXPECT_EQ(std::count(shown.begin(), shown.end(), '\n'), 1);
+  std::fclose(g);
 }
 
 TEST(Progress, TerminalGetsOneUpdatingBar) {
@@ -735,7 +801,7 @@ TEST(Progress, TerminalGetsOneUpdatingBar) {
   const std::string text = captured(f);
   EXPECT_NE(
       text.find(
-          "\r[###############...............] frame 2/4  elapsed 0:00  ETA 0:00  2.0 Mrays/s"),
+          "\r[###############...............] frame 2 (2/4)  elapsed 0:00  ETA 0:00  2.0 Mrays/s"),
       std::string::npos)
       << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
@@ -750,8 +816,8 @@ TEST(Progress, SkippedFramesAreCountedButNotTimed) {
     progress.frame_done(2, 1.5, 3e6, "out/gull.0002.exr");
   }
   EXPECT_EQ(captured(f),
-            "frame 1/3 (out/gull.0001.exr) complete on disk, skipped\n"
-            "frame 2/3 (out/gull.0002.exr) 1.50 s 2.0 Mrays/s\n");
+            "frame 1 (1/3) out/gull.0001.exr complete on disk, skipped\n"
+            "frame 2 (2/3) out/gull.0002.exr 1.50 s 2.0 Mrays/s\n");
   std::fclose(f);
   std::FILE* g = std::tmpfile();
   {

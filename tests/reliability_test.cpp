@@ -190,11 +190,23 @@ TEST(Frames, OutsideTheClipSaysWhereTheClipLengthIsSet) {
 TEST(StaleTemps, OwnerReadsTheNamesTheAtomicWriterMakes) {
   const std::string frame = "out/clip/frame.0007.png";
   const auto name = [](const std::string& p) { return fs::path(p).filename().string(); };
-  EXPECT_EQ(temp_owner(frame, name(image::temp_path_for(frame, 4242))), 4242);
-  EXPECT_EQ(temp_owner(frame, name(image::temp_path_for(frame, 17, 3))), 17);
+  const auto owner = temp_owner(frame, name(image::temp_path_for(frame, 4242)));
+  ASSERT_TRUE(owner);
+  EXPECT_EQ(owner->pid, 4242);
+  EXPECT_EQ(owner->host, image::host_tag());
+  const auto retry = temp_owner(frame, name(image::temp_path_for(frame, 17, 3, "render-node-2")));
+  ASSERT_TRUE(retry);
+  EXPECT_EQ(retry->pid, 17);
+  EXPECT_EQ(retry->host, "render-node-2");
+  // The names of wingbeat before hosts were recorded: this host's.
+  const auto old = temp_owner(frame, ".frame.0007.tmp99-1.png");
+  ASSERT_TRUE(old);
+  EXPECT_EQ(old->pid, 99);
+  EXPECT_EQ(old->host, "");
   for (const char* other :
        {"frame.0007.png", ".frame.0008.tmp12.png", ".frame.0007.tmp.png", ".frame.0007.tmp12.exr",
-        ".frame.0007.tmpx12.png", ".frame.0007.tmp12-.png", ".frame.0007.tmp12-a.png"})
+        ".frame.0007.tmpx12.png", ".frame.0007.tmp12-.png", ".frame.0007.tmp12-a.png",
+        ".frame.0007.tmp12@.png", ".frame.0007.tmp12@a b.png", ".frame.0007.tmp@h.png"})
     EXPECT_FALSE(temp_owner(frame, other)) << other;
 }
 
@@ -205,7 +217,9 @@ TEST(StaleTemps, DeadWritersTemporariesGoLiveOnesStay) {
   const std::string dead_retry = image::temp_path_for(f8, dead_pid(), 2);
   const std::string live = image::temp_path_for(f8, static_cast<long>(::getppid()));
   const std::string not_ours = (dir / ".frame.0009.tmp1.png").string();  // not a frame of this run
-  for (const auto& p : {dead, dead_retry, live, not_ours, f7}) touch(p);
+  // A dead pid on another host sharing the folder may be a live writer there.
+  const std::string other_host = image::temp_path_for(f7, dead_pid(), 0, "other-host");
+  for (const auto& p : {dead, dead_retry, live, not_ours, other_host, f7}) touch(p);
   std::vector<std::string> removed =
       remove_stale_temps({f7, f8, (dir / "none" / "f.png").string()});
   std::sort(removed.begin(), removed.end());
@@ -214,6 +228,7 @@ TEST(StaleTemps, DeadWritersTemporariesGoLiveOnesStay) {
   EXPECT_EQ(removed, expected);
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(not_ours));
+  EXPECT_TRUE(fs::exists(other_host));
   EXPECT_TRUE(fs::exists(f7));  // frames themselves are never touched
 }
 

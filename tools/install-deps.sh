@@ -8,6 +8,7 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libglm-dev libtbb-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev
   fonts-dejavu-core clang libclang-rt-14-dev
+  slurmctld slurmd slurm-client munge
 )
 missing=()
 for p in "${packages[@]}"; do

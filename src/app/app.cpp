@@ -6,8 +6,10 @@
 #include <vector>
 
 #include "app/bench_command.h"
+#include "app/check_command.h"
 #include "app/cli_error.h"
 #include "app/compare_command.h"
+#include "app/farm_command.h"
 #include "app/motion_command.h"
 #include "app/render_command.h"
 #include "app/still_command.h"
@@ -21,8 +23,9 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("wingbeat ") + WINGBEAT_VERSION);
   app.require_subcommand(1);
   std::vector<std::function<int()>> commands = {add_motion_command(app), add_render_command(app),
-                                                add_still_command(app), add_compare_command(app),
-                                                add_bench_command(app)};
+                                                add_still_command(app),  add_compare_command(app),
+                                                add_bench_command(app),  add_check_command(app),
+                                                add_farm_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -6,12 +6,12 @@
 #include <new>
 
 #include "app/cli_error.h"
+#include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
 #include "app/signals.h"
 #include "app/stale_temps.h"
 #include "image/frame_pattern.h"
-#include "image/frame_reader.h"
 #include "image/frame_writer.h"
 #include "image/preview.h"
 #include "image/progress.h"
@@ -33,67 +33,52 @@ struct RenderArgs {
   bool quiet = false;
 };
 
-image::FrameMetadata metadata_for(const scene::SceneDesc& sc, const render::Renderer& renderer,
-                                  int frame) {
-  image::FrameMetadata meta;
-  meta.scene = sc.path;
-  meta.frame = frame;
-  meta.spp = sc.render.spp;
-  meta.seed = sc.render.seed;
-  meta.embree_version = renderer.embree_version();
-  meta.embree_isa = renderer.isa();
-  return meta;
+// Everything a render needs, settled before its first frame.
+struct RenderPlan {
+  scene::SceneDesc scene;
+  std::vector<int> frames;
+  std::vector<std::string> paths;  // parallel to frames
+  std::string hash;                // pixel_hash(scene)
+  std::unique_ptr<image::Preview> preview;
+};
+
+// What the run did, for its last lines.
+struct RenderCounts {
+  int written = 0, kept = 0, stale = 0;
+};
+
+const char* plural(int n) {
+  return n == 1 ? "" : "s";
 }
 
-// Why --resume must render a frame on disk again, or nothing when it may keep
-// it (then `image` holds it): the file must decode whole, at today's size, and
-// a frame this program wrote must have been made with today's samples and seed
-// (a sequence resumed with another --spp or --resolution would mix two).
-// An empty reason: the frame is simply missing.
-std::optional<std::string> why_render_again(const std::string& path, const scene::SceneDesc& sc,
-                                            int frame, image::FrameImage& image) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return "";
-  image::FrameMetadata m;
+// --preview: checked now, and the memory its frames will hold counted.
+std::unique_ptr<image::Preview> plan_preview(const RenderArgs& args, const scene::SceneDesc& sc,
+                                             const std::vector<int>& frames,
+                                             MemoryRequest& memory) {
+  if (!args.preview) return nullptr;
   try {
-    image = image::read_frame(path);
-    m = image::read_frame_metadata(path);
-  } catch (const image::ReadError& e) {
-    // OIIO's reasons can span lines; the path is already in our own line.
-    std::string reason = e.what();
-    if (const auto at = reason.find(path + ": "); at != std::string::npos)
-      reason.erase(0, at + path.size() + 2);
-    while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
-    for (char& c : reason)
-      if (c == '\n') c = ';';
-    return "it does not read back whole: " + reason;
+    image::Preview::check(*args.preview);
+  } catch (const image::PreviewError& e) {
+    throw UsageError(e.what());
   }
-  const auto text = [](auto v) { return std::to_string(v); };
-  if (image.width != sc.render.width || image.height != sc.render.height)
-    return "it is " + text(image.width) + "x" + text(image.height) + ", not " +
-           text(sc.render.width) + "x" + text(sc.render.height);
-  if (m.frame && *m.frame != frame) return "it holds frame " + text(*m.frame);
-  if (m.spp && *m.spp != sc.render.spp)
-    return "it was made with spp " + text(*m.spp) + ", not " + text(sc.render.spp);
-  if (m.seed && *m.seed != sc.render.seed)
-    return "it was made with seed " + text(*m.seed) + ", not " + text(sc.render.seed);
-  return std::nullopt;
+  const double scale = std::min(1.0, double(kPreviewWidth) / sc.render.width);
+  memory.preview_frames = static_cast<int>(frames.size());
+  memory.preview_width = std::max(1, static_cast<int>(sc.render.width * scale));
+  memory.preview_height = std::max(1, static_cast<int>(sc.render.height * scale));
+  // Every 4th frame (1-120x4) plays at a quarter of the clip's rate, so the
+  // preview lasts as long as the clip.
+  const double step =
+      frames.size() > 1 ? double(frames.back() - frames.front()) / double(frames.size() - 1) : 1.0;
+  return std::make_unique<image::Preview>(*args.preview, sc.clip.fps / std::max(1.0, step),
+                                          kPreviewWidth);
 }
 
-int interrupted_exit(image::Progress& progress, const std::string& what, int written) {
-  progress.finish();
-  std::fprintf(stderr,
-               "wingbeat: interrupted by %s %s; %d frame%s written this run stay valid; "
-               "run again with --resume to render the rest\n",
-               signal_name(interrupt_signal()), what.c_str(), written, written == 1 ? "" : "s");
-  return kInterrupted;
-}
-
-int run_render(const RenderArgs& args) {
-  // From the start, so that a signal during loading or the checks below stops
-  // the run cleanly before its first frame instead of killing it mid-check.
-  install_interrupt_handlers();
-  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+// Parse and validate: every check that can fail before work, in the order
+// a user fixes them (scene, flags, frames, memory, output folder).
+RenderPlan plan_render(const RenderArgs& args) {
+  RenderPlan plan;
+  plan.scene = load_scene_or_throw(args.scene);
+  scene::SceneDesc& sc = plan.scene;
   args.quality.apply(sc);
   if (args.out) {
     if (!image::output_format(*args.out))
@@ -101,39 +86,141 @@ int run_render(const RenderArgs& args) {
                        "' (use .exr, .png, .tif or .jpg)");
     sc.output.pattern = *args.out;
   }
-  const std::vector<int> frames = frames_or_throw(sc, args.frames);
+  plan.frames = frames_or_throw(sc, args.frames);
   const std::string pattern = image::with_frame_placeholder(sc.output.pattern);
-  std::vector<std::string> paths;
-  for (int frame : frames) paths.push_back(image::expand_pattern(pattern, frame));
+  for (int frame : plan.frames) plan.paths.push_back(image::expand_pattern(pattern, frame));
+  plan.hash = pixel_hash(sc);
 
   MemoryRequest memory;
   memory.width = sc.render.width;
   memory.height = sc.render.height;
   memory.birds = static_cast<int>(sc.birds.size());
   memory.format = image::output_format(pattern).value_or("png");
-  std::unique_ptr<image::Preview> preview;
-  if (args.preview) {
-    try {
-      image::Preview::check(*args.preview);
-    } catch (const image::PreviewError& e) {
-      throw UsageError(e.what());
-    }
-    const double scale = std::min(1.0, double(kPreviewWidth) / sc.render.width);
-    memory.preview_frames = static_cast<int>(frames.size());
-    memory.preview_width = std::max(1, static_cast<int>(sc.render.width * scale));
-    memory.preview_height = std::max(1, static_cast<int>(sc.render.height * scale));
-    // Every 4th frame (1-120x4) plays at a quarter of the clip's rate, so the
-    // preview lasts as long as the clip.
-    const double step = frames.size() > 1
-                            ? double(frames.back() - frames.front()) / double(frames.size() - 1)
-                            : 1.0;
-    preview = std::make_unique<image::Preview>(*args.preview, sc.clip.fps / std::max(1.0, step),
-                                               kPreviewWidth);
-  }
+  plan.preview = plan_preview(args, sc, plan.frames, memory);
   check_memory(memory);
-  check_output_folder(paths.front());
+  check_output_folder(plan.paths.front());
+  return plan;
+}
 
-  for (const std::string& removed : remove_stale_temps(paths))
+// --resume: true when the frame on disk is kept (and added to the preview);
+// otherwise says why it is rendered again and counts it when it was stale.
+bool keep_frame_on_disk(RenderPlan& plan, std::size_t i, image::Progress& progress,
+                        RenderCounts& counts) {
+  const std::string& path = plan.paths[i];
+  image::FrameImage on_disk;
+  const FrameState state =
+      inspect_frame(path, plan.scene, plan.frames[i], plan.hash, std::nullopt, &on_disk);
+  if (state.kind == FrameState::Kind::Whole) {
+    progress.frame_skipped(plan.frames[i], path);
+    ++counts.kept;
+    if (plan.preview) plan.preview->add(on_disk);  // the kept frame is in the clip too
+    return true;
+  }
+  if (state.kind == FrameState::Kind::OtherSettings) ++counts.stale;
+  if (!state.reason.empty())
+    std::fprintf(stderr, "wingbeat: resume: rendering %s again: %s\n", path.c_str(),
+                 state.reason.c_str());
+  return false;
+}
+
+image::FrameImage render_one(render::Renderer& renderer, const scene::SceneDesc& sc, int frame,
+                             image::Progress& progress, render::FrameTiming& timing) {
+  const render::TileDone tiles = [&](int done, int total) {
+    progress.tiles_done(frame, done, total);
+  };
+  try {
+    return renderer.render_frame(frame, timing, &interrupted(), &tiles);
+  } catch (const std::bad_alloc&) {
+    throw RunError("frame " + std::to_string(frame) + ": out of memory while rendering " +
+                   std::to_string(sc.render.width) + "x" + std::to_string(sc.render.height));
+  } catch (const std::exception& e) {
+    throw RunError("frame " + std::to_string(frame) + ": " + e.what());
+  }
+}
+
+void write_one(const std::string& path, const image::FrameImage& img,
+               const image::FrameMetadata& meta, const image::WriteOptions& options) {
+  const std::string frame = std::to_string(*meta.frame);
+  try {
+    image::write_frame(path, img, meta, options);
+  } catch (const image::WriteError& e) {
+    throw RunError("frame " + frame + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    throw RunError("frame " + frame + ": out of memory while encoding " + path);
+  } catch (const std::exception& e) {
+    throw RunError("frame " + frame + ": cannot write " + path + ": " + e.what());
+  }
+}
+
+int interrupted_exit(image::Progress& progress, const std::string& what, int written) {
+  progress.finish();
+  std::fprintf(stderr,
+               "wingbeat: interrupted by %s %s; %d frame%s written this run stay valid; "
+               "run again with --resume to render the rest\n",
+               signal_name(interrupt_signal()), what.c_str(), written, plural(written));
+  return kInterrupted;
+}
+
+// The frame loop: kept, or rendered and written, one frame at a time.
+// Returns kOk, or kInterrupted when a signal stopped it.
+int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
+                  RenderCounts& counts) {
+  render::Renderer renderer(plan.scene);
+  image::WriteOptions options;
+  options.alpha = plan.scene.output.alpha;
+  for (std::size_t i = 0; i < plan.frames.size(); ++i) {
+    const int frame = plan.frames[i];
+    if (interrupted())
+      return interrupted_exit(progress, "before frame " + std::to_string(frame), counts.written);
+    if (args.resume && keep_frame_on_disk(plan, i, progress, counts)) continue;
+    render::FrameTiming timing;
+    const image::FrameImage img = render_one(renderer, plan.scene, frame, progress, timing);
+    if (interrupted())
+      return interrupted_exit(progress, "during frame " + std::to_string(frame) + " (not written)",
+                              counts.written);
+    write_one(plan.paths[i], img,
+              frame_metadata(plan.scene, frame, renderer.embree_version(), renderer.isa()),
+              options);
+    ++counts.written;
+    if (plan.preview) plan.preview->add(img);
+    progress.frame_done(frame, timing.update_seconds + timing.integrate.seconds,
+                        timing.integrate.rays, plan.paths[i]);
+  }
+  progress.finish();
+  return kOk;
+}
+
+// After the last frame: the preview, and what --resume did.
+int finish_render(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
+                  const RenderCounts& counts) {
+  if (plan.preview) {
+    try {
+      plan.preview->finish();
+    } catch (const image::WriteError& e) {
+      throw RunError(std::string("preview: ") + e.what());
+    }
+    if (!args.quiet) std::fprintf(stderr, "wingbeat: preview %s\n", args.preview->c_str());
+  }
+  if (interrupted())  // the last frame was being written when the signal came; it is whole
+    return interrupted_exit(progress, "while the last frame was written (it is whole)",
+                            counts.written);
+  if (args.resume && !args.quiet) {
+    std::string stale;
+    if (counts.stale > 0)
+      stale = " (" + std::to_string(counts.stale) + " of them stale: made from another scene " +
+              "or with other settings)";
+    std::fprintf(stderr, "wingbeat: resume: %d frame%s rendered%s, %d already complete on disk\n",
+                 counts.written, plural(counts.written), stale.c_str(), counts.kept);
+  }
+  return kOk;
+}
+
+int run_render(const RenderArgs& args) {
+  // From the start, so that a signal during loading or the checks below stops
+  // the run cleanly before its first frame instead of killing it mid-check.
+  install_interrupt_handlers();
+  RenderPlan plan = plan_render(args);
+  for (const std::string& removed : remove_stale_temps(plan.paths))
     std::fprintf(stderr, "wingbeat: removed %s, left by a render that was killed\n",
                  removed.c_str());
   if (interrupted()) {
@@ -141,73 +228,10 @@ int run_render(const RenderArgs& args) {
                  signal_name(interrupt_signal()));
     return kInterrupted;
   }
-
-  render::Renderer renderer(sc);
-  image::Progress progress(static_cast<int>(frames.size()), args.quiet);
-  image::WriteOptions options;
-  options.alpha = sc.output.alpha;
-  int written = 0, kept = 0;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const int frame = frames[i];
-    const std::string& path = paths[i];
-    if (interrupted())
-      return interrupted_exit(progress, "before frame " + std::to_string(frame), written);
-    if (args.resume) {
-      image::FrameImage on_disk;
-      const auto why = why_render_again(path, sc, frame, on_disk);
-      if (!why) {
-        progress.frame_skipped(frame, path);
-        ++kept;
-        if (preview) preview->add(on_disk);  // the kept frame is in the clip too
-        continue;
-      }
-      if (!why->empty())
-        std::fprintf(stderr, "wingbeat: resume: rendering %s again: %s\n", path.c_str(),
-                     why->c_str());
-    }
-    render::FrameTiming timing;
-    image::FrameImage img;
-    try {
-      img = renderer.render_frame(frame, timing, &interrupted());
-    } catch (const std::bad_alloc&) {
-      throw RunError("frame " + std::to_string(frame) + ": out of memory while rendering " +
-                     std::to_string(sc.render.width) + "x" + std::to_string(sc.render.height));
-    } catch (const std::exception& e) {
-      throw RunError("frame " + std::to_string(frame) + ": " + e.what());
-    }
-    if (interrupted()) {
-      return interrupted_exit(progress, "during frame " + std::to_string(frame) + " (not written)",
-                              written);
-    }
-    try {
-      image::write_frame(path, img, metadata_for(sc, renderer, frame), options);
-    } catch (const image::WriteError& e) {
-      throw RunError("frame " + std::to_string(frame) + ": " + e.what());
-    } catch (const std::bad_alloc&) {
-      throw RunError("frame " + std::to_string(frame) + ": out of memory while encoding " + path);
-    } catch (const std::exception& e) {
-      throw RunError("frame " + std::to_string(frame) + ": cannot write " + path + ": " + e.what());
-    }
-    ++written;
-    if (preview) preview->add(img);
-    progress.frame_done(frame, timing.update_seconds + timing.integrate.seconds,
-                        timing.integrate.rays, path);
-  }
-  progress.finish();
-  if (preview) {
-    try {
-      preview->finish();
-    } catch (const image::WriteError& e) {
-      throw RunError(std::string("preview: ") + e.what());
-    }
-    if (!args.quiet) std::fprintf(stderr, "wingbeat: preview %s\n", args.preview->c_str());
-  }
-  if (interrupted())  // the last frame was being written when the signal came; it is whole
-    return interrupted_exit(progress, "while the last frame was written (it is whole)", written);
-  if (args.resume && !args.quiet)
-    std::fprintf(stderr, "wingbeat: resume: %d frame%s rendered, %d already complete on disk\n",
-                 written, written == 1 ? "" : "s", kept);
-  return kOk;
+  image::Progress progress(static_cast<int>(plan.frames.size()), args.quiet);
+  RenderCounts counts;
+  if (const int rc = render_frames(plan, args, progress, counts); rc != kOk) return rc;
+  return finish_render(plan, args, progress, counts);
 }
 
 }  // namespace
@@ -220,8 +244,8 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--frames", args->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
   args->quality.add_to(*cmd);
   cmd->add_flag("--resume", args->resume,
-                "skip frames that are on disk, read back whole and were made at the same "
-                "resolution, spp and seed");
+                "skip frames that are on disk, read back whole and were made from the same "
+                "scene at the same resolution, spp and seed");
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->add_option(
       "--preview", args->preview,

@@ -27,25 +27,42 @@ bool process_is_running(long pid) {
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
 
+bool is_host_tag(const std::string& s) {
+  if (s.empty() || s.size() > 255) return false;
+  for (const char c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+          c == '-'))
+      return false;
+  return true;
+}
+
 }  // namespace
 
-std::optional<long> temp_owner(const std::string& frame_path, const std::string& file_name) {
-  // temp_path_for puts the pid (and "-attempt") between a fixed prefix and the
-  // frame's extension; pid 0 shows where.
+std::optional<TempOwner> temp_owner(const std::string& frame_path, const std::string& file_name) {
+  // temp_path_for puts the pid (and "-attempt", then "@host") between a fixed
+  // prefix and the frame's extension; pid 0 on host "h" shows where.
   const std::string ext = fs::path(frame_path).extension().string();
-  const std::string with_zero = fs::path(image::temp_path_for(frame_path, 0)).filename().string();
-  const std::string prefix = with_zero.substr(0, with_zero.size() - ext.size() - 1);
+  const std::string with_zero =
+      fs::path(image::temp_path_for(frame_path, 0, 0, "h")).filename().string();
+  const std::string prefix = with_zero.substr(0, with_zero.size() - ext.size() - 3);
   if (file_name.size() <= prefix.size() + ext.size() ||
       file_name.compare(0, prefix.size(), prefix) != 0 ||
       file_name.compare(file_name.size() - ext.size(), ext.size(), ext) != 0)
     return std::nullopt;
-  const std::string middle =
+  std::string middle =
       file_name.substr(prefix.size(), file_name.size() - prefix.size() - ext.size());
+  TempOwner owner;
+  if (const auto at = middle.find('@'); at != std::string::npos) {
+    owner.host = middle.substr(at + 1);
+    if (!is_host_tag(owner.host)) return std::nullopt;
+    middle.erase(at);
+  }
   const auto dash = middle.find('-');
   const std::string pid = middle.substr(0, dash);
   if (!all_digits(pid)) return std::nullopt;
   if (dash != std::string::npos && !all_digits(middle.substr(dash + 1))) return std::nullopt;
-  return std::stol(pid);
+  owner.pid = std::stol(pid);
+  return owner;
 }
 
 std::vector<std::string> remove_stale_temps(const std::vector<std::string>& frame_paths) {
@@ -71,8 +88,10 @@ std::vector<std::string> remove_stale_temps(const std::vector<std::string>& fram
       if (name.empty() || name[0] != '.' || tmp == std::string::npos) continue;
       const auto [first, last] = by_stem.equal_range(name.substr(0, tmp));
       for (auto m = first; m != last; ++m) {
-        const auto pid = temp_owner(*m->second, name);
-        if (!pid || process_is_running(*pid)) continue;
+        const auto owner = temp_owner(*m->second, name);
+        if (!owner) continue;
+        const bool ours = owner->host.empty() || owner->host == image::host_tag();
+        if (!ours || process_is_running(owner->pid)) continue;
         std::error_code rm;
         if (fs::remove(it->path(), rm)) removed.push_back(it->path().string());
         break;

@@ -65,11 +65,27 @@ void sync_folder(const fs::path& folder, const std::string& path) {
 
 }  // namespace
 
-std::string temp_path_for(const std::string& path, long pid, int attempt) {
+const std::string& host_tag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    std::string host;
+    if (::gethostname(name, sizeof name - 1) == 0) host = name;
+    host = host.substr(0, host.find('.'));
+    for (char& c : host) {
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '_' || c == '-';
+      if (!ok) c = '_';
+    }
+    return host.empty() ? std::string("localhost") : host;
+  }();
+  return tag;
+}
+
+std::string temp_path_for(const std::string& path, long pid, int attempt, const std::string& host) {
   const fs::path target(path);
   std::string name = "." + target.stem().string() + ".tmp" + std::to_string(pid);
   if (attempt > 0) name += "-" + std::to_string(attempt);
-  name += target.extension().string();
+  name += "@" + host + target.extension().string();
   return (target.parent_path() / name).string();
 }
 

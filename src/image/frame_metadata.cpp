@@ -23,6 +23,7 @@ std::vector<std::pair<std::string, std::string>> metadata_fields(const FrameMeta
   if (m.seed) fields.emplace_back("wingbeat:seed", std::to_string(*m.seed));
   if (!m.embree_version.empty()) fields.emplace_back("wingbeat:embree_version", m.embree_version);
   if (!m.embree_isa.empty()) fields.emplace_back("wingbeat:embree_isa", m.embree_isa);
+  if (!m.scene_hash.empty()) fields.emplace_back("wingbeat:scene_hash", m.scene_hash);
   return fields;
 }
 
@@ -33,6 +34,7 @@ void set_metadata_field(FrameMetadata& m, std::string_view name, std::string_vie
   if (name == "wingbeat:seed") m.seed = parse_number<std::uint64_t>(text);
   if (name == "wingbeat:embree_version") m.embree_version = text;
   if (name == "wingbeat:embree_isa") m.embree_isa = text;
+  if (name == "wingbeat:scene_hash") m.scene_hash = text;
 }
 
 }  // namespace wingbeat::image

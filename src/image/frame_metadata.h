@@ -20,12 +20,16 @@ struct FrameMetadata {
   std::optional<std::uint64_t> seed;  // wingbeat:seed
   std::string embree_version;         // wingbeat:embree_version
   std::string embree_isa;             // wingbeat:embree_isa
+  // The scene and every flag that changes a pixel, hashed (app/frame_check.h).
+  std::string scene_hash;  // wingbeat:scene_hash
+  // Read back only: the `Software` attribute every frame gets.
+  std::string software;
 };
 
 // Every attribute name a FrameMetadata field is written under.
 inline constexpr std::string_view kMetadataNames[] = {
-    "wingbeat:scene", "wingbeat:frame",          "wingbeat:spp",
-    "wingbeat:seed",  "wingbeat:embree_version", "wingbeat:embree_isa"};
+    "wingbeat:scene",          "wingbeat:frame",      "wingbeat:spp",       "wingbeat:seed",
+    "wingbeat:embree_version", "wingbeat:embree_isa", "wingbeat:scene_hash"};
 
 // The set fields as (attribute name, text) pairs, in the order above. The seed
 // is text in every format: none has a 64-bit integer attribute, and a seed cut

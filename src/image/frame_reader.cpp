@@ -126,6 +126,7 @@ FrameMetadata read_frame_metadata(const std::string& path) {
   if (!in) fail(path, error);
   const OIIO::ImageSpec& spec = in->spec();
   FrameMetadata m;
+  m.software = spec.get_string_attribute("Software");
   bool found = false;
   for (std::string_view name : kMetadataNames) {
     if (const OIIO::ParamValue* p = spec.find_attribute(name)) {

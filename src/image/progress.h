@@ -22,12 +22,20 @@ class Progress {
 
   // Frame `frame` took `seconds` and traced `rays` rays; `file` is what was
   // written (may be empty).
-  //   terminal: [#####.....] frame 12/120  elapsed 0:42  ETA 6:18  3.2 Mrays/s
-  //   log:      frame 12/120 (out/gull.0012.exr) 3.51 s 3.2 Mrays/s
-  // where 12/120 counts the frames done, and "frame 37 (12/30)" replaces it
-  // when the frame numbers do not run 1, 2, 3... (a frame selection).
+  //   terminal: [#####.....] frame 37 (12/120)  elapsed 0:42  ETA 6:18  3.2 Mrays/s
+  //   log:      frame 37 (12/120) out/gull.0037.exr 3.51 s 3.2 Mrays/s
+  // always the frame's own number, then how many of the run's frames are
+  // done, whether the frames run 1, 2, 3... or are a selection.
   // A frame reported with 0 seconds counts as done but not towards the ETA.
   void frame_done(int frame, double seconds, double rays, std::string_view file = {});
+
+  // Inside a long frame: `done` of its `total` tiles are finished (the
+  // integrator's TileDone). The bar then shows the tiles and an ETA from the
+  // frame's own pace; a log gets one line per `log_interval` at most:
+  //   frame 37 (11/120) tiles 2040/8160 elapsed 2:00 ETA 6:01:10
+  // so a slow task can be told from a stuck one.
+  void tiles_done(int frame, int done, int total);
+  void set_log_interval(double seconds) { log_interval_ = seconds; }
 
   // A frame not rendered because it is already complete on disk (--resume):
   // counted as done, left out of the ETA and the ray rate.
@@ -40,7 +48,8 @@ class Progress {
   static std::string format_duration(double seconds);
 
  private:
-  std::string counter(int frame) const;
+  std::string counter(int frame, int done) const;
+  double eta_inside_frame(int done, int total) const;
   void print(const std::string& line);
   void draw_bar(int frame);
   void advance(bool rendered);
@@ -56,7 +65,8 @@ class Progress {
   int rendered_ = 0;
   double rendered_wall_ = 0;
   bool bar_open_ = false;
-  std::chrono::steady_clock::time_point start_, last_;
+  double log_interval_ = 60;  // seconds between tile lines in a log
+  std::chrono::steady_clock::time_point start_, last_, last_tile_line_;
 };
 
 }  // namespace wingbeat::image

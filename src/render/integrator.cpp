@@ -12,6 +12,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <vector>
 
@@ -249,6 +250,8 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
   const int threads = st.threads > 0 ? st.threads : tbb::task_arena::automatic;
   tbb::task_arena arena(threads);
   tbb::enumerable_thread_specific<RowWork> work;
+  std::mutex tile_mutex;  // one tile_done call at a time, counts in order
+  int tiles_finished = 0;
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const auto& range) {
       // Denormals are slow and never matter for a picture.
@@ -274,6 +277,10 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
             img.normal[idx] = row[i].normal;
             img.id[idx] = row[i].id;
           }
+        }
+        if (st.tile_done) {
+          const std::lock_guard<std::mutex> lock(tile_mutex);
+          (*st.tile_done)(++tiles_finished, tiles_x * tiles_y);
         }
       }
       double cur = total_rays.load();

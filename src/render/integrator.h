@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 
 #include "image/frame_image.h"
 #include "render/camera.h"
@@ -12,6 +13,11 @@
 #include "render/world.h"
 
 namespace wingbeat::render {
+
+// Told after each finished tile how many of the frame's tiles are done (for
+// progress inside a long frame). Called from the worker threads one at a
+// time, with `done` rising by one per call; it must be quick.
+using TileDone = std::function<void(int done, int total)>;
 
 struct IntegratorSettings {
   int width = 960, height = 540, spp = 16;
@@ -22,6 +28,7 @@ struct IntegratorSettings {
   // Set (by a signal handler) to abandon the frame: remaining tiles are
   // skipped and the caller must not use the image.
   const std::atomic<bool>* cancel = nullptr;
+  const TileDone* tile_done = nullptr;  // optional; never changes a pixel
 };
 
 struct RenderStats {

@@ -129,13 +129,15 @@ ShutterCameras Renderer::shutter_cameras(int frame) const {
 }
 
 image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
-                                         const std::atomic<bool>* cancel) {
+                                         const std::atomic<bool>* cancel,
+                                         const TileDone* tile_done) {
   const auto start = std::chrono::steady_clock::now();
   update(frame);
   timing.update_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return integrate(*world_, shutter_cameras(frame), env_, integrator_settings(frame, cancel),
-                   timing.integrate);
+  IntegratorSettings settings = integrator_settings(frame, cancel);
+  settings.tile_done = tile_done;
+  return integrate(*world_, shutter_cameras(frame), env_, settings, timing.integrate);
 }
 
 }  // namespace wingbeat::render

@@ -35,8 +35,10 @@ class Renderer {
  public:
   explicit Renderer(const scene::SceneDesc& scene, RenderVariant variant = {});
 
+  // `tile_done`, when given, hears of every finished tile (progress).
   image::FrameImage render_frame(int frame, FrameTiming& timing,
-                                 const std::atomic<bool>* cancel = nullptr);
+                                 const std::atomic<bool>* cancel = nullptr,
+                                 const TileDone* tile_done = nullptr);
   // Poses the birds for `frame` (every motion-blur time step) and commits
   // the world; render_frame calls it.
   void update(int frame);

@@ -2,6 +2,7 @@
 // read in (birds before the clip length and the camera, which depend on them).
 #include <array>
 
+#include "scene/content_hash.h"
 #include "scene/parse_parts.h"
 #include "scene/scene.h"
 #include "scene/text_check.h"
@@ -62,6 +63,7 @@ SceneDesc parse_scene(std::string_view text, const std::string& file) {
 
   SceneDesc scene;
   scene.path = file;
+  scene.content_hash = content_hash(root);
   const ClipInput clip = read_clip(file, top.find("clip"));
   std::vector<BirdTiming> timing;
   if (const auto* birds = top.find("bird")) parse_birds(file, *birds, scene, timing);

@@ -115,6 +115,8 @@ struct OutputDesc {
 
 struct SceneDesc {
   std::string path;  // the scene file, as given
+  // scene::content_hash of the parsed file (0 for a scene built in code).
+  std::uint64_t content_hash = 0;
   std::string name;  // the clip's name; defaults to the file's stem
 
   // frame_count = max(2, lround(duration · fps)) when a duration is given or

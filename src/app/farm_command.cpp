@@ -1,0 +1,185 @@
+#include "app/farm_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "app/check_command.h"
+#include "app/cli_error.h"
+#include "app/farm_script.h"
+#include "app/farm_slurm.h"
+#include "app/preflight.h"
+#include "app/scene_options.h"
+#include "image/atomic_file.h"
+#include "image/frame_pattern.h"
+#include "image/frame_spec_format.h"
+#include "image/preview.h"
+#include "image/write_error.h"
+#include "render/cpu_isa.h"
+
+namespace wingbeat::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct FarmArgs {
+  std::string scene;
+  std::string out;
+  std::optional<int> tasks, chunk, max_running;
+  std::optional<std::string> frames, partition, time, mem, preview;
+  QualityFlags quality;
+  int cpus_per_task = 1;
+  bool contiguous = false, submit = false, wait = false, print_chunks = false;
+};
+
+std::string absolute(const std::string& path) {
+  return fs::absolute(path).lexically_normal().string();
+}
+
+// The flags before any work: exit 2 with nothing written when one is wrong.
+void check_flags(const FarmArgs& a) {
+  if (a.wait && !a.submit) throw UsageError("--wait: only with --submit");
+  if (a.quality.threads)
+    throw UsageError("--threads: a farm task uses the CPUs Slurm gives it; use --cpus-per-task");
+  if (a.tasks && (*a.tasks < 1 || *a.tasks > 100000))
+    throw UsageError("--tasks: expected 1-100000, got " + std::to_string(*a.tasks));
+  if (a.chunk && *a.chunk < 1)
+    throw UsageError("--chunk: expected at least 1 frame, got " + std::to_string(*a.chunk));
+  if (a.max_running && *a.max_running < 1)
+    throw UsageError("--max-running: expected at least 1, got " + std::to_string(*a.max_running));
+  if (a.cpus_per_task < 1 || a.cpus_per_task > 1024)
+    throw UsageError("--cpus-per-task: expected 1-1024, got " + std::to_string(a.cpus_per_task));
+  if (!image::output_format(a.out))
+    throw UsageError("--out: unknown image format '" + a.out + "' (use .exr, .png, .tif or .jpg)");
+  if (a.submit && !find_on_path("sbatch"))
+    throw UsageError(
+        "--submit: sbatch is not on PATH (is this a Slurm login node?); without "
+        "--submit the script is written for you to send");
+  if (a.wait && !find_on_path("squeue")) throw UsageError("--wait: squeue is not on PATH");
+  if (a.preview) {
+    try {
+      image::Preview::check(*a.preview);
+    } catch (const image::PreviewError& e) {
+      throw UsageError(e.what());
+    }
+  }
+}
+
+FarmScript plan_farm(const FarmArgs& a, scene::SceneDesc& sc, const std::vector<int>& frames) {
+  const int tasks =
+      a.tasks
+          ? *a.tasks
+          : static_cast<int>((frames.size() + std::size_t(*a.chunk) - 1) / std::size_t(*a.chunk));
+  FarmScript f;
+  for (const auto& share : share_frames(frames, tasks, a.contiguous))
+    f.shares.push_back(image::format_frame_spec(share));
+  f.clip = sc.name;
+  f.wingbeat = fs::read_symlink("/proc/self/exe").string();
+  f.scene = absolute(a.scene);
+  f.pattern = absolute(image::with_frame_placeholder(a.out));
+  f.folder = fs::path(f.pattern).parent_path().string();
+  // Pinned: nodes of another CPU would otherwise pick another ISA, and other
+  // ISAs can differ in a few pixels.
+  if (sc.render.isa.empty()) sc.render.isa = render::cpu_isa();
+  f.render_flags = {
+      "--spp",        std::to_string(sc.render.spp),
+      "--resolution", std::to_string(sc.render.width) + "x" + std::to_string(sc.render.height),
+      "--seed",       std::to_string(sc.render.seed),
+      "--isa",        sc.render.isa};
+  f.all_frames = image::format_frame_spec(frames);
+  f.contiguous = a.contiguous;
+  f.max_running = a.max_running;
+  f.partition = a.partition;
+  f.time = a.time;
+  f.mem = a.mem;
+  f.cpus_per_task = a.cpus_per_task;
+  if (a.preview) f.preview = absolute(*a.preview);
+  return f;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  try {
+    image::write_file_atomically(
+        path, {reinterpret_cast<const unsigned char*>(text.data()), text.size()});
+  } catch (const image::WriteError& e) {
+    throw RunError(e.what());
+  }
+}
+
+// --submit: the array, then the check after it; --wait: to the end, then
+// this machine's own check of every frame decides the exit code.
+int submit(const FarmArgs& a, const FarmScript& f, const std::string& array_path,
+           const std::string& check_path, const scene::SceneDesc& sc,
+           const std::vector<int>& frames) {
+  const std::string array_id = sbatch(array_path);
+  const std::string check_id = sbatch(check_path, array_id);
+  std::printf("%s\n", array_id.c_str());
+  std::fflush(stdout);
+  std::fprintf(stderr, "wingbeat: farm: submitted job %s (%zu tasks), check job %s after it\n",
+               array_id.c_str(), f.shares.size(), check_id.c_str());
+  if (!a.wait) return kOk;
+  if (!wait_for_jobs({array_id, check_id}).empty())
+    std::fprintf(stderr,
+                 "wingbeat: farm: a task of job %s failed or was cancelled, so check job %s "
+                 "could not run; checking here\n",
+                 array_id.c_str(), check_id.c_str());
+  const int rc = check_sequence(sc, frames, f.pattern, false, std::nullopt);
+  if (rc != kOk)
+    std::fprintf(stderr,
+                 "wingbeat: farm: not every frame is whole; submit again to render the "
+                 "rest (finished frames are kept)\n");
+  return rc;
+}
+
+int run_farm(const FarmArgs& a) {
+  check_flags(a);
+  scene::SceneDesc sc = load_scene_or_throw(a.scene);
+  a.quality.apply(sc);
+  const std::vector<int> frames = frames_or_throw(sc, a.frames);
+  const FarmScript f = plan_farm(a, sc, frames);
+  if (a.print_chunks) {
+    for (const std::string& share : f.shares) std::printf("%s\n", share.c_str());
+    return kOk;
+  }
+  check_output_folder(image::expand_pattern(f.pattern, frames.front()));
+  const std::string array_path = f.folder + "/" + f.clip + ".sbatch";
+  const std::string check_path = f.folder + "/" + f.clip + ".check.sbatch";
+  write_text(array_path, array_script(f));
+  write_text(check_path, check_script(f));
+  std::fprintf(stderr, "wingbeat: farm: wrote %s (%zu tasks, frames %s) and %s\n",
+               array_path.c_str(), f.shares.size(), f.all_frames.c_str(), check_path.c_str());
+  if (!a.submit) return kOk;
+  return submit(a, f, array_path, check_path, sc, frames);
+}
+
+}  // namespace
+
+std::function<int()> add_farm_command(CLI::App& app) {
+  auto a = std::make_shared<FarmArgs>();
+  CLI::App* cmd = app.add_subcommand("farm", "render the clip on a Slurm cluster as a job array");
+  cmd->add_option("scene", a->scene, "scene file (TOML)")->required();
+  cmd->add_option("--out", a->out, "output pattern on a folder every node shares")->required();
+  auto* tasks = cmd->add_option("--tasks", a->tasks, "array tasks to share the frames among");
+  auto* chunk = cmd->add_option("--chunk", a->chunk, "frames per task (tasks = frames / K)");
+  tasks->excludes(chunk);
+  chunk->excludes(tasks);
+  cmd->add_option("--frames", a->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
+  a->quality.add_to(*cmd);
+  cmd->add_flag("--contiguous", a->contiguous, "blocks of frames per task, not interleaved");
+  cmd->add_option("--max-running", a->max_running, "at most M tasks at once (--array=1-N%M)");
+  cmd->add_option("--partition", a->partition, "Slurm partition");
+  cmd->add_option("--time", a->time, "Slurm time limit per task, e.g. 2:00:00");
+  cmd->add_option("--mem", a->mem, "Slurm memory per task, e.g. 4G");
+  cmd->add_option("--cpus-per-task", a->cpus_per_task, "CPUs (render threads) per task");
+  cmd->add_option("--preview", a->preview, "the check job also writes this .gif or .mp4");
+  cmd->add_flag("--submit", a->submit, "send the scripts to sbatch and print the job id");
+  cmd->add_flag("--wait", a->wait, "with --submit: wait for every task, exit 0 when all is whole");
+  cmd->add_flag("--print-chunks", a->print_chunks,
+                "print each task's --frames spec, one a line, for other schedulers; write nothing");
+  return [a, cmd]() -> int {
+    if (!cmd->parsed()) return -1;
+    if (!a->tasks && !a->chunk) throw UsageError("farm: give --tasks N or --chunk K");
+    return run_farm(*a);
+  };
+}
+
+}  // namespace wingbeat::app
