@@ -23,8 +23,8 @@ eval "$("$cluster" start "$scratch/cluster" 2)" || {
 }
 [[ -n ${SLURM_CONF:-} ]] || fail "cluster.sh printed no SLURM_CONF"
 
-# 12 frames at 160x90; spp 24 makes a frame take a few tenths of a second on
-# one thread, so a task can be stopped before its frames are done.
+# 12 frames at 160x90; spp 96 makes a frame take about 0.3 s on one thread,
+# so a task can be stopped between its first frame and its last.
 scene=$scratch/clip.toml
 cat >"$scene" <<'TOML'
 [clip]
@@ -37,7 +37,7 @@ position = [15, 6, -25]
 look_at = [15, 6, 0]
 [render]
 resolution = [160, 90]
-spp = 24
+spp = 96
 TOML
 cd "$scratch" || exit 1
 
@@ -87,16 +87,17 @@ matches_local A "4-task array"
 grep -q '"whole": 12' "$scratch/A/clip.check.json" || fail "the check job did not find 12 whole frames"
 ls "$scratch"/A/clip.*_[1-4].log >/dev/null 2>&1 || fail "no task logs next to the frames"
 
-# kill_case DIR HOW: stops task 3's share (frames 3, 7, 11) by HOW, then
-# checks, resubmits and compares.
+# kill_case DIR HOW: stops task 3 (frames 3, 7, 11) by HOW once its first
+# frame is on disk, then checks, resubmits and compares.
 kill_case() {
   local dir=$1 how=$2 job polls=0 pid
   job=$(farm "$dir" --submit 2>"$scratch/$dir.err" | head -1)
   [[ $job =~ ^[0-9]+$ ]] || { fail "$how: submit gave no job id"; return; }
-  until tasks_of "$job" | grep -q "^${job}_3 RUNNING" || ((polls > 1500)); do
+  until [[ -e $scratch/$dir/f.0003.png ]] || ((polls > 3000)); do
     sleep 0.02
     polls=$((polls + 1))
   done
+  [[ -e $scratch/$dir/f.0003.png ]] || { fail "$how: task 3 wrote no frame"; return; }
   if [[ $how == scancel ]]; then
     scancel "${job}_3" || fail "scancel ${job}_3 failed"
   else
@@ -120,7 +121,7 @@ kill_case() {
   named=$(sed -E -n 's/^frame ([0-9]+): .*/\1/p' "$scratch/$dir.check" | tr '\n' ' ')
   [[ -n $named ]] || fail "$how: check named no frame"
   for n in $named; do
-    [[ " 3 7 11 " == *" $n "* ]] || fail "$how: check named frame $n, which task 3 does not render"
+    [[ " 7 11 " == *" $n "* ]] || fail "$how: check named frame $n, not one task 3 had left to render"
   done
   before=$(snapshot "$dir")
   farm "$dir" --submit --wait >"$scratch/$dir.out2" 2>"$scratch/$dir.err2"
