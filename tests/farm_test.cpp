@@ -14,6 +14,7 @@
 #include "image/frame_pattern.h"
 #include "image/frame_spec_format.h"
 #include "render/cpu_isa.h"
+#include "render/renderer.h"
 #include "scene/scene.h"
 #include "test_support.h"
 
@@ -325,4 +326,26 @@ TEST(SceneHash, PixelHashFollowsEveryFlagThatChangesPixelsAndNoOther) {
   std::string lit = kScene;
   lit += "[sun]\nelevation = 30\n";
   EXPECT_NE(app::pixel_hash(wingbeat::scene::parse_scene(lit, "a.toml")), h);
+}
+
+// The integrator's tile hook (progress inside a long frame): one call per
+// tile, counts rising by one to the total, and not one pixel changed.
+TEST(TileProgress, EveryTileIsReportedOnceInOrderAndPixelsStayTheSame) {
+  auto sc = wingbeat::scene::parse_scene(kScene, "a.toml");
+  sc.render.threads = 2;
+  wingbeat::render::Renderer renderer(sc);
+  wingbeat::render::FrameTiming timing;
+  std::vector<std::pair<int, int>> calls;
+  const wingbeat::render::TileDone hook = [&](int done, int total) {
+    calls.emplace_back(done, total);
+  };
+  const image::FrameImage with = renderer.render_frame(5, timing, nullptr, &hook);
+  const image::FrameImage without = renderer.render_frame(5, timing);
+  const int tiles = ((160 + 15) / 16) * ((90 + 15) / 16);  // 16-pixel tiles
+  ASSERT_EQ(calls.size(), std::size_t(tiles));
+  for (int i = 0; i < tiles; ++i) {
+    EXPECT_EQ(calls[std::size_t(i)].first, i + 1);
+    EXPECT_EQ(calls[std::size_t(i)].second, tiles);
+  }
+  EXPECT_EQ(with.rgba, without.rgba);
 }

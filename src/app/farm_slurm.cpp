@@ -67,7 +67,7 @@ std::string sbatch(const std::string& script, const std::optional<std::string>& 
 
 std::vector<std::string> wait_for_jobs(const std::vector<std::string>& jobs) {
   std::vector<std::string> cancelled;
-  int failures = 0;
+  int failures = 0, shown = -1;
   for (;;) {
     // Every job of this user; a finished job leaves the list (and asking
     // for it by id after that is an error, so ids are not passed).
@@ -79,20 +79,25 @@ std::vector<std::string> wait_for_jobs(const std::vector<std::string>& jobs) {
       continue;
     }
     failures = 0;
-    bool left = false;
+    int left = 0;
     std::istringstream lines(out.text);
     for (std::string line; std::getline(lines, line);) {
       std::istringstream words(line);
       std::string id, state, reason;
       words >> id >> state >> reason;
       if (!belongs_to(id, jobs)) continue;
-      left = true;
+      ++left;
       if (state == "PENDING" && reason == "DependencyNeverSatisfied") {
         run("scancel " + shell_quote(id));
         cancelled.push_back(id);
       }
     }
-    if (!left) return cancelled;
+    if (left == 0) return cancelled;
+    // A line when the count changes: a wrangler sees the farm move.
+    if (left != shown)
+      std::fprintf(stderr, "wingbeat: farm: %d job%s queued or running\n", left,
+                   left == 1 ? "" : "s");
+    shown = left;
     std::this_thread::sleep_for(std::chrono::seconds(1));
   }
 }

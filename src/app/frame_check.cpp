@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "image/captured_stderr.h"
+#include "image/frame_probe.h"
 #include "image/frame_reader.h"
 
 namespace wingbeat::app {
@@ -132,12 +133,22 @@ FrameState inspect_frame(const std::string& path, const scene::SceneDesc& sc, in
       return {Kind::Unreadable,
               "it does not open as an image: " + with_captured(reason, captured.release())};
     }
-    try {
-      img = image::read_frame(path);
-    } catch (const image::ReadError& e) {
-      const std::string reason = one_line_reason(e.what(), path);
-      return {Kind::Truncated,
-              "it does not read back whole: " + with_captured(reason, captured.release())};
+    if (keep) {  // --resume: the pixels are wanted (the preview)
+      try {
+        img = image::read_frame(path);
+      } catch (const image::ReadError& e) {
+        const std::string reason = one_line_reason(e.what(), path);
+        return {Kind::Truncated,
+                "it does not read back whole: " + with_captured(reason, captured.release())};
+      }
+    } else {  // check: decoding to the end is enough, and much faster
+      const image::FrameProbe probe = image::probe_frame(path);
+      if (!probe.complete)
+        return {Kind::Truncated,
+                "it does not read back whole: " +
+                    with_captured(one_line_reason(probe.error, path), captured.release())};
+      img.width = probe.width;
+      img.height = probe.height;
     }
     with_captured("", captured.release());
   }

@@ -16,6 +16,7 @@ source "$src/tests/cli/lib/report.sh"
 cluster=$src/tools/slurm/cluster.sh
 
 trap '"$cluster" stop "$scratch/cluster"' EXIT
+trap 'exit 130' INT TERM HUP  # so that the EXIT trap runs on these too
 eval "$("$cluster" start "$scratch/cluster" 2)" || {
   fail "the one-node cluster did not start"
   finish farm.slurm

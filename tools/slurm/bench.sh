@@ -12,6 +12,7 @@ rm -rf "$scratch"
 mkdir -p "$scratch"
 cluster=$src/tools/slurm/cluster.sh
 trap '"$cluster" stop "$scratch/cluster"' EXIT
+trap 'exit 130' INT TERM HUP  # so that the EXIT trap runs on these too
 eval "$("$cluster" start "$scratch/cluster" 2)" || exit 1
 
 scene=$src/scenes/fig5_2_natural.toml
