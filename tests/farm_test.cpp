@@ -30,8 +30,8 @@ frames = 12
 [[bird]]
 route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
 [camera]
-position = [15, 6, -25]
-look_at = [15, 6, 0]
+position = [3, 3.5, -7]
+look_at = [3, 3, 0]
 fov = 40
 [render]
 resolution = [160, 90]

@@ -24,7 +24,8 @@ eval "$("$cluster" start "$scratch/cluster" 2)" || {
 }
 [[ -n ${SLURM_CONF:-} ]] || fail "cluster.sh printed no SLURM_CONF"
 
-# 12 frames at 160x90; spp 96 makes a frame take about 0.3 s on one thread,
+# 12 frames at 160x90, the camera close enough that the bird is in every
+# frame; spp 96 makes a frame take about 0.3 s on one thread,
 # so a task can be stopped between its first frame and its last.
 scene=$scratch/clip.toml
 cat >"$scene" <<'TOML'
@@ -34,8 +35,8 @@ frames = 12
 route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
 speed = 12
 [camera]
-position = [15, 6, -25]
-look_at = [15, 6, 0]
+position = [3, 3.5, -7]
+look_at = [3, 3, 0]
 [render]
 resolution = [160, 90]
 spp = 96
