@@ -2,6 +2,7 @@
 // sbatch scripts `wingbeat farm` writes (run here by bash, task by task, as
 // Slurm would), `wingbeat check`, and the scene hash that --resume and check
 // use. tests/farm/slurm.sh runs the same on a real one-node Slurm.
+#include <OpenImageIO/imagebuf.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -253,6 +254,21 @@ TEST(CheckCommand, NamesEachFrameThatIsNotWholeAndExitsOne) {
   EXPECT_EQ(fov.exit_code, 1);
   EXPECT_EQ(count_lines_with(fov.output, "it was made from another scene or other settings"), 2)
       << fov.output;
+  // A frame another wingbeat version wrote (its Software attribute).
+  write_scene(dir);
+  {
+    OIIO::ImageBuf frame((dir / "o/f.0002.png").string());
+    frame.read(0, 0, true);
+    frame.specmod().attribute("Software", "wingbeat 0.0.1");
+    ASSERT_TRUE(frame.write((dir / "o/f.0002.png").string()));
+  }
+  const CommandRun version = run_wingbeat(check + " --frames 1-2");
+  EXPECT_EQ(version.exit_code, 1);
+  EXPECT_EQ(count_lines_with(version.output,
+                             "frame 2: other-settings " + (dir / "o/f.0002.png").string() +
+                                 ": it was made by wingbeat 0.0.1, this is wingbeat "),
+            1)
+      << version.output;
   EXPECT_EQ(run_wingbeat(check + " --json /proc/nope/x.json").exit_code, 2);
   EXPECT_EQ(run_wingbeat("check " + pattern + " --scene " + (dir / "none.toml").string()).exit_code,
             2);

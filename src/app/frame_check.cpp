@@ -58,6 +58,10 @@ std::optional<std::string> settings_differ(const image::FrameMetadata& m,
   // An unpinned render records "avx2 (auto)": the ISA is the first word.
   if (isa && !m.embree_isa.empty() && m.embree_isa.substr(0, m.embree_isa.find(' ')) != *isa)
     return "it was made with ISA " + m.embree_isa + ", not " + *isa;
+  // Another version may render other pixels from the same scene.
+  const std::string software = "wingbeat " WINGBEAT_VERSION;
+  if (m.software.rfind("wingbeat ", 0) == 0 && m.software != software)
+    return "it was made by " + m.software + ", this is " + software;
   if (!m.scene_hash.empty() && m.scene_hash != hash)
     return "it was made from another scene or other settings (scene hash " + m.scene_hash +
            ", now " + hash + ")";

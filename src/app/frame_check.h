@@ -34,7 +34,8 @@ const char* kind_name(FrameState::Kind kind);
 // Reads the frame at `path` and judges it: it must decode whole at the
 // scene's size, hold frame `frame`, and carry this scene's spp, seed and
 // pixel_hash (frames written before the hash was recorded are judged by what
-// they do carry), and, when `isa` is given, have been made with that ISA.
+// they do carry), have been written by this wingbeat version, and, when
+// `isa` is given, have been made with that ISA.
 // libpng's own lines about a damaged file are captured, not printed: they
 // become the reason. `image`, when given, receives the decoded pixels.
 FrameState inspect_frame(const std::string& path, const scene::SceneDesc& scene, int frame,
