@@ -3,6 +3,7 @@
 // Slurm would), `wingbeat check`, and the scene hash that --resume and check
 // use. tests/farm/slurm.sh runs the same on a real one-node Slurm.
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -115,7 +116,8 @@ TEST(FarmCommand, ScriptTasksRenderTheLocalRendersBytes) {
   const std::string isa = wingbeat::render::cpu_isa();
   const CommandRun farm =
       run_wingbeat("farm " + scene.string() + " --out " + (dir / "farm/f.####.png").string() +
-                   " --tasks 4 --max-running 2 --time 0:10:00 --mem 1G --spp 3");
+                   " --tasks 4 --max-running 2 --time 0:10:00 --mem 1G --spp 3 --preview " +
+                   (dir / "farm/clip.gif").string());
   ASSERT_EQ(farm.exit_code, 0) << farm.output;
   const std::string script = read_text(dir / "farm/clip.sbatch");
   EXPECT_EQ(count_lines_with(script, "#SBATCH --array=1-4%2"), 1) << script;
@@ -153,6 +155,12 @@ TEST(FarmCommand, ScriptTasksRenderTheLocalRendersBytes) {
       std::system(("bash " + (dir / "farm/clip.check.sbatch").string() + " >/dev/null").c_str()),
       0);
   EXPECT_NE(read_text(dir / "farm/clip.check.json").find("\"whole\": 12"), std::string::npos);
+  // ... and writes the preview of the 12 frames.
+  auto gif = OIIO::ImageInput::open((dir / "farm/clip.gif").string());
+  ASSERT_TRUE(gif);
+  int subimages = 0;
+  while (gif->seek_subimage(subimages, 0)) ++subimages;
+  EXPECT_EQ(subimages, 12);
 }
 
 TEST(FarmCommand, PrintChunksPrintsOneSpecPerTaskAndWritesNothing) {
