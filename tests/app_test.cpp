@@ -38,11 +38,33 @@ TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
   std::stringstream in(read_text(csv));
   std::string line;
   std::getline(in, line);
-  const std::vector<std::string> expected = {
-      "frame", "time_s", "bird", "model", "mode", "from_mode", "alpha", "phase_deg", "x", "y", "z",
-      "speed", "heading_deg", "climb_deg", "bank_deg", "arm1_flap_deg", "arm2_flap_deg",
-      "arm1_sweep_deg", "arm2_sweep_deg", "tip_l_x", "tip_l_y", "tip_l_z", "tip_r_x", "tip_r_y",
-      "tip_r_z"};
+  const std::vector<std::string> expected = {"frame",
+                                             "time_s",
+                                             "bird",
+                                             "model",
+                                             "mode",
+                                             "from_mode",
+                                             "alpha",
+                                             "phase_deg",
+                                             "x",
+                                             "y",
+                                             "z",
+                                             "speed",
+                                             "heading_deg",
+                                             "climb_deg",
+                                             "bank_deg",
+                                             "arm1_flap_deg",
+                                             "arm2_flap_deg",
+                                             "arm1_sweep_deg",
+                                             "arm2_sweep_deg",
+                                             "tip_l_x",
+                                             "tip_l_y",
+                                             "tip_l_z",
+                                             "tip_r_x",
+                                             "tip_r_y",
+                                             "tip_r_z",
+                                             "species",
+                                             "span_m"};
   EXPECT_EQ(split(line, ','), expected);
   int rows = 0, last_frame = 0;
   while (std::getline(in, line)) {
@@ -54,7 +76,8 @@ TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
     EXPECT_EQ(cells[3], "natural");
     EXPECT_TRUE(cells[4] == "level" || cells[4] == "ascent" || cells[4] == "descent") << cells[4];
     EXPECT_TRUE(cells[5].empty() || cells[5] == "level" || cells[5] == "ascent" || cells[5] == "descent");
-    for (size_t c : {1, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24}) {
+    for (size_t c :
+         {1, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 26}) {
       size_t used = 0;
       const double v = std::stod(cells[c], &used);
       EXPECT_EQ(used, cells[c].size()) << expected[c] << " = " << cells[c];

@@ -432,7 +432,7 @@ TEST(Scene, MessagesAreOneLine) {
 }
 
 const std::string kFlock =
-    "[flock]\ncount = 12\nspecies = {gull = 0.7, pigeon = 0.3}\n"
+    "[flock]\ncount = 12\nspecies = {gull = 0.7, pigeon = 0.3}\nbehaviour = \"offset\"\n"
     "route = [[0,0,0],[0,0,10],[0,0,20],[0,0,30]]\nspread = [3, 1, 3]\n";
 
 TEST(Scene, FlockExpandsToCountBirdsWithVariedPhases) {
@@ -494,7 +494,7 @@ TEST(Scene, FlockExpansionIsDeterministic) {
 
 TEST(Scene, FlockSpeciesMixFollowsTheWeights) {
   const SceneDesc s = parse_scene(
-      "[flock]\ncount = 2000\nspecies = {gull = 3, sparrow = 1}\n"
+      "[flock]\ncount = 2000\nspecies = {gull = 3, sparrow = 1}\nbehaviour = \"offset\"\n"
       "waypoints = [[0,0,0],[10,0,0]]\nspeed_jitter = 0\nfrequency_jitter = 0\n",
       "a.toml");
   const auto sparrows = std::count_if(s.birds.begin(), s.birds.end(),
@@ -502,6 +502,54 @@ TEST(Scene, FlockSpeciesMixFollowsTheWeights) {
   EXPECT_NEAR(static_cast<double>(sparrows) / 2000, 0.25, 0.04);
   EXPECT_EQ(s.birds[0].speed_mps, s.birds[0].species.cruise_mps);
   EXPECT_FALSE(s.birds[0].frequency_hz.has_value());
+}
+
+TEST(Scene, AFlockTooDenseForItsSpreadIsAnErrorNamingTheNumbers) {
+  EXPECT_ERROR("[flock]\ncount = 200\nspread = [2, 1, 2]\nwaypoints = [[0,0,0],[10,0,0]]\n",
+               ":3:10: error: flock.spread: too dense: 200 birds kept 1.75 m apart (min_spacing 1 "
+               "spans, with a 1.25 margin) need about 1072 m³ but spread [2, 1, 2] holds 124 m³");
+  // The same flock fits at a third of the spacing.
+  EXPECT_NO_THROW(
+      parse_scene("[flock]\ncount = 20\nspread = [2, 1, 2]\nmin_spacing = 0.3\nwaypoints = "
+                  "[[0,0,0],[10,0,0]]\n",
+                  "a.toml"));
+}
+
+TEST(Scene, FlockBehaviourKeysAreChecked) {
+  EXPECT_ERROR(
+      "[flock]\ncount = 3\nmodel = \"paper\"\nbehaviour = \"flock\"\n"
+      "waypoints = [[0,0,0],[10,0,0]]\n",
+      ":4:13: error: flock.behaviour: model \"paper\" flies its route in uniform t");
+  EXPECT_ERROR(
+      "[flock]\ncount = 3\nbehaviour = \"offset\"\nneighbours = 5\n"
+      "waypoints = [[0,0,0],[10,0,0]]\n",
+      ":4:14: error: flock.neighbours: only for behaviour = \"flock\"");
+  EXPECT_ERROR("[flock]\ncount = 3\nbehaviour = \"boids\"\nwaypoints = [[0,0,0],[10,0,0]]\n",
+               ":3:13: error: flock.behaviour:");
+  EXPECT_ERROR(
+      "[flock]\ncount = 3\nformation = \"v\"\nspread = [1, 1, 1]\n"
+      "waypoints = [[0,0,0],[10,0,0]]\n",
+      ":4:10: error: flock.spread: a V formation places its birds itself");
+  EXPECT_ERROR(
+      "[flock]\ncount = 3\nspecies = \"sparrow\"\nspeed = 30\n"
+      "waypoints = [[0,0,0],[10,0,0]]\n",
+      ":4:9: error: flock.speed: a sparrow flies 5 to 15 m/s");
+}
+
+TEST(Scene, AVFormationKeepsItsRanksApartAlongTheDiagonal) {
+  const SceneDesc s = parse_scene(
+      "[clip]\nduration = 2\n[flock]\ncount = 9\nformation = \"v\"\nspeed_jitter = 0\n"
+      "waypoints = [[0,10,0],[0,10,60]]\n",
+      "a.toml");
+  ASSERT_EQ(s.birds.size(), 9u);
+  // Bird 0 leads; birds 1 and 2 fly one rank back, to its left and right.
+  const glm::dvec3 apex = s.birds[0].route_points[0];
+  const glm::dvec3 left = s.birds[1].route_points[0], right = s.birds[2].route_points[0];
+  EXPECT_LT(left.z, apex.z - 0.5);
+  EXPECT_GT(left.x, apex.x + 1.0);  // +X is the left of a bird flying +Z
+  EXPECT_LT(right.x, apex.x - 1.0);
+  // Gulls 1.4 m span: neighbours along the diagonal at least 1.25 spans apart.
+  EXPECT_GE(glm::length(left - apex), 1.25 * 1.4);
 }
 
 TEST(Scene, FlockIsChecked) {

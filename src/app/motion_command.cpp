@@ -1,9 +1,12 @@
 #include "app/motion_command.h"
 
+#include <tbb/global_control.h>
+
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <span>
 
 #include "app/cli_error.h"
@@ -25,6 +28,7 @@ struct MotionArgs {
   std::string plot;
   std::string bird;  // name or index for the plot
   std::optional<std::string> frames;
+  std::optional<int> threads;
 };
 
 std::string csv_text(const scene::SceneDesc& sc, const std::vector<motion::Flight>& flights,
@@ -34,7 +38,8 @@ std::string csv_text(const scene::SceneDesc& sc, const std::vector<motion::Fligh
   for (int k : frames)
     for (size_t b = 0; b < flights.size(); ++b) {
       const motion::Pose p = motion::pose(flights[b], sc.clip.time_of_frame(k));
-      out += motion::record_row(k, sc.bird_names[b], flights[b].desc.model, p);
+      out += motion::record_row(k, sc.bird_names[b], flights[b].desc.model, p,
+                                flights[b].desc.species);
       out += '\n';
     }
   return out;
@@ -85,6 +90,15 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
 }
 
 int run_motion(const MotionArgs& args) {
+  // Threads for a flock's simulation; the record is the same with any number.
+  std::optional<tbb::global_control> limit;
+  if (args.threads) {
+    if (*args.threads < 0 || *args.threads > 1024)
+      throw UsageError("--threads: expected 0-1024, got " + std::to_string(*args.threads));
+    if (*args.threads > 0)
+      limit.emplace(tbb::global_control::max_allowed_parallelism,
+                    static_cast<std::size_t>(*args.threads));
+  }
   const scene::SceneDesc sc = load_scene_or_throw(args.scene);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const size_t plot_bird = find_bird(sc, args.bird);
@@ -122,6 +136,7 @@ std::function<int()> add_motion_command(CLI::App& app) {
   cmd->add_option("--plot", args->plot, "function curves of one bird as PNG");
   cmd->add_option("--bird", args->bird, "the bird to plot, by name or index (default the first)");
   cmd->add_option("--frames", args->frames, "frames of the record: 1-120, 1-120x4, 1,5,10-20");
+  cmd->add_option("--threads", args->threads, "threads for a flock's simulation (0 = all cores)");
   return [args, cmd]() -> int { return cmd->parsed() ? run_motion(*args) : -1; };
 }
 

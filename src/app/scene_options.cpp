@@ -1,6 +1,9 @@
 #include "app/scene_options.h"
 
+#include <unistd.h>
+
 #include <charconv>
+#include <cstdio>
 
 #include "app/cli_error.h"
 #include "image/frame_pattern.h"
@@ -89,8 +92,20 @@ std::vector<int> frames_or_throw(const scene::SceneDesc& scene,
 }
 
 scene::SceneDesc load_scene_or_throw(const std::string& path) {
+  // A large flock's simulation takes seconds: show it on a terminal, as a
+  // line redrawn at each whole percent, and nothing in a log.
+  scene::LoadOptions options;
+  if (isatty(fileno(stderr))) {
+    options.flock_progress = [last = -1](int step, int steps) mutable {
+      const int percent = steps > 0 ? 100 * step / steps : 100;
+      if (percent == last) return;
+      last = percent;
+      std::fprintf(stderr, "\rsimulating the flock: %3d %%%s", percent, step == steps ? "\n" : "");
+      std::fflush(stderr);
+    };
+  }
   try {
-    return scene::load_scene(path);
+    return scene::load_scene(path, options);
   } catch (const scene::SceneError& e) {
     throw UsageError(e.what());
   }

@@ -26,10 +26,11 @@ std::string_view record_header() {
   return "frame,time_s,bird,model,mode,from_mode,alpha,phase_deg,"
          "x,y,z,speed,heading_deg,climb_deg,bank_deg,"
          "arm1_flap_deg,arm2_flap_deg,arm1_sweep_deg,arm2_sweep_deg,"
-         "tip_l_x,tip_l_y,tip_l_z,tip_r_x,tip_r_y,tip_r_z";
+         "tip_l_x,tip_l_y,tip_l_z,tip_r_x,tip_r_y,tip_r_z,species,span_m";
 }
 
-std::string record_row(int frame, std::string_view bird, Model model, const Pose& pose) {
+std::string record_row(int frame, std::string_view bird, Model model, const Pose& pose,
+                       const Species& species) {
   const BirdState& s = pose.state;
   std::string row = std::to_string(frame);
   append(row, s.time);
@@ -54,6 +55,9 @@ std::string record_row(int frame, std::string_view bird, Model model, const Pose
   append(row, s.left_wing.arm2_sweep * kDeg);
   append(row, pose.tip_left);
   append(row, pose.tip_right);
+  row += ',';
+  row += species.name;
+  append(row, species.span_m);
   return row;
 }
 

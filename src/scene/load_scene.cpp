@@ -9,7 +9,7 @@
 
 namespace wingbeat::scene {
 
-SceneDesc load_scene(const std::string& path) {
+SceneDesc load_scene(const std::string& path, const LoadOptions& options) {
   namespace fs = std::filesystem;
   const auto fail = [&](const std::string& message) { return scene_error(path, {}, "", message); };
 
@@ -34,7 +34,7 @@ SceneDesc load_scene(const std::string& path) {
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw fail("cannot be read: " + std::string(std::strerror(errno)));
   text.resize(static_cast<std::size_t>(in.gcount()));
-  return parse_scene(text, path);
+  return parse_scene(text, path, options);
 }
 
 }  // namespace wingbeat::scene

@@ -2,20 +2,29 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <iterator>
 #include <numbers>
 #include <unordered_map>
 
 #include "motion/species.h"
+#include "scene/flock_behaviour.h"
 #include "scene/hash_random.h"
 #include "scene/parse_parts.h"
 
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 13> kFlockKeys = {
-    "name",   "count", "species", "model",     "route",        "waypoints",
-    "spread", "seed",  "speed",   "frequency", "speed_jitter", "frequency_jitter",
-    "phase"};
+constexpr std::array<std::string_view, 17> kFlockKeys = {
+    "name",   "count",     "species",    "model",       "route",        "waypoints",
+    "spread", "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
+    "phase",  "behaviour", "neighbours", "min_spacing", "formation"};
+
+// The routes reach this far past the clip's last frame: the shutter and the
+// follow camera look a little beyond it.
+constexpr double kFlockTail = 0.5;
+
+enum class Behaviour { Offset, Flock };
 
 // Total route points over all flock birds: each bird keeps its own copy.
 constexpr std::int64_t kMaxFlockPoints = 4'000'000;
@@ -63,10 +72,28 @@ double jittered(double base, double jitter, double u) {
   return base * (1 + jitter * (2 * u - 1));
 }
 
+// The flock's common speed: the mix's weighted mean cruise.
+double mean_cruise(const std::vector<WeightedSpecies>& mix) {
+  double total = 0, sum = 0;
+  for (const auto& m : mix) total += m.weight, sum += m.weight * m.species->cruise_mps;
+  return sum / total;
+}
+
+// How long the clip lasts when [clip] says so; 0 when it is derived.
+double given_seconds(const ClipInput& clip) {
+  if (clip.frames) return static_cast<double>(*clip.frames - 1) / clip.fps;
+  if (clip.duration) return std::max(1.0, std::round(*clip.duration * clip.fps) - 1) / clip.fps;
+  return 0;
+}
+
+// A species flies a flock's speed only between these fractions of its cruise.
+constexpr double kSlowest = 0.5, kFastest = 1.5;
+
 }  // namespace
 
 void parse_flock(const std::string& file, const toml::node& node, SceneDesc& scene,
-                 std::vector<BirdTiming>& timing) {
+                 std::vector<BirdTiming>& timing, const ClipInput& clip,
+                 const std::function<void(int, int)>& progress) {
   const TableReader t(file, expect_table(file, node, "flock"), "flock", kFlockKeys);
 
   const auto count_max = static_cast<std::int64_t>(kMaxBirds);
@@ -79,6 +106,31 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
   }
   const auto mix = read_species_mix(t);
   const motion::Model model = read_model(t);
+  static constexpr std::array<std::pair<std::string_view, Behaviour>, 2> kBehaviours = {
+      {{"offset", Behaviour::Offset}, {"flock", Behaviour::Flock}}};
+  // A paper bird's timing is uniform over the clip, not the flock's times:
+  // its flocks stay offset copies unless asked otherwise (and then refused).
+  const Behaviour behaviour =
+      t.choice<Behaviour>("behaviour", kBehaviours)
+          .value_or(model == motion::Model::Paper ? Behaviour::Offset : Behaviour::Flock);
+  if (behaviour == Behaviour::Flock && model == motion::Model::Paper) {
+    t.fail("behaviour",
+           "model \"paper\" flies its route in uniform t over the clip and cannot keep a "
+           "flock's times; use behaviour = \"offset\" or model = \"natural\"");
+  }
+  FlockBehaviourInput flocking;
+  if (behaviour == Behaviour::Offset) {
+    for (const auto key : {"neighbours", "min_spacing", "formation"})
+      t.reject(key, "only for behaviour = \"flock\"");
+  } else {
+    flocking.neighbours = static_cast<int>(t.integer("neighbours", 1, 64).value_or(7));
+    flocking.min_spacing = t.number("min_spacing", Range::above_to(0, 100)).value_or(1.0);
+    static constexpr std::array<std::pair<std::string_view, Formation>, 2> kFormations = {
+        {{"cloud", Formation::Cloud}, {"v", Formation::V}}};
+    flocking.formation = t.choice<Formation>("formation", kFormations).value_or(Formation::Cloud);
+    if (flocking.formation == Formation::V)
+      t.reject("spread", "a V formation places its birds itself (docs/flocks.md)");
+  }
   const RouteInput route = read_route(t);
   if (count * static_cast<std::int64_t>(route.points.size()) > kMaxFlockPoints) {
     t.fail("count", std::to_string(count) + " birds of " + std::to_string(route.points.size()) +
@@ -125,8 +177,21 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     for (auto& p : bird.route_points) p += offset;
     bird.phase_offset_rad = u(kPhase) * 2 * std::numbers::pi;
     if (model != motion::Model::Paper) {
-      bird.speed_mps = jittered(speed.value_or(bird.species.cruise_mps), speed_jitter, u(kSpeed));
+      // A flock flies together, at one speed for all species; offset copies
+      // each fly their own species' cruise.
+      const double base = speed.value_or(behaviour == Behaviour::Flock ? mean_cruise(mix)
+                                                                       : bird.species.cruise_mps);
+      bird.speed_mps = jittered(base, speed_jitter, u(kSpeed));
       longest.seconds = std::max(longest.seconds, length / bird.speed_mps);
+      const double cruise = bird.species.cruise_mps;
+      if (behaviour == Behaviour::Flock &&
+          (bird.speed_mps < kSlowest * cruise || bird.speed_mps > kFastest * cruise)) {
+        t.fail(speed ? "speed" : "species",
+               "a " + bird.species.name + " flies " + format_number(kSlowest * cruise) + " to " +
+                   format_number(kFastest * cruise) + " m/s (0.5 to 1.5 times its cruise), not " +
+                   "the flock's " + format_number(std::round(bird.speed_mps * 100) / 100) +
+                   " m/s; set flock.speed or change the mix");
+      }
     }
     if (frequency || frequency_jitter > 0) {
       bird.frequency_hz =
@@ -143,6 +208,19 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     scene.bird_pos.push_back(t.pos());
   }
   timing.push_back(longest);
+  if (behaviour == Behaviour::Flock) {
+    double seconds = given_seconds(clip);
+    if (seconds == 0)
+      for (const BirdTiming& b : timing) seconds = std::max(seconds, b.seconds);
+    flocking.spread = spread;
+    flocking.seed = seed;
+    flocking.duration_s = seconds + kFlockTail;
+    std::vector<motion::FlightDesc> flock(
+        std::make_move_iterator(scene.birds.end() - static_cast<std::ptrdiff_t>(count)),
+        std::make_move_iterator(scene.birds.end()));
+    fly_as_flock(t, route, flocking, flock, progress);
+    std::move(flock.begin(), flock.end(), scene.birds.end() - static_cast<std::ptrdiff_t>(count));
+  }
 }
 
 }  // namespace wingbeat::scene::detail

@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,8 +51,12 @@ std::string read_name(const TableReader& table, std::string_view key, std::size_
 
 void parse_birds(const std::string& file, const toml::node& node, SceneDesc& scene,
                  std::vector<BirdTiming>& timing);
+struct ClipInput;
+// `clip` says how long a flock's simulated routes must reach; `progress` is
+// told each step of the simulation.
 void parse_flock(const std::string& file, const toml::node& node, SceneDesc& scene,
-                 std::vector<BirdTiming>& timing);
+                 std::vector<BirdTiming>& timing, const ClipInput& clip,
+                 const std::function<void(int, int)>& progress);
 
 // [clip] is read in two steps: its own keys first, the frame count once the
 // birds are known (a clip without duration or frames lasts as long as they fly).

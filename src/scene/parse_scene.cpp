@@ -49,7 +49,7 @@ toml::table parse_toml(std::string_view text, const std::string& file) {
 
 }  // namespace
 
-SceneDesc parse_scene(std::string_view text, const std::string& file) {
+SceneDesc parse_scene(std::string_view text, const std::string& file, const LoadOptions& options) {
   using namespace detail;
   if (text.size() > kMaxSceneBytes) {
     throw scene_error(file, {}, "",
@@ -65,7 +65,8 @@ SceneDesc parse_scene(std::string_view text, const std::string& file) {
   const ClipInput clip = read_clip(file, top.find("clip"));
   std::vector<BirdTiming> timing;
   if (const auto* birds = top.find("bird")) parse_birds(file, *birds, scene, timing);
-  if (const auto* flock = top.find("flock")) parse_flock(file, *flock, scene, timing);
+  if (const auto* flock = top.find("flock"))
+    parse_flock(file, *flock, scene, timing, clip, options.flock_progress);
   if (scene.birds.empty()) {
     throw scene_error(file, {1, 1}, "bird",
                       "the scene has no birds; add a [[bird]] table or a [flock]");
