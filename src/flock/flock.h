@@ -41,7 +41,6 @@ struct FlockRoutes {
   // the simulated time from node to node (route length / duration).
   std::vector<double> speed_mps;
   double duration_s = 0;        // time of the last node
-  double min_spacing_seen = 0;  // smallest distance / mean span of any pair at any step
 };
 
 // The spacing the simulation keeps between birds i and j, metres: a margin

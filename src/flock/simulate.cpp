@@ -32,7 +32,7 @@ constexpr double kAlignmentWeight = 3.0;
 constexpr double kCohesionWeight = 0.15;
 constexpr double kPlaceWeight = 1.0;
 // Jacobi passes that push birds apart which steering let come too close.
-constexpr int kSpacingPasses = 3;
+constexpr int kSpacingPasses = 2;
 
 glm::dvec3 safe_normalize(const glm::dvec3& v, const glm::dvec3& fallback) {
   const double l = glm::length(v);
@@ -116,7 +116,6 @@ FlockRoutes simulate(const motion::Route& base, std::span<const FlockBird> birds
   out.control_points.assign(n, {});
   out.speed_mps.assign(n, 0);
   out.duration_s = nodes * node_step;
-  out.min_spacing_seen = 1e300;
   // The route's nodes, one every node_step; made into Béziers at the end.
   std::vector<std::vector<glm::dvec3>> node_positions(n);
   for (auto& v : node_positions) v.reserve(static_cast<std::size_t>(nodes) + 1);
@@ -124,12 +123,9 @@ FlockRoutes simulate(const motion::Route& base, std::span<const FlockBird> birds
     for (std::size_t i = 0; i < n; ++i) node_positions[i].push_back(s.position[i]);
   };
 
-  // Pushes birds apart that are closer than they keep; returns the smallest
-  // distance / mean span left after pushing.
+  // Pushes birds apart that are closer than they keep (Jacobi passes).
   std::vector<glm::dvec3> push(n);
-  std::vector<double> closest(n);
   const auto keep_apart = [&](State& s, const State* before, const NeighbourGrid& grid) {
-    double seen = 1e300;
     for (int pass = 0; pass < kSpacingPasses; ++pass) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
@@ -161,23 +157,11 @@ FlockRoutes simulate(const motion::Route& base, std::span<const FlockBird> birds
         }
       });
     }
-    // The smallest spacing left, for the caller's statistics.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        double least = 1e300;
-        grid.within(static_cast<std::uint32_t>(i), cell, [&](std::uint32_t j, double d2) {
-          least = std::min(least, std::sqrt(d2) / (0.5 * (birds[i].span_m + birds[j].span_m)));
-        });
-        closest[i] = least;
-      }
-    });
-    for (double c : closest) seen = std::min(seen, c);
-    return seen;
   };
 
   {
     const NeighbourGrid grid(now.position, cell);
-    out.min_spacing_seen = std::min(out.min_spacing_seen, keep_apart(now, nullptr, grid));
+    keep_apart(now, nullptr, grid);
   }
   add_node(now);
 
@@ -228,7 +212,7 @@ FlockRoutes simulate(const motion::Route& base, std::span<const FlockBird> birds
       }
     });
     const NeighbourGrid moved(next.position, cell);
-    out.min_spacing_seen = std::min(out.min_spacing_seen, keep_apart(next, &now, moved));
+    keep_apart(next, &now, moved);
     std::swap(now, next);
     if (step % steps_per_node == 0) add_node(now);
     if (progress) progress(step, steps);
