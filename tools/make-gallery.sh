@@ -20,3 +20,5 @@ run $W still scenes/keyframe_vs_generated.toml -o $G/keyframe_vs_generated.png -
 run $W still scenes/paper_vs_natural.toml -o $G/paper_vs_natural.png --layout compare --panel strobe --count 6 --resolution 400x225
 run $W still scenes/flock.toml -o $G/flock.png --layout strobe --count 1 --resolution 800x450
 run $W render scenes/turntable_gull.toml --frames 1-48x2 --resolution 240x135 --spp 8 --out /tmp/wingbeat-gallery/tt.####.png --preview $G/turntable_gull.gif --quiet
+run $W still scenes/flock_1000.toml -o $G/flock_1000.png --layout strobe --count 1 --resolution 960x540
+run $W render scenes/flock_turn.toml --frames 1-96x2 --resolution 480x270 --spp 8 --out /tmp/wingbeat-gallery/ft.####.png --preview $G/flock_turn.gif --quiet
