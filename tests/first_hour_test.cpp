@@ -238,10 +238,18 @@ TEST(FirstHour, CaptionsStayInsideTheirPanel) {
 // A flock's speeds are jittered on purpose, so most of its birds leave their
 // routes early: one line for the flock (how many, the farthest), not twelve.
 TEST(FirstHour, AFlockIsWarnedInOneLine) {
-  const CommandRun r = run_wingbeat("motion " + source_path("scenes/flock.toml") + " --frames 1");
+  // Twelve gulls on offset copies of one route, ±10 % speed: every bird
+  // reaches its route's end before the 3 s clip does.
+  const fs::path dir = test_case_dir("first_hour");
+  write_text(dir / "f.toml",
+             "[clip]\nduration = 3.0\n"
+             "[flock]\ncount = 12\nspecies = \"gull\"\nbehaviour = \"offset\"\n"
+             "route = [[0, 6, 0], [10, 8, 0], [20, 8, -4], [30, 6, -8]]\n"
+             "spread = [4, 2, 5]\nseed = 7\nspeed_jitter = 0.1\n");
+  const CommandRun r = run_wingbeat("motion " + (dir / "f.toml").string() + " --frames 1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(count_of(r.output, "warning:"), 1) << r.output;
-  EXPECT_NE(r.output.find("flock.toml:10:1: warning: flock \"flock0\" to \"flock11\": 12 of the "
+  EXPECT_NE(r.output.find("f.toml:3:1: warning: flock \"flock0\" to \"flock11\": 12 of the "
                           "flock's 12 birds reach the end of their routes"),
             std::string::npos)
       << r.output;
