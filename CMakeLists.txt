@@ -54,30 +54,55 @@ else()
 endif()
 
 # One library per module; files are picked up by folder so that a new file
-# needs no edit here.
+# needs no edit here. wingbeat_module(NAME [MODULES m...] [LIBS lib...]):
+# MODULES are the project modules NAME links, LIBS the outside libraries.
+#
+# Module boundaries: a module compiles against its own include folder,
+# build/modules/NAME, which holds one symlink per module it may see, itself
+# and the modules it links (transitively, as their headers include theirs),
+# each pointing at src/<module>. `#include "render/world.h"` from a module that
+# does not link render finds no such file and the build fails
+# (tests/boundaries checks this).
 function(wingbeat_module name)
+  cmake_parse_arguments(M "" "" "MODULES;LIBS" ${ARGN})
+  set(visible ${name})
+  foreach(dep ${M_MODULES})
+    get_property(dep_visible GLOBAL PROPERTY wingbeat_${dep}_visible)
+    if(NOT dep_visible)
+      message(FATAL_ERROR "module ${name} links ${dep}, which is not defined yet")
+    endif()
+    list(APPEND visible ${dep_visible})
+  endforeach()
+  list(REMOVE_DUPLICATES visible)
+  set_property(GLOBAL PROPERTY wingbeat_${name}_visible ${visible})
+  set(inc ${CMAKE_BINARY_DIR}/modules/${name})
+  file(REMOVE_RECURSE ${inc})
+  file(MAKE_DIRECTORY ${inc})
+  foreach(m ${visible})
+    file(CREATE_LINK ${CMAKE_SOURCE_DIR}/src/${m} ${inc}/${m} SYMBOLIC)
+  endforeach()
+  list(TRANSFORM M_MODULES PREPEND wingbeat_ OUTPUT_VARIABLE module_targets)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
   if(srcs)
     add_library(wingbeat_${name} STATIC ${srcs})
-    target_include_directories(wingbeat_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
-    target_link_libraries(wingbeat_${name} PUBLIC ${ARGN})
+    target_include_directories(wingbeat_${name} PUBLIC ${inc})
+    target_link_libraries(wingbeat_${name} PUBLIC ${module_targets} ${M_LIBS})
   else()  # a module with headers only (or not written yet)
     add_library(wingbeat_${name} INTERFACE)
-    target_include_directories(wingbeat_${name} INTERFACE ${CMAKE_SOURCE_DIR}/src)
-    target_link_libraries(wingbeat_${name} INTERFACE ${ARGN})
+    target_include_directories(wingbeat_${name} INTERFACE ${inc})
+    target_link_libraries(wingbeat_${name} INTERFACE ${module_targets} ${M_LIBS})
   endif()
 endfunction()
 
-wingbeat_module(motion glm::glm)
-wingbeat_module(geometry wingbeat_motion)
-wingbeat_module(scene wingbeat_motion wingbeat_toml)
 wingbeat_module(util)
-wingbeat_module(frames wingbeat_util glm::glm OpenImageIO::OpenImageIO)
-wingbeat_module(figure wingbeat_frames)
-wingbeat_module(regress wingbeat_figure wingbeat_frames)
-wingbeat_module(render wingbeat_geometry wingbeat_frames embree TBB::tbb Threads::Threads)
-wingbeat_module(app wingbeat_render wingbeat_scene wingbeat_regress wingbeat_figure wingbeat_frames
-                CLI11::CLI11)
+wingbeat_module(motion MODULES util LIBS glm::glm)
+wingbeat_module(geometry MODULES motion)
+wingbeat_module(scene MODULES motion LIBS wingbeat_toml)
+wingbeat_module(frames MODULES util LIBS glm::glm OpenImageIO::OpenImageIO)
+wingbeat_module(figure MODULES frames)
+wingbeat_module(regress MODULES figure frames)
+wingbeat_module(render MODULES geometry scene frames LIBS embree TBB::tbb Threads::Threads)
+wingbeat_module(app MODULES render scene regress figure frames LIBS CLI11::CLI11)
 
 add_executable(wingbeat src/main.cpp)
 target_link_libraries(wingbeat PRIVATE wingbeat_app)

@@ -35,3 +35,8 @@ foreach(file ${cli_tests})
     COMMAND bash ${file} $<TARGET_FILE:wingbeat> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/${name})
 endforeach()
 add_subdirectory(references)
+
+# A wrong cross-module include fails the build (see wingbeat_module).
+add_test(NAME boundaries.wrong_include_fails
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/check.sh ${CMAKE_CXX_COMPILER}
+                 ${CMAKE_BINARY_DIR}/modules)
