@@ -11,10 +11,6 @@ namespace {
 constexpr double kHalfPi = std::numbers::pi / 2;
 }
 
-double heading_at(const Route& route, double u, const glm::dvec3& direction) {
-  return heading_at(route, u, direction, std::hypot(direction.x, direction.z));
-}
-
 double borrowed_heading(const Route& route, double u) {
   auto horizontal = [](const glm::dvec3& d) { return std::hypot(d.x, d.z) > 1e-9; };
   // Vertical here: look for the closest route point, earlier first, that
@@ -27,10 +23,6 @@ double borrowed_heading(const Route& route, double u) {
     }
   }
   return 0;  // a route that is vertical everywhere faces +Z
-}
-
-double climb_of(const glm::dvec3& d) {
-  return climb_of(d, std::hypot(d.x, d.z));
 }
 
 double paper_bank(const Route& route, double u) {

@@ -9,21 +9,17 @@
 
 namespace wingbeat::motion {
 
-// ψ = atan2(V_x, V_z); where the travel is vertical, the heading of the
-// nearest route point that has one (never NaN).
-double heading_at(const Route& route, double u, const glm::dvec3& direction);
 // Where the travel is vertical: the heading of the nearest route point that
 // has one.
 double borrowed_heading(const Route& route, double u);
-// The same, given hypot(direction.x, direction.z).
+// ψ = atan2(V_x, V_z) given hypot(direction.x, direction.z); where the travel
+// is vertical, the borrowed heading (never NaN).
 inline double heading_at(const Route& route, double u, const glm::dvec3& direction,
                          double horizontal_length) {
   if (horizontal_length > 1e-9) return fast::atan2(direction.x, direction.z);
   return borrowed_heading(route, u);
 }
-// γ = atan2(V_y, |V_xz|).
-double climb_of(const glm::dvec3& direction);
-// The same, given hypot(direction.x, direction.z).
+// γ = atan2(V_y, |V_xz|), given |V_xz| = hypot(direction.x, direction.z).
 inline double climb_of(const glm::dvec3& d, double horizontal_length) {
   return fast::atan2(d.y, horizontal_length);
 }

@@ -165,41 +165,36 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   return f;
 }
 
-Pose pose(const Flight& f, double time) {
-  // The record and the transforms are built in locals and the Pose made from
-  // them, member by member, at the end: filling a default-constructed Pose
-  // first would store its 600 bytes twice.
-  const PoseConstants& h = f.hot;
-  // sample_route, its arc-length case on the constants above.
-  const RouteSample r = h.model != Model::Paper && !h.in_place
-                            ? sample_at_distance(f.route, h.speed_mps, time)
-                            : sample_route(f, time);
-  // A unit vector's components cannot overflow: no need for hypot's care.
-  const double horizontal =
-      std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
-  const double heading = heading_at(f.route, r.u, r.direction, horizontal);
-  const double climb = climb_of(r.direction, horizontal);
-  double bank = 0;  // keyframe: none
-  switch (h.model) {
+namespace {
+
+// pose()'s steps, in the order pose() takes them. Each is inlined into pose()
+// (a flock evaluates millions of poses a second; a call per step would show).
+
+// Bank (spec §6): paper from the route (eq. 4.9), natural from the smoothed
+// coordinated-turn table, keyframe none.
+[[gnu::always_inline]] inline double bank_at(const Flight& f, const RouteSample& r, double time) {
+  switch (f.hot.model) {
     case Model::Paper:
-      bank = paper_bank(f.route, r.u);
-      break;
+      return paper_bank(f.route, r.u);
     case Model::Natural: {
       const double x = std::clamp((time - f.bank_t0) / f.bank_step, 0.0,
                                   static_cast<double>(f.bank_table.size() - 1));
       const size_t i = std::min(static_cast<size_t>(x), f.bank_table.size() - 2);
       const double w = x - static_cast<double>(i);
-      bank = f.bank_table[i] * (1 - w) + f.bank_table[i + 1] * w;
       // The next frame of a clip reads a little further on: ask for that
       // line now (a hint only, no effect on the result).
       __builtin_prefetch(&f.bank_table[std::min(i + 16, f.bank_table.size() - 1)]);
-      break;
+      return f.bank_table[i] * (1 - w) + f.bank_table[i + 1] * w;
     }
     case Model::Keyframe:
       break;
   }
+  return 0;
+}
 
-  // Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f.
+// Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f, with its sine and
+// cosine.
+[[gnu::always_inline]] inline Phase phase_at(const PoseConstants& h, double time) {
   const double running = h.phase_rate * time + h.phase_base;
   // Reduced by a multiple of 2π rather than fmod (a slow exact remainder);
   // the difference is a rounding of 2π·n, 1e-14 rad after a thousand beats.
@@ -208,34 +203,39 @@ Pose pose(const Flight& f, double time) {
   if (phase < 0) phase += kTwoPi;
   Phase ph{phase, 0, 1};
   fast::sincos(phase, ph.sin_phi, ph.cos_phi);
+  return ph;
+}
 
-  // The event in force and its blend weight α (spec §7, event_at): the
-  // timeline runs in frames for paper, seconds otherwise.
-  const double position = time * h.timeline_scale;
-  const auto it = std::upper_bound(f.events.begin(), f.events.end(), position,
-                                   [](double t, const ModeEvent& ev) { return t < ev.start; });
-  const int e = std::max(0, static_cast<int>(it - f.events.begin()) - 1);
-  const ModeEvent& event = f.events[e];
-  const double alpha =
-      e > 0 ? std::clamp(event.rate * (position - event.start + h.timeline_lead), 0.0, 1.0) : 1.0;
+// The wing (spec §4, §7): event e's pure angles, blended from the pose shown
+// when e began while α < 1; `left_wing` gets the angles the record shows.
+struct Wing {
+  ArmJoints joints;
+  WingAngles left_wing;
+  bool blending;
+};
+[[gnu::always_inline]] inline Wing wing_at(const Flight& f, int e, double alpha, const Phase& ph) {
   const bool blending = e > 0 && alpha < 1;
-  const WingAngles target = wing_angles(event.target, ph.phi, ph.sin_phi, ph.cos_phi);
-  const ArmJoints joints =
-      blending ? blended_joints(f, e, alpha, ph, joints_of(target)) : joints_of(target);
-  WingAngles left_wing = target;  // unblended: the exact equation values
+  const WingAngles target = wing_angles(f.events[e].target, ph.phi, ph.sin_phi, ph.cos_phi);
+  Wing w{blending ? blended_joints(f, e, alpha, ph, joints_of(target)) : joints_of(target), target,
+         blending};  // unblended: the exact equation values
   if (blending) {
-    decompose_joint(joints.arm1, left_wing.arm1_flap, left_wing.arm1_sweep);
-    decompose_joint(joints.arm2, left_wing.arm2_flap, left_wing.arm2_sweep);
+    decompose_joint(w.joints.arm1, w.left_wing.arm1_flap, w.left_wing.arm1_sweep);
+    decompose_joint(w.joints.arm2, w.left_wing.arm2_flap, w.left_wing.arm2_sweep);
   }
+  return w;
+}
 
-  // Forward kinematics (spec §2): Body → Head, Tail, Arm1 → Arm2.
+// Forward kinematics (spec §2): Body → Head, Tail, Arm1 → Arm2, and the tips.
+struct Kinematics {
+  std::array<RigidTransform, kPartCount> part_to_world;
+  glm::dvec3 tip_left, tip_right;
+};
+[[gnu::always_inline]] inline Kinematics forward_kinematics(const PoseConstants& h,
+                                                            const glm::dquat& body,
+                                                            const glm::dvec3& origin,
+                                                            const ArmJoints& joints) {
   // The stroke offset is a rotation about Z: (w, 0, 0, z).
   const glm::dquat arm1_left = z_rotation_times(h.stroke_w, h.stroke_z, joints.arm1);
-  // Where the heading is the direction's own (not borrowed from a nearby
-  // point of a vertical stretch), the rotation comes from the direction.
-  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
-                                            : body_rotation(heading, climb, bank);
-  const glm::dvec3& origin = r.position;
   // Head and tail are fixed to the body: its rotation, at their pivots (the
   // product with an identity rotation would only cost time).
   const glm::dvec3 head = body * h.head + origin;
@@ -250,29 +250,59 @@ Pose pose(const Flight& f, double time) {
   const glm::dvec3 right1_at = body * h.right_shoulder + origin;
   const glm::dquat right2 = right1 * mirror(joints.arm2);
   const glm::dvec3 right2_at = rotate_x_axis(right1, h.right_wrist_x) + right1_at;
+  return {{{{body, origin},
+            {body, head},
+            {body, tail},
+            {left1, left1_at},
+            {left2, left2_at},
+            {right1, right1_at},
+            {right2, right2_at}}},
+          rotate_x_axis(left2, h.arm2_length) + left2_at,
+          rotate_x_axis(right2, -h.arm2_length) + right2_at};
+}
 
-  return Pose{
-      BirdState{.time = time,
-                .u = r.u,
-                .position = r.position,
-                .speed = r.speed,
-                .heading = heading,
-                .climb = climb,
-                .bank = bank,
-                .mode = event.target,
-                .from_mode = blending ? std::optional<Mode>(f.events[e - 1].target) : std::nullopt,
-                .alpha = blending ? alpha : 0.0,
-                .phase = phase,
-                .left_wing = left_wing},
-      {{{body, origin},
-        {body, head},
-        {body, tail},
-        {left1, left1_at},
-        {left2, left2_at},
-        {right1, right1_at},
-        {right2, right2_at}}},
-      rotate_x_axis(left2, h.arm2_length) + left2_at,
-      rotate_x_axis(right2, -h.arm2_length) + right2_at};
+}  // namespace
+
+Pose pose(const Flight& f, double time) {
+  // The record and the transforms are built in locals and the Pose made from
+  // them, member by member, at the end: filling a default-constructed Pose
+  // first would store its 600 bytes twice.
+  const PoseConstants& h = f.hot;
+  // sample_route, its arc-length case on the constants above.
+  const RouteSample r = h.model != Model::Paper && !h.in_place
+                            ? sample_at_distance(f.route, h.speed_mps, time)
+                            : sample_route(f, time);
+  // A unit vector's components cannot overflow: no need for hypot's care.
+  const double horizontal =
+      std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
+  const double heading = heading_at(f.route, r.u, r.direction, horizontal);
+  const double climb = climb_of(r.direction, horizontal);
+  const double bank = bank_at(f, r, time);
+  const Phase ph = phase_at(h, time);
+  // The event in force and its blend weight α (spec §7): the timeline runs in
+  // frames for paper, seconds otherwise.
+  double alpha = 1;
+  const int e = event_at(f, time * h.timeline_scale, alpha);
+  const Wing wing = wing_at(f, e, alpha, ph);
+  // Where the heading is the direction's own (not borrowed from a nearby
+  // point of a vertical stretch), the rotation comes from the direction.
+  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
+                                            : body_rotation(heading, climb, bank);
+  const Kinematics k = forward_kinematics(h, body, r.position, wing.joints);
+  return Pose{BirdState{.time = time,
+                        .u = r.u,
+                        .position = r.position,
+                        .speed = r.speed,
+                        .heading = heading,
+                        .climb = climb,
+                        .bank = bank,
+                        .mode = f.events[e].target,
+                        .from_mode = wing.blending ? std::optional<Mode>(f.events[e - 1].target)
+                                                   : std::nullopt,
+                        .alpha = wing.blending ? alpha : 0.0,
+                        .phase = ph.phi,
+                        .left_wing = wing.left_wing},
+              k.part_to_world, k.tip_left, k.tip_right};
 }
 
 }  // namespace wingbeat::motion

@@ -74,18 +74,4 @@ std::vector<ModeEvent> choose_modes(const Flight& flight) {
   return events;
 }
 
-int event_at(const Flight& flight, double position, double& alpha) {
-  const auto& ev = flight.events;
-  const auto it = std::upper_bound(ev.begin(), ev.end(), position,
-                                   [](double p, const ModeEvent& e) { return p < e.start; });
-  const int e = std::max(0, static_cast<int>(it - ev.begin()) - 1);
-  alpha = 1;
-  if (e > 0) {
-    // paper: "the first frame of a blend already shows one step".
-    const double elapsed = position - ev[e].start + (flight.desc.model == Model::Paper ? 1 : 0);
-    alpha = std::clamp(blend_rate(flight, ev[e].target) * elapsed, 0.0, 1.0);
-  }
-  return e;
-}
-
 }  // namespace wingbeat::motion

@@ -1,14 +1,15 @@
 // Choosing the motion (paper §4.4.1, spec §5) and the blend timeline it makes.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "motion/flight.h"
 
 namespace wingbeat::motion {
 
-inline constexpr double kModeThreshold = 0.05;   // both rules (≈ 2.9° for the direction rule)
-inline constexpr double kModeHysteresis = 0.02;  // natural: leaving a mode needs this margin
+inline constexpr double kModeThreshold = 0.05;    // both rules (≈ 2.9° for the direction rule)
+inline constexpr double kModeHysteresis = 0.02;   // natural: leaving a mode needs this margin
 inline constexpr double kModeStep = 1.0 / 240.0;  // natural: seconds between decisions
 
 // paper: the acceleration rule on A(t).y of eq. 4.8, per frame.
@@ -20,8 +21,19 @@ Mode natural_mode(double direction_y, Mode current);
 // change of target with the α its predecessor had reached.
 std::vector<ModeEvent> choose_modes(const Flight& flight);
 
-// The index of the event in force at `position` (seconds or frames) and its α.
-int event_at(const Flight& flight, double position, double& alpha);
+// The index of the event in force at `position` (seconds or frames) and its
+// α (spec §7). Inline: pose() asks it once per pose.
+inline int event_at(const Flight& flight, double position, double& alpha) {
+  const auto& ev = flight.events;
+  const auto it = std::upper_bound(ev.begin(), ev.end(), position,
+                                   [](double p, const ModeEvent& e) { return p < e.start; });
+  const int e = std::max(0, static_cast<int>(it - ev.begin()) - 1);
+  // paper: "the first frame of a blend already shows one step" (timeline_lead).
+  alpha =
+      e > 0 ? std::clamp(ev[e].rate * (position - ev[e].start + flight.hot.timeline_lead), 0.0, 1.0)
+            : 1.0;
+  return e;
+}
 
 // Blend rate per unit of the timeline (per frame or per second) for a target.
 double blend_rate(const Flight& flight, Mode target);

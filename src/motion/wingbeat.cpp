@@ -110,10 +110,6 @@ WingAngles keyframe_of(double cos_p) {
 }
 }  // namespace
 
-WingAngles keyframe_angles(double phi) {
-  return keyframe_of(fast::cos(wrap(phi)));
-}
-
 WingAngles wing_angles(Mode mode, double phi, double sin_phi, double cos_phi) {
   WingAngles a;
   switch (mode) {

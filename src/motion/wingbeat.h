@@ -26,9 +26,6 @@ double ascent_arm2_flap(double phi);    // eq. 4.3, h(φ)
 double descent_arm1_sweep(double phi);  // eq. 4.4
 double descent_arm2_sweep(double phi);  // eq. 4.5
 
-// The keyframe baseline (spec §8): wings-up and wings-down keys, eased.
-WingAngles keyframe_angles(double phi);
-
 WingAngles wing_angles(Mode mode, double phi);
 // The same for a phase already in [0, 2π), given fast::sin and fast::cos of
 // it: a pose that needs several modes at one phase takes one sine for all.
