@@ -21,6 +21,7 @@
 #include "frames/frame_writer.h"
 #include "render/bench_rays.h"
 #include "render/renderer.h"
+#include "util/limits.h"
 
 namespace wingbeat::app {
 namespace {
@@ -137,8 +138,8 @@ int run_bench(const BenchArgs& args) {
       parse_sizes(args.flock_sizes, static_cast<int>(flock.birds.size()));
   if (args.repeat < 1 || args.repeat > 100) throw UsageError("--repeat: expected 1-100");
   const auto rss_size = parse_resolution(args.rss_resolution);
-  if (!rss_size || rss_size->first < 1 || rss_size->second < 1 || rss_size->first > 16384 ||
-      rss_size->second > 16384)
+  if (!rss_size || rss_size->first < 1 || rss_size->second < 1 ||
+      rss_size->first > util::kMaxImageSide || rss_size->second > util::kMaxImageSide)
     throw UsageError("--rss-resolution: expected WxH such as 1920x1080, got '" +
                      args.rss_resolution + "'");
 

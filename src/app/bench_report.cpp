@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/bench_result.h"
+#include "util/format.h"
 #include "util/json_text.h"
 
 namespace wingbeat::app {
@@ -35,9 +36,7 @@ std::string num(double v) {
 }
 
 std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
+  return util::format(format, v);
 }
 
 // "rtcOccluded8 coherent" → "8c", for the table's one line per ray kind.

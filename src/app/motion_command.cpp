@@ -3,7 +3,6 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <span>
 
 #include "app/cli_error.h"
@@ -13,11 +12,12 @@
 #include "frames/frame_pattern.h"
 #include "frames/write_error.h"
 #include "motion/record.h"
+#include "util/angles.h"
 
 namespace wingbeat::app {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kDeg = util::kDegPerRad;
 
 struct MotionArgs {
   std::string scene;

@@ -5,16 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/format.h"
+
 namespace wingbeat::image {
 namespace {
 
 constexpr int kBarWidth = 30;
 
-std::string format(const char* fmt, double value) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, value);
-  return buf;
-}
+using util::format;
 
 // Rays per second in millions, with one decimal.
 std::string ray_rate(double rays, double seconds) {

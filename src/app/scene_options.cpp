@@ -5,6 +5,7 @@
 #include "app/cli_error.h"
 #include "frames/frame_pattern.h"
 #include "scene/scene.h"
+#include "util/limits.h"
 
 namespace wingbeat::app {
 
@@ -39,7 +40,7 @@ void QualityFlags::apply(scene::SceneDesc& scene) const {
     if (!size)
       throw UsageError("--resolution: expected WxH such as 1920x1080, got '" + *resolution + "'");
     const auto [w, h] = *size;
-    if (w < 1 || h < 1 || w > 16384 || h > 16384)
+    if (w < 1 || h < 1 || w > util::kMaxImageSide || h > util::kMaxImageSide)
       throw UsageError("--resolution: each side must be 1-16384, got " + *resolution);
     scene.render.width = static_cast<int>(w);
     scene.render.height = static_cast<int>(h);

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "geometry/airfoil.h"
+#include "util/angles.h"
 
 namespace wingbeat::geometry {
 namespace {
@@ -22,7 +22,7 @@ constexpr float kBuriedRoot = 0.3f;
 constexpr float kBuriedThinning = 0.45f;
 // Hand sweep the wrist cap covers, degrees, with a little to spare.
 constexpr float kSweepBack = 5.5f, kSweepForward = 2.5f;
-constexpr float kDeg = std::numbers::pi_v<float> / 180;
+constexpr float kDeg = util::kRadPerDegF;
 // The blunt trailing edge's least half-thickness, of the wing's length.
 constexpr float kTrailingEdge = 2e-4f;
 

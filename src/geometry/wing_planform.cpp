@@ -4,10 +4,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "util/angles.h"
+
 namespace wingbeat::geometry {
 namespace {
 
-constexpr float kDeg = std::numbers::pi_v<float> / 180;
+constexpr float kDeg = util::kRadPerDegF;
 
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);

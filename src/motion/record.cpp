@@ -1,12 +1,13 @@
 #include "motion/record.h"
 
 #include <cstdio>
-#include <numbers>
+
+#include "util/angles.h"
 
 namespace wingbeat::motion {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kDeg = util::kDegPerRad;
 
 void append(std::string& out, double v) {
   char buf[32];

@@ -2,12 +2,13 @@
 
 #include <array>
 #include <cmath>
-#include <numbers>
+
+#include "util/angles.h"
 
 namespace wingbeat::motion {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = util::kRadPerDeg;
 
 struct PresetRow {
   const char* name;

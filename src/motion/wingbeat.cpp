@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "motion/fast_math.h"
+#include "util/angles.h"
 
 namespace wingbeat::motion {
 namespace {
@@ -39,7 +40,7 @@ double h_of(double p, double sin_p) {
 }
 // eq. 4.4: ±1° flutter of the inner wing.
 double arm1_flutter(double sin_p) {
-  return (kPi / 180.0) * sin_p;
+  return util::kRadPerDeg * sin_p;
 }
 // eq. 4.5: −5° and +2° flutter of the hand wing.
 double arm2_flutter(double p, double sin_p) {
@@ -101,7 +102,7 @@ namespace {
 WingAngles keyframe_of(double cos_p) {
   // Two keys an animator would set: wings up (+35°, hand +15°) at φ = 0 and
   // wings down (−45°, hand −25°) at φ = π, eased by a cosine in between.
-  constexpr double kDeg = kPi / 180.0;
+  constexpr double kDeg = util::kRadPerDeg;
   const double down = 0.5 * (1.0 - cos_p);
   WingAngles a;
   a.arm1_flap = (35.0 + (-45.0 - 35.0) * down) * kDeg;

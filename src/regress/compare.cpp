@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <stdexcept>
+
+#include "util/format.h"
 
 namespace wingbeat::image {
 namespace {
@@ -17,9 +20,7 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
+  return util::format("%g", v);
 }
 
 std::string pixels_text(std::size_t count, std::size_t total) {
@@ -75,20 +76,18 @@ void per_pixel_pass(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const Comp
 
 }  // namespace
 
-const char* verdict_name(Verdict v) {
-  switch (v) {
-    case Verdict::Pass:
-      return "PASS";
-    case Verdict::Warning:
-      return "WARNING";
-    case Verdict::Failure:
-      return "FAILURE";
-    case Verdict::Mismatch:
-      return "MISMATCH";
-    case Verdict::Unreadable:
-      return "UNREADABLE";
-  }
-  return "?";
+const VerdictNames& verdict_names(Verdict v) {
+  // Indexed by the enum's value (Pass = 0 … Unreadable = 4).
+  static constexpr VerdictNames kNames[] = {
+      {"PASS", "PASS", "PASS", "pass"},
+      {"WARNING", "WARN", "WARNING", "warn"},
+      {"FAILURE", "FAIL", "FAILURE", "fail"},
+      {"MISMATCH", "MISMATCH", "FAILURE", "fail"},
+      {"UNREADABLE", "UNREADABLE", "FAILURE", "fail"},
+  };
+  static constexpr VerdictNames kUnknown = {"?", "?", "FAILURE", "fail"};
+  const auto i = static_cast<unsigned>(v);
+  return i < std::size(kNames) ? kNames[i] : kUnknown;
 }
 
 std::optional<std::string> layout_mismatch(const StoredImage& a, const StoredImage& b) {

@@ -34,7 +34,16 @@ struct CompareThresholds {
 enum class Verdict { Pass = 0, Warning = 1, Failure = 2, Mismatch = 3, Unreadable = 4 };
 
 // "PASS", "WARNING", "FAILURE", "MISMATCH", "UNREADABLE".
-const char* verdict_name(Verdict v);
+// How each verdict is written, in one table: its full name (per image, in
+// text and JSON), its word in a sequence's frame list, the word for a whole
+// run (a mismatch or an unreadable file fails the run), the HTML CSS class.
+struct VerdictNames {
+  const char *name, *frame_word, *run_word, *css_class;
+};
+const VerdictNames& verdict_names(Verdict v);
+inline const char* verdict_name(Verdict v) {
+  return verdict_names(v).name;
+}
 inline Verdict worse(Verdict a, Verdict b) {
   return a > b ? a : b;
 }

@@ -47,7 +47,7 @@ bool ends_with(const std::string& s, const std::string& tail) {
 }
 
 const char* css_class(Verdict v) {
-  return v == Verdict::Pass ? "pass" : v == Verdict::Warning ? "warn" : "fail";
+  return verdict_names(v).css_class;
 }
 
 std::string hex(const Rgb& c) {

@@ -3,14 +3,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "util/format.h"
+
 namespace wingbeat::image {
 namespace {
 
-std::string format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
+using util::format;
 
 std::string over_line(std::size_t count, std::size_t total, double threshold, const char* flag) {
   // Percent to three digits, as idiff prints it.
@@ -35,19 +33,7 @@ std::string max_text(const CompareStats& s) {
 
 const char* frame_word(const FrameResult& f) {
   if (f.pair.a.empty() || f.pair.b.empty()) return "MISSING";
-  switch (f.comparison.verdict) {
-    case Verdict::Pass:
-      return "PASS";
-    case Verdict::Warning:
-      return "WARN";
-    case Verdict::Failure:
-      return "FAIL";
-    case Verdict::Mismatch:
-      return "MISMATCH";
-    case Verdict::Unreadable:
-      return "UNREADABLE";
-  }
-  return "?";
+  return verdict_names(f.comparison.verdict).frame_word;
 }
 
 std::string compare_number(double v) {
@@ -57,7 +43,7 @@ std::string compare_number(double v) {
 }
 
 const char* verdict_word(Verdict v) {
-  return v == Verdict::Pass ? "PASS" : v == Verdict::Warning ? "WARNING" : "FAILURE";
+  return verdict_names(v).run_word;
 }
 
 std::string single_text(const CompareRun& run) {

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "scene/parse_parts.h"
+#include "util/limits.h"
 
 namespace wingbeat::scene::detail {
 namespace {
@@ -24,7 +25,7 @@ constexpr std::array<std::pair<std::string_view, Format>, 6> kExtensions = {
      {".jpg", Format::Jpeg},
      {".jpeg", Format::Jpeg}}};
 
-constexpr std::int64_t kMaxSide = 16384;
+constexpr std::int64_t kMaxSide = util::kMaxImageSide;
 
 std::string lowercase(std::string s) {
   for (char& c : s) {

@@ -5,15 +5,15 @@
 #include <cmath>
 #include <cstdint>
 #include <glm/vec3.hpp>
-#include <numbers>
 #include <string>
 #include <vector>
 
 #include "motion/flight.h"
+#include "util/angles.h"
 
 namespace wingbeat::scene {
 
-inline constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
+inline constexpr double kRadiansPerDegree = util::kRadPerDeg;
 
 // Where a value came from in the scene file, for messages that are raised
 // after loading (e.g. a --frames range outside the clip). line 0 = not from
