@@ -30,19 +30,13 @@ try() {
   fi
 }
 
-# What each module links, it may include.
-try render scene/scene_desc.h ok
-try render frames/frame_image.h ok
-try regress figure/canvas.h ok
-try app render/world.h ok
-try geometry motion/rig.h ok
-# What it does not link, it may not.
-try motion render/world.h missing
-try motion geometry/bird_mesh.h missing
-try geometry scene/scene_desc.h missing
-try scene render/camera.h missing
-try frames figure/canvas.h missing
-try figure regress/compare.h missing
-try render app/app.h missing
-try render regress/compare.h missing
+# MODULE:HEADER pairs. What a module links, it may include:
+allowed="render:scene/scene_desc.h render:frames/frame_image.h regress:figure/canvas.h
+  app:render/world.h geometry:motion/rig.h"
+# what it does not link, it may not.
+forbidden="motion:render/world.h motion:geometry/bird_mesh.h geometry:scene/scene_desc.h
+  scene:render/camera.h frames:figure/canvas.h figure:regress/compare.h render:app/app.h
+  render:regress/compare.h"
+for pair in $allowed; do try "${pair%%:*}" "${pair#*:}" ok; done
+for pair in $forbidden; do try "${pair%%:*}" "${pair#*:}" missing; done
 exit $failed
