@@ -116,26 +116,33 @@ double time_write(const scene::SceneDesc& sc, const image::FrameImage& img, cons
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-int run_bench(const BenchArgs& args) {
-  const Stage stage(args.quiet);
-  BenchResult r;
-  r.machine = describe_machine();
+// What the bench measures, checked before anything runs (as pbrt's Create
+// comes before Render): both scenes loaded, the frame, the sizes and the
+// paths valid. Bad input is said at once, not after a minute of measuring.
+struct BenchPlan {
+  scene::SceneDesc scene, flock;
+  int frame = 1;
+  std::vector<int> sizes;
+};
 
-  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+BenchPlan check_bench(const BenchArgs& args) {
+  BenchPlan p;
+  scene::SceneDesc& sc = p.scene;
+  sc = load_scene_or_throw(args.scene);
   args.quality.apply(sc);
-  const int frame = args.frame.value_or((sc.clip.frame_count + 1) / 2);
-  if (frame < 1 || frame > sc.clip.frame_count)
-    throw UsageError("--frame: " + std::to_string(frame) + " is outside the clip (1-" +
+  p.frame = args.frame.value_or((sc.clip.frame_count + 1) / 2);
+  if (p.frame < 1 || p.frame > sc.clip.frame_count)
+    throw UsageError("--frame: " + std::to_string(p.frame) + " is outside the clip (1-" +
                      std::to_string(sc.clip.frame_count) + ")");
-  scene::SceneDesc flock = load_scene_or_throw(args.flock);
+  scene::SceneDesc& flock = p.flock;
+  flock = load_scene_or_throw(args.flock);
   // The flock keeps its own resolution and samples; threads and ISA follow
   // the command line, as for the scene.
   QualityFlags machine_flags;
   machine_flags.threads = args.quality.threads;
   machine_flags.isa = args.quality.isa;
   machine_flags.apply(flock);
-  const std::vector<int> sizes =
-      parse_sizes(args.flock_sizes, static_cast<int>(flock.birds.size()));
+  p.sizes = parse_sizes(args.flock_sizes, static_cast<int>(flock.birds.size()));
   if (args.repeat < 1 || args.repeat > 100) throw UsageError("--repeat: expected 1-100");
   const auto rss_size = parse_resolution(args.rss_resolution);
   if (!rss_size || rss_size->first < 1 || rss_size->second < 1 ||
@@ -155,6 +162,15 @@ int run_bench(const BenchArgs& args) {
       throw UsageError("--json: " + parent.string() + " is not a folder");
   }
 
+  return p;
+}
+
+// The frame: Embree alone on its rays, the renderer on all threads and on
+// one, and writing the image.
+void measure_frame(const BenchArgs& args, const BenchPlan& p, const Stage& stage,
+                   const ScratchDir& scratch, BenchResult& r) {
+  const scene::SceneDesc& sc = p.scene;
+  const int frame = p.frame;
   r.scene = args.scene;
   r.frame = frame;
   r.width = sc.render.width;
@@ -189,49 +205,61 @@ int run_bench(const BenchArgs& args) {
   r.update_seconds = all.update;
   r.integrate_seconds = all.integrate;
   r.frame_seconds_1 = r.threads > 1 ? one.seconds : all.seconds;
-  const ScratchDir scratch;
   r.write_seconds = time_write(sc, all.image, scratch);
   all.image = {};
+}
 
+// The peak memory of a child process rendering the flock.
+void measure_rss(const BenchArgs& args, const BenchPlan& p, const Stage& stage,
+                 const ScratchDir& scratch, BenchResult& r) {
+  std::vector<std::string> child = {"render",
+                                    args.flock,
+                                    "--frames",
+                                    "1",
+                                    "--resolution",
+                                    args.rss_resolution,
+                                    "--spp",
+                                    "1",
+                                    "--quiet",
+                                    "--out",
+                                    (scratch.path / "rss.####.png").string()};
+  if (args.quality.threads)
+    child.insert(child.end(), {"--threads", std::to_string(*args.quality.threads)});
+  if (args.quality.isa) child.insert(child.end(), {"--isa", *args.quality.isa});
+  r.rss_command = "wingbeat";
+  for (const std::string& a : child) r.rss_command += " " + a;
+  stage(("peak memory of a child rendering the flock at " + args.rss_resolution).c_str());
+  r.peak_rss_mb = child_peak_rss_mb(child);
+  r.rss_birds = static_cast<int>(p.flock.birds.size());
+  r.rss_resolution = args.rss_resolution;
+}
+
+void write_json(const BenchArgs& args, const BenchResult& r) {
+  const std::string text = bench_json(r);
+  try {
+    image::write_file_atomically(
+        *args.json, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+  } catch (const std::exception& e) {
+    throw RunError(std::string("--json: ") + e.what());
+  }
+}
+
+int run_bench(const BenchArgs& args) {
+  const Stage stage(args.quiet);
+  BenchResult r;
+  r.machine = describe_machine();
+  const BenchPlan p = check_bench(args);
+  const ScratchDir scratch;
+  measure_frame(args, p, stage, scratch, r);
   stage("flock updates");
-  r.flock_update_seconds = flock_update_seconds(flock, sizes);
+  r.flock_update_seconds = flock_update_seconds(p.flock, p.sizes);
   stage("motion alone, one core");
   r.motion_poses_per_second = motion_poses_per_second(
-      flock, *std::max_element(sizes.begin(), sizes.end()), args.motion_seconds);
-  if (!args.no_rss) {
-    std::vector<std::string> child = {"render",
-                                      args.flock,
-                                      "--frames",
-                                      "1",
-                                      "--resolution",
-                                      args.rss_resolution,
-                                      "--spp",
-                                      "1",
-                                      "--quiet",
-                                      "--out",
-                                      (scratch.path / "rss.####.png").string()};
-    if (args.quality.threads)
-      child.insert(child.end(), {"--threads", std::to_string(*args.quality.threads)});
-    if (args.quality.isa) child.insert(child.end(), {"--isa", *args.quality.isa});
-    r.rss_command = "wingbeat";
-    for (const std::string& a : child) r.rss_command += " " + a;
-    stage(("peak memory of a child rendering the flock at " + args.rss_resolution).c_str());
-    r.peak_rss_mb = child_peak_rss_mb(child);
-    r.rss_birds = static_cast<int>(flock.birds.size());
-    r.rss_resolution = args.rss_resolution;
-  }
+      p.flock, *std::max_element(p.sizes.begin(), p.sizes.end()), args.motion_seconds);
+  if (!args.no_rss) measure_rss(args, p, stage, scratch, r);
   r.machine.load_after = load_average();
-
   print_bench_table(r, stdout);
-  if (args.json) {
-    const std::string text = bench_json(r);
-    try {
-      image::write_file_atomically(
-          *args.json, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
-    } catch (const std::exception& e) {
-      throw RunError(std::string("--json: ") + e.what());
-    }
-  }
+  if (args.json) write_json(args, r);
   return kOk;
 }
 
