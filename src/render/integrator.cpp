@@ -42,7 +42,9 @@ inline F4 max_of(F4 a, F4 b) {
 void shade4(const Environment& env, const Lane* const* lane, const glm::vec3* wo,
             const glm::vec3* wsun, const unsigned char* sun_blocked, const glm::vec3* wsky,
             const unsigned char* sky_blocked, int n, glm::vec3* out) {
-  F4 nx, ny, nz, ax, ay, az, spec, rough, sx, sy, sz, ox, oy, oz, ky;
+  // Zeroed: GCC 12 otherwise warns (maybe-uninitialized) on the per-lane
+  // stores below once shade4 is inlined; every lane is written before use.
+  F4 nx{}, ny{}, nz{}, ax{}, ay{}, az{}, spec{}, rough{}, sx{}, sy{}, sz{}, ox{}, oy{}, oz{}, ky{};
   for (int i = 0; i < 4; ++i) {
     const int k = std::min(i, n - 1);  // lanes past the end repeat the last one
     const SurfaceHit& h = lane[k]->surface;
@@ -115,15 +117,23 @@ struct RowWork {
   std::vector<unsigned char> sun_blocked, sky_blocked;
 };
 
-void render_row(const World& world, const ShutterCameras& cams, const Environment& env,
-                const IntegratorSettings& st, int y, int x0, int x_end, RowWork& w, Pixel* out,
-                double& rays) {
-  const int width = x_end - x0, spp = st.spp;
-  const size_t items = static_cast<size_t>(width) * spp;
+// The row being rendered: pixels [x0, x_end) of row y, spp samples each.
+struct RowSpan {
+  int y, x0, x_end, spp;
+  size_t items() const { return static_cast<size_t>(x_end - x0) * spp; }
+  // Item index of (pixel i of the run starting at x, sample s).
+  size_t item(int x, int count, int s, int i) const {
+    return static_cast<size_t>(x - x0) * spp + static_cast<size_t>(s) * count + i;
+  }
+};
+
+// The row's per-pixel samplers and room for every item's rays.
+void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
+  const size_t items = row.items();
   w.samplers.clear();
-  for (int x = x0; x < x_end; ++x)
+  for (int x = row.x0; x < row.x_end; ++x)
     w.samplers.emplace_back(st.seed, st.frame, static_cast<std::uint32_t>(x),
-                            static_cast<std::uint32_t>(y));
+                            static_cast<std::uint32_t>(row.y));
   w.prim.resize(items);
   w.hits.resize(items);
   w.lanes.resize(items);
@@ -132,20 +142,26 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
   w.sky.resize(items);
   w.lit.resize(items);
   w.color.resize(items);
-  size_t shadows = 0;
-  // Item index of (pixel i of the run starting at x, sample s).
-  auto item = [&](int x, int count, int s, int i) {
-    return static_cast<size_t>(x - x0) * spp + static_cast<size_t>(s) * count + i;
-  };
-  for (int x = x0; x < x_end; x += kLanes) {
-    const int count = std::min(kLanes, x_end - x);
-    for (int s = 0; s < spp; ++s) {
-      const size_t first = item(x, count, s, 0);
-      primary_rays(cams, st, &w.samplers[x - x0], x, y, static_cast<std::uint32_t>(s), count,
-                   &w.prim[first]);
+}
+
+// Every sample's primary ray, one packet per run of 8 pixels and sample.
+void trace_primaries(const World& world, const ShutterCameras& cams, const IntegratorSettings& st,
+                     const RowSpan& row, RowWork& w) {
+  for (int x = row.x0; x < row.x_end; x += kLanes) {
+    const int count = std::min(kLanes, row.x_end - x);
+    for (int s = 0; s < row.spp; ++s) {
+      const size_t first = row.item(x, count, s, 0);
+      primary_rays(cams, st, &w.samplers[x - row.x0], x, row.y, static_cast<std::uint32_t>(s),
+                   count, &w.prim[first]);
       world.intersect8(&w.prim[first], count, &w.hits[first]);
     }
   }
+}
+
+// The items whose primary ray found a surface, given their sun and sky
+// shadow rays; returns how many.
+size_t batch_lit_samples(const Environment& env, const RowSpan& row, RowWork& w) {
+  size_t shadows = 0;
   // Lit items four at a time: shadow_rays4 does each batch's arithmetic in
   // SSE lanes.
   const Lane* batch_lane[4];
@@ -159,17 +175,17 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
                  &w.sky[first]);
     batched = 0;
   };
-  for (int x = x0; x < x_end; x += kLanes) {
-    const int count = std::min(kLanes, x_end - x);
-    for (int s = 0; s < spp; ++s)
+  for (int x = row.x0; x < row.x_end; x += kLanes) {
+    const int count = std::min(kLanes, row.x_end - x);
+    for (int s = 0; s < row.spp; ++s)
       for (int i = 0; i < count; ++i) {
-        const size_t k = item(x, count, s, i);
+        const size_t k = row.item(x, count, s, i);
         w.shadow[k] = -1;
         if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
         w.shadow[k] = static_cast<int>(shadows);
         w.lit[shadows] = static_cast<int>(k);
         batch_lane[batched] = &w.lanes[k];
-        batch_sampler[batched] = &w.samplers[x - x0 + i];
+        batch_sampler[batched] = &w.samplers[x - row.x0 + i];
         batch_s[batched] = static_cast<std::uint32_t>(s);
         batch_time[batched] = w.prim[k].time;
         ++batched;
@@ -178,11 +194,19 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
       }
   }
   if (batched > 0) flush();
+  return shadows;
+}
+
+// Every lit item's sun and sky shadow rays, packed densely.
+void trace_shadows(const World& world, size_t items, size_t shadows, RowWork& w) {
   w.sun_blocked.resize(items);
   w.sky_blocked.resize(items);
   world.occluded_many(w.sun.data(), shadows, w.sun_blocked.data());
   world.occluded_many(w.sky.data(), shadows, w.sky_blocked.data());
-  rays += static_cast<double>(items + 2 * shadows);
+}
+
+// Each lit item's colour from its surface and what its shadow rays found.
+void shade(const Environment& env, size_t shadows, RowWork& w) {
   for (size_t first = 0; first < shadows; first += 4) {
     const int n = static_cast<int>(std::min<size_t>(4, shadows - first));
     const Lane* lane[4];
@@ -197,14 +221,17 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
     shade4(env, lane, wo, wsun, &w.sun_blocked[first], wsky, &w.sky_blocked[first], n,
            &w.color[first]);
   }
+}
 
-  const float inv_spp = 1.0f / static_cast<float>(spp);
-  for (int x = x0; x < x_end; x += kLanes) {
-    const int count = std::min(kLanes, x_end - x);
+// The samples into the row's pixels: colour, alpha and the nearest surface's AOVs.
+void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pixel* out) {
+  const float inv_spp = 1.0f / static_cast<float>(row.spp);
+  for (int x = row.x0; x < row.x_end; x += kLanes) {
+    const int count = std::min(kLanes, row.x_end - x);
     for (int i = 0; i < count; ++i) {
-      Pixel& px = out[x - x0 + i];
-      for (int s = 0; s < spp; ++s) {
-        const size_t k = item(x, count, s, i);
+      Pixel& px = out[x - row.x0 + i];
+      for (int s = 0; s < row.spp; ++s) {
+        const size_t k = row.item(x, count, s, i);
         const Ray& prim = w.prim[k];
         const Lane& l = w.lanes[k];
         if (w.shadow[k] < 0) {
@@ -228,6 +255,21 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
       }
     }
   }
+}
+
+// One tile row, layered as pbrt layers Render → Li: trace the primaries,
+// batch the lit samples, trace their shadows, shade, accumulate.
+void render_row(const World& world, const ShutterCameras& cams, const Environment& env,
+                const IntegratorSettings& st, int y, int x0, int x_end, RowWork& w, Pixel* out,
+                double& rays) {
+  const RowSpan row{y, x0, x_end, st.spp};
+  prepare_row(st, row, w);
+  trace_primaries(world, cams, st, row, w);
+  const size_t shadows = batch_lit_samples(env, row, w);
+  trace_shadows(world, row.items(), shadows, w);
+  rays += static_cast<double>(row.items() + 2 * shadows);
+  shade(env, shadows, w);
+  accumulate(env, row, w, out);
 }
 
 }  // namespace
