@@ -42,3 +42,7 @@ add_test(NAME farm.slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm.sh $<TARGET_FILE:wingbeat> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/test-tmp/farm_slurm)
 set_tests_properties(farm.slurm PROPERTIES LABELS real_tool RUN_SERIAL TRUE TIMEOUT 900)
+# A wrong cross-module include fails the build (see wingbeat_module).
+add_test(NAME boundaries.wrong_include_fails
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/check.sh ${CMAKE_CXX_COMPILER}
+                 ${CMAKE_BINARY_DIR}/modules)

@@ -17,11 +17,12 @@
 #include "frames/frame_pattern.h"
 #include "frames/write_error.h"
 #include "motion/record.h"
+#include "util/angles.h"
 
 namespace wingbeat::app {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kDeg = util::kDegPerRad;
 
 struct MotionArgs {
   std::string scene;
