@@ -94,6 +94,13 @@ void check_output_folder(const std::string& path) {
     throw UsageError("output folder '" + folder.string() + "' " + why);
   };
   std::error_code ec;
+  // Outputs are written next to their name and renamed over it: a device or
+  // pipe there (/dev/null, a FIFO) would be replaced, not written to.
+  const fs::file_status target = fs::symlink_status(path, ec);
+  if (fs::exists(target) && !fs::is_regular_file(target))
+    throw UsageError("output '" + path +
+                     "' exists and is not a regular file; wingbeat writes whole files and "
+                     "renames them into place, so it never replaces a device, pipe, link or folder");
   fs::create_directories(folder, ec);
   if (ec) refuse("cannot be created: " + ec.message());
   if (!fs::is_directory(folder, ec)) refuse("cannot be created: a file is in the way");

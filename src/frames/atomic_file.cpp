@@ -95,6 +95,10 @@ void write_atomically(const std::string& path, const FillTemp& fill) {
   const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
 
   std::error_code ec;
+  // rename() would replace a device or pipe (as root, /dev/null itself).
+  const fs::file_status existing = fs::symlink_status(target, ec);
+  if (fs::exists(existing) && !fs::is_regular_file(existing))
+    throw WriteError("cannot write " + path + ": it exists and is not a regular file");
   fs::create_directories(folder, ec);
   if (ec) throw WriteError("cannot write " + path + ": creating its folder: " + ec.message());
 

@@ -42,6 +42,15 @@ expect_bad() {
 
 out=(--out "$work/x/frame.####.png")
 
+# An output that is a pipe or device is refused, not replaced by the rename
+# that puts a finished file in place (as root that once replaced /dev/null).
+mkfifo "$scratch/in/pipe.csv"
+expect_bad "output '$scratch/in/pipe.csv' exists and is not a regular file" motion "$good" --csv "$scratch/in/pipe.csv"
+[[ -p "$scratch/in/pipe.csv" ]] || fail "motion --csv replaced the FIFO it was given"
+ln -s "$scratch/in/good.toml" "$scratch/in/link.png"
+expect_bad "exists and is not a regular file" still "$good" -o "$scratch/in/link.png" --layout strobe
+[[ -L "$scratch/in/link.png" ]] || fail "still -o replaced the link it was given"
+
 # Command-line values.
 expect_bad "frame 0 is outside the clip's frames 1-12" render "$good" --frames 0-500 "${out[@]}"
 expect_bad "the clip's length is set at $good:2:10" render "$good" --frames 0-500 "${out[@]}"
