@@ -24,6 +24,7 @@ find_package(TBB REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # Warnings are errors, for every target of the project.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
@@ -72,8 +73,24 @@ wingbeat_module(motion glm::glm)
 wingbeat_module(geometry wingbeat_motion)
 wingbeat_module(scene wingbeat_motion wingbeat_toml)
 wingbeat_module(image wingbeat_motion OpenImageIO::OpenImageIO)
+# glTF in and out: no Embree, no OpenImageIO (docs/gltf.md).
+wingbeat_module(gltf wingbeat_geometry wingbeat_scene TinyGLTF::TinyGLTF)
+# three.js for `export --html`, from the npm package tools/install-deps.sh
+# installs (tools/node/package-lock.json pins it), built into the binary.
+set(WINGBEAT_THREE_DIR ${CMAKE_SOURCE_DIR}/tools/node/node_modules/three)
+set(_three_files build/three.core.js build/three.module.js examples/jsm/loaders/GLTFLoader.js
+    examples/jsm/utils/BufferGeometryUtils.js examples/jsm/utils/SkeletonUtils.js package.json)
+list(TRANSFORM _three_files PREPEND ${WINGBEAT_THREE_DIR}/)
+foreach(f ${_three_files})
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "${f} is missing: run tools/install-deps.sh (it runs npm ci in tools/node)")
+  endif()
+endforeach()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/gltf/three_sources.cpp PROPERTIES
+  COMPILE_DEFINITIONS "WINGBEAT_THREE_DIR=\"${WINGBEAT_THREE_DIR}\""
+  OBJECT_DEPENDS "${_three_files}")
 wingbeat_module(render wingbeat_geometry wingbeat_image embree TBB::tbb Threads::Threads)
-wingbeat_module(app wingbeat_render wingbeat_scene wingbeat_image CLI11::CLI11)
+wingbeat_module(app wingbeat_render wingbeat_scene wingbeat_image wingbeat_gltf CLI11::CLI11)
 
 add_executable(wingbeat src/main.cpp)
 target_link_libraries(wingbeat PRIVATE wingbeat_app)

@@ -34,4 +34,8 @@ foreach(file ${cli_tests})
   add_test(NAME cli.${name}
     COMMAND bash ${file} $<TARGET_FILE:wingbeat> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/${name})
 endforeach()
+# The glTF checks that drive outside programs (docs/gltf.md): run once, under
+# the Release build, never skipped.
+set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web PROPERTIES
+  LABELS real_tool TIMEOUT 1500)
 add_subdirectory(references)

@@ -8,6 +8,7 @@
 #include "app/bench_command.h"
 #include "app/cli_error.h"
 #include "app/compare_command.h"
+#include "app/export_command.h"
 #include "app/motion_command.h"
 #include "app/render_command.h"
 #include "app/still_command.h"
@@ -22,7 +23,8 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::function<int()>> commands = {add_motion_command(app), add_render_command(app),
                                                 add_still_command(app), add_compare_command(app),
-                                                add_bench_command(app)};
+                                                add_bench_command(app),
+                                                add_export_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

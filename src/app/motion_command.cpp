@@ -12,6 +12,7 @@
 #include "image/frame_pattern.h"
 #include "image/plot.h"
 #include "image/write_error.h"
+#include "motion/part_record.h"
 #include "motion/record.h"
 
 namespace wingbeat::app {
@@ -23,6 +24,7 @@ struct MotionArgs {
   std::string scene;
   std::string csv;
   std::string plot;
+  std::string parts;  // every part's world transform per frame
   std::string bird;  // name or index for the plot
   std::optional<std::string> frames;
 };
@@ -37,6 +39,17 @@ std::string csv_text(const scene::SceneDesc& sc, const std::vector<motion::Fligh
       out += motion::record_row(k, sc.bird_names[b], flights[b].desc.model, p);
       out += '\n';
     }
+  return out;
+}
+
+std::string parts_text(const scene::SceneDesc& sc, const std::vector<motion::Flight>& flights,
+                       const std::vector<int>& frames) {
+  std::string out(motion::part_record_header());
+  out += '\n';
+  for (int k : frames)
+    for (size_t b = 0; b < flights.size(); ++b)
+      out += motion::part_record_rows(k, sc.bird_names[b],
+                                      motion::pose(flights[b], sc.clip.time_of_frame(k)));
   return out;
 }
 
@@ -95,7 +108,12 @@ int run_motion(const MotionArgs& args) {
       if (image::output_format(args.plot) != "png")
         throw UsageError("--plot: expected a .png file, got '" + args.plot + "'");
     }
-    if (args.csv.empty() && args.plot.empty()) {
+    if (!args.parts.empty()) {
+      const std::string text = parts_text(sc, flights, frames);
+      image::write_file_atomically(
+          args.parts, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    }
+    if (args.csv.empty() && args.plot.empty() && args.parts.empty()) {
       std::cout << csv_text(sc, flights, frames);
       return kOk;
     }
@@ -119,6 +137,7 @@ std::function<int()> add_motion_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("motion", "write the per-frame motion record and plot");
   cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
   cmd->add_option("--csv", args->csv, "per-frame record (spec §10 columns); stdout without --csv/--plot");
+  cmd->add_option("--parts", args->parts, "every rig part's world transform per frame (CSV)");
   cmd->add_option("--plot", args->plot, "function curves of one bird as PNG");
   cmd->add_option("--bird", args->bird, "the bird to plot, by name or index (default the first)");
   cmd->add_option("--frames", args->frames, "frames of the record: 1-120, 1-120x4, 1,5,10-20");

@@ -1,0 +1,160 @@
+#include "app/export_command.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+
+#include "app/cli_error.h"
+#include "app/scene_options.h"
+#include "geometry/bird_mesh.h"
+#include "gltf/export_scene.h"
+#include "gltf/web_page.h"
+#include "image/atomic_file.h"
+#include "image/write_error.h"
+#include "render/camera.h"
+
+namespace wingbeat::app {
+namespace {
+
+// Above this many samples per frame the file grows without any importer
+// showing more: even a 14 Hz sparrow at 24 fps is drawn smoothly by 8.
+constexpr int kMaxSamplesPerFrame = 64;
+
+struct ExportArgs {
+  std::string scene;
+  std::string out;
+  std::string html;  // the self-contained three.js page
+  std::vector<std::string> birds;
+  std::optional<std::string> frames;
+  int samples_per_frame = 1;
+  bool no_route = false;
+  bool no_camera = false;
+};
+
+std::optional<gltf::Container> container_for(const std::string& path) {
+  const auto ends = [&](std::string_view ext) {
+    if (path.size() <= ext.size()) return false;
+    std::string tail = path.substr(path.size() - ext.size());
+    for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return tail == ext;
+  };
+  if (ends(".glb")) return gltf::Container::Glb;
+  if (ends(".gltf")) return gltf::Container::Gltf;
+  return std::nullopt;
+}
+
+std::vector<size_t> chosen_birds(const scene::SceneDesc& sc,
+                                 const std::vector<std::string>& names) {
+  std::vector<size_t> chosen;
+  if (names.empty()) {
+    for (size_t b = 0; b < sc.birds.size(); ++b) chosen.push_back(b);
+    return chosen;
+  }
+  for (const std::string& which : names) {
+    size_t found = sc.birds.size();
+    for (size_t b = 0; b < sc.bird_names.size(); ++b)
+      if (sc.bird_names[b] == which || std::to_string(b) == which) found = b;
+    if (found == sc.birds.size())
+      throw UsageError("--bird: no bird named or numbered '" + which + "' in " + sc.path);
+    if (std::find(chosen.begin(), chosen.end(), found) == chosen.end()) chosen.push_back(found);
+  }
+  return chosen;
+}
+
+bool is_html(const std::string& path) {
+  const std::size_t dot = path.rfind('.');
+  if (dot == std::string::npos || dot + 1 == path.size()) return false;
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == "html" || ext == "htm";
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  image::write_file_atomically(
+      path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+}
+
+int run_export(const ExportArgs& args) {
+  if (args.out.empty() && args.html.empty())
+    throw UsageError("export: give -o FILE.glb|FILE.gltf, --html FILE.html, or both");
+  const std::optional<gltf::Container> container =
+      args.out.empty() ? std::optional(gltf::Container::Glb) : container_for(args.out);
+  if (!container) throw UsageError("-o: expected a .glb or .gltf file, got '" + args.out + "'");
+  if (!args.html.empty() && !is_html(args.html))
+    throw UsageError("--html: expected a .html file, got '" + args.html + "'");
+  if (args.samples_per_frame < 1 || args.samples_per_frame > kMaxSamplesPerFrame)
+    throw UsageError("--samples-per-frame: expected 1.." + std::to_string(kMaxSamplesPerFrame) +
+                     ", got " + std::to_string(args.samples_per_frame));
+  const scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  const std::vector<int> frames = frames_or_throw(sc, args.frames);
+  const std::vector<size_t> chosen = chosen_birds(sc, args.birds);
+
+  std::vector<motion::Flight> flights;
+  for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
+  gltf::ExportDesc desc;
+  desc.clip_name = sc.name;
+  desc.times = gltf::sample_times(sc.clip, frames, args.samples_per_frame);
+  desc.routes = !args.no_route;
+  desc.route_color = glm::vec3(sc.render.route_color);
+  desc.sun = sc.sun;
+  // One model per distinct species shape, as the renderer shares prototypes.
+  std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
+  for (size_t b : chosen) {
+    const motion::Species& sp = sc.birds[b].species;
+    const std::string key = sp.name + "/" + std::to_string(sp.span_m);
+    auto& model = models[key];
+    if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(sp));
+    desc.birds.push_back({sc.bird_names[b], &flights[b], model.get(), key});
+  }
+  if (!args.no_camera) {
+    const double aspect = double(sc.render.width) / sc.render.height;
+    const render::Bounds bounds = render::flight_bounds(flights);
+    gltf::CameraTrack track;
+    track.yfov_rad = sc.camera.fov_rad;
+    track.aspect = aspect;
+    for (double t : desc.times) {
+      const render::Camera c = render::camera_at(sc.camera, t, flights, bounds, aspect);
+      track.keys.push_back({c.position, gltf::camera_rotation(c.forward, c.up)});
+    }
+    desc.camera = std::move(track);
+  }
+  const std::vector<unsigned char> bytes = gltf::export_gltf(desc, *container);
+  try {
+    if (!args.out.empty()) image::write_file_atomically(args.out, bytes);
+    if (!args.html.empty()) {
+      gltf::WebPageDesc page;
+      page.title = sc.name + " — wingbeat";
+      page.start_s = desc.times.front();
+      page.end_s = desc.times.back();
+      page.background = sc.sky.horizon;
+      write_text(args.html, gltf::web_page(*container == gltf::Container::Glb
+                                               ? bytes
+                                               : gltf::export_gltf(desc, gltf::Container::Glb),
+                                           page));
+    }
+  } catch (const image::WriteError& e) {
+    throw RunError(e.what());
+  }
+  return kOk;
+}
+
+}  // namespace
+
+std::function<int()> add_export_command(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand("export", "write the flight as glTF 2.0 (.glb or .gltf)");
+  cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
+  cmd->add_option("-o,--out", args->out, "the glTF file: .glb (binary) or .gltf (JSON)");
+  cmd->add_option("--html", args->html, "a self-contained page playing the flight (three.js)");
+  cmd->add_option("--bird", args->birds,
+                  "a bird to export, by name or index (repeatable; default all)");
+  cmd->add_option("--frames", args->frames, "frames to sample: 1-120, 1-120x4, 1,5,10-20");
+  cmd->add_option("--samples-per-frame", args->samples_per_frame,
+                  "animation keys per frame interval (fast wing beats need more)");
+  cmd->add_flag("--no-route", args->no_route, "leave the routes out");
+  cmd->add_flag("--no-camera", args->no_camera, "leave the camera out");
+  return [args, cmd]() -> int { return cmd->parsed() ? run_export(*args) : -1; };
+}
+
+}  // namespace wingbeat::app

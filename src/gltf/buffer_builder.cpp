@@ -1,0 +1,83 @@
+#include "gltf/buffer_builder.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace wingbeat::gltf {
+
+namespace {
+
+int components(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    default:
+      return 4;
+  }
+}
+
+}  // namespace
+
+BufferBuilder::BufferBuilder(tinygltf::Model& model) : model_(model) {
+  if (model_.buffers.empty()) model_.buffers.emplace_back();
+}
+
+int BufferBuilder::add_view(const void* data, std::size_t bytes, int target) {
+  std::vector<unsigned char>& buffer = model_.buffers[0].data;
+  buffer.resize((buffer.size() + 3) / 4 * 4, 0);  // every view starts 4-byte aligned
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = buffer.size();
+  view.byteLength = bytes;
+  view.target = target;
+  buffer.resize(buffer.size() + bytes);
+  std::memcpy(buffer.data() + view.byteOffset, data, bytes);
+  model_.bufferViews.push_back(std::move(view));
+  return static_cast<int>(model_.bufferViews.size() - 1);
+}
+
+int BufferBuilder::add_floats(std::span<const float> values, int type, int target,
+                              bool with_bounds) {
+  const int n = components(type);
+  tinygltf::Accessor a;
+  a.bufferView = add_view(values.data(), values.size_bytes(), target);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.type = type;
+  a.count = values.size() / static_cast<std::size_t>(n);
+  if (with_bounds) {
+    a.minValues.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+    a.maxValues.assign(static_cast<std::size_t>(n), -std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::size_t c = i % static_cast<std::size_t>(n);
+      a.minValues[c] = std::min(a.minValues[c], double(values[i]));
+      a.maxValues[c] = std::max(a.maxValues[c], double(values[i]));
+    }
+  }
+  model_.accessors.push_back(std::move(a));
+  return static_cast<int>(model_.accessors.size() - 1);
+}
+
+int BufferBuilder::add_vec3(std::span<const glm::vec3> values, int target, bool with_bounds) {
+  static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+  return add_floats(std::span(reinterpret_cast<const float*>(values.data()), values.size() * 3),
+                    TINYGLTF_TYPE_VEC3, target, with_bounds);
+}
+
+int BufferBuilder::add_triangles(std::span<const glm::uvec3> triangles) {
+  static_assert(sizeof(glm::uvec3) == 3 * sizeof(unsigned));
+  tinygltf::Accessor a;
+  a.bufferView =
+      add_view(triangles.data(), triangles.size_bytes(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  a.type = TINYGLTF_TYPE_SCALAR;
+  a.count = triangles.size() * 3;
+  model_.accessors.push_back(std::move(a));
+  return static_cast<int>(model_.accessors.size() - 1);
+}
+
+}  // namespace wingbeat::gltf

@@ -1,0 +1,31 @@
+// Packs typed arrays into a model's single buffer: one buffer view per
+// accessor, every view 4-byte aligned (glTF §3.6.2.4), min/max filled where
+// the format requires them (POSITION, animation input).
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <cstddef>
+#include <glm/vec3.hpp>
+#include <span>
+#include <vector>
+
+namespace wingbeat::gltf {
+
+class BufferBuilder {
+ public:
+  explicit BufferBuilder(tinygltf::Model& model);
+
+  // `values` holds count × components floats; `type` is TINYGLTF_TYPE_SCALAR,
+  // _VEC3 or _VEC4; `target` 0 (animation data) or TINYGLTF_TARGET_ARRAY_BUFFER.
+  int add_floats(std::span<const float> values, int type, int target, bool with_bounds);
+  int add_vec3(std::span<const glm::vec3> values, int target, bool with_bounds);
+  // Triangle corners as one UNSIGNED_INT index accessor.
+  int add_triangles(std::span<const glm::uvec3> triangles);
+
+ private:
+  int add_view(const void* data, std::size_t bytes, int target);
+  tinygltf::Model& model_;
+};
+
+}  // namespace wingbeat::gltf

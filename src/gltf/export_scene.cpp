@@ -1,0 +1,343 @@
+#include "gltf/export_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "gltf/buffer_builder.h"
+
+namespace wingbeat::gltf {
+
+namespace {
+
+using motion::Part;
+
+// A route is drawn as this many straight pieces per cubic segment: at the
+// radii of the presets' routes the chord error stays under a centimetre.
+constexpr int kRoutePiecesPerSegment = 48;
+
+// One node's local transform at every sample time.
+struct Track {
+  int node = 0;
+  std::vector<glm::dvec3> translation;
+  std::vector<glm::dquat> rotation;
+};
+
+std::vector<double> vec(const glm::dvec3& v) {
+  return {v.x, v.y, v.z};
+}
+// glTF stores quaternions as (x, y, z, w).
+std::vector<double> vec(const glm::dquat& q) {
+  return {q.x, q.y, q.z, q.w};
+}
+
+int add_node(tinygltf::Model& m, std::string name) {
+  tinygltf::Node n;
+  n.name = std::move(name);
+  m.nodes.push_back(std::move(n));
+  return static_cast<int>(m.nodes.size() - 1);
+}
+
+int add_material(tinygltf::Model& m, std::string name, const glm::vec3& color, double roughness) {
+  tinygltf::Material mat;
+  mat.name = std::move(name);
+  mat.pbrMetallicRoughness.baseColorFactor = {color.r, color.g, color.b, 1.0};
+  mat.pbrMetallicRoughness.metallicFactor = 0.0;
+  mat.pbrMetallicRoughness.roughnessFactor = roughness;
+  m.materials.push_back(std::move(mat));
+  return static_cast<int>(m.materials.size() - 1);
+}
+
+int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
+                  const geometry::Mesh& mesh, const geometry::Material& look) {
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = buf.add_vec3(mesh.positions, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.attributes["NORMAL"] = buf.add_vec3(mesh.normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  // The plumage is linear albedo per vertex: COLOR_0 multiplies a white base
+  // colour (glTF §3.9.2), so importers show the species' pattern.
+  prim.attributes["COLOR_0"] = buf.add_vec3(mesh.colors, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  prim.indices = buf.add_triangles(mesh.triangles);
+  prim.material = add_material(m, name, glm::vec3(1), look.roughness);
+  tinygltf::Mesh gm;
+  gm.name = name;
+  gm.primitives.push_back(std::move(prim));
+  m.meshes.push_back(std::move(gm));
+  return static_cast<int>(m.meshes.size() - 1);
+}
+
+bool mesh_is_usable(const geometry::Mesh& mesh) {
+  return !mesh.positions.empty() && !mesh.triangles.empty();
+}
+
+int add_route_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
+                   const motion::Route& route, int material) {
+  const int n = route.segment_count() * kRoutePiecesPerSegment;
+  std::vector<glm::vec3> points;
+  points.reserve(static_cast<size_t>(n + 1));
+  for (int i = 0; i <= n; ++i) points.emplace_back(route.position(double(i) / n));
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_LINE_STRIP;
+  prim.attributes["POSITION"] = buf.add_vec3(points, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.material = material;
+  tinygltf::Mesh gm;
+  gm.name = name;
+  gm.primitives.push_back(std::move(prim));
+  m.meshes.push_back(std::move(gm));
+  return static_cast<int>(m.meshes.size() - 1);
+}
+
+// Quaternions q and −q are one rotation; an importer slerps (or lerps) key to
+// key, so each key takes the sign nearer the previous one and every step goes
+// the short way.
+void keep_one_hemisphere(std::vector<glm::dquat>& q) {
+  for (size_t i = 1; i < q.size(); ++i)
+    if (glm::dot(q[i - 1], q[i]) < 0) q[i] = -q[i];
+}
+
+// A node needs a channel only where it leaves its rest transform; parts fixed
+// to their parent (head, tail) differ from it only by rounding.
+bool leaves(const std::vector<glm::dvec3>& v, const glm::dvec3& rest) {
+  return std::any_of(v.begin(), v.end(),
+                     [&](const glm::dvec3& x) { return glm::length(x - rest) > 1e-9; });
+}
+bool leaves(const std::vector<glm::dquat>& v, const glm::dquat& rest) {
+  return std::any_of(v.begin(), v.end(),
+                     [&](const glm::dquat& q) { return 1 - std::abs(glm::dot(q, rest)) > 1e-15; });
+}
+
+void add_channel(tinygltf::Model& m, tinygltf::Animation& anim, BufferBuilder& buf, int input,
+                 int node, const char* path, std::vector<float> values, int type) {
+  tinygltf::AnimationSampler s;
+  s.input = input;
+  s.output = buf.add_floats(values, type, 0, false);
+  s.interpolation = "LINEAR";
+  anim.samplers.push_back(std::move(s));
+  tinygltf::AnimationChannel c;
+  c.sampler = static_cast<int>(anim.samplers.size() - 1);
+  c.target_node = node;
+  c.target_path = path;
+  anim.channels.push_back(std::move(c));
+  (void)m;
+}
+
+// Gives a node its rest transform and animates whichever of translation and
+// rotation leaves it.
+void finish_track(tinygltf::Model& m, tinygltf::Animation& anim, BufferBuilder& buf, int input,
+                  Track& track, const motion::RigidTransform& rest) {
+  keep_one_hemisphere(track.rotation);
+  tinygltf::Node& node = m.nodes[static_cast<size_t>(track.node)];
+  node.translation = vec(rest.translation);
+  if (glm::dot(rest.rotation, glm::dquat(1, 0, 0, 0)) < 1 - 1e-15)
+    node.rotation = vec(glm::normalize(rest.rotation));
+  if (leaves(track.translation, rest.translation)) {
+    std::vector<float> v;
+    v.reserve(track.translation.size() * 3);
+    for (const glm::dvec3& t : track.translation)
+      v.insert(v.end(), {float(t.x), float(t.y), float(t.z)});
+    add_channel(m, anim, buf, input, track.node, "translation", std::move(v), TINYGLTF_TYPE_VEC3);
+  }
+  if (leaves(track.rotation, rest.rotation)) {
+    std::vector<float> v;
+    v.reserve(track.rotation.size() * 4);
+    for (const glm::dquat& q : track.rotation) {
+      const glm::quat f = glm::normalize(glm::quat(q));
+      v.insert(v.end(), {f.x, f.y, f.z, f.w});
+    }
+    add_channel(m, anim, buf, input, track.node, "rotation", std::move(v), TINYGLTF_TYPE_VEC4);
+  }
+}
+
+tinygltf::Value light_ref(int light) {
+  tinygltf::Value::Object o;
+  o["light"] = tinygltf::Value(light);
+  return tinygltf::Value(std::move(o));
+}
+
+// A directional light shines down its node's −Z (KHR_lights_punctual), so
+// the node's +Z points at the sun.
+glm::dquat sun_rotation(const glm::dvec3& to_sun) {
+  const glm::dvec3 z = glm::normalize(to_sun);
+  glm::dvec3 x = glm::cross(glm::dvec3(0, 1, 0), z);
+  x = glm::length(x) > 1e-9 ? glm::normalize(x) : glm::dvec3(1, 0, 0);
+  const glm::dvec3 y = glm::cross(z, x);
+  return glm::normalize(glm::quat_cast(glm::dmat3(x, y, z)));
+}
+
+}  // namespace
+
+std::vector<double> sample_times(const motion::Clip& clip, const std::vector<int>& frames,
+                                 int samples_per_frame) {
+  std::vector<double> times;
+  const int n = std::max(1, samples_per_frame);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const double t = clip.time_of_frame(frames[i]);
+    times.push_back(t);
+    if (i + 1 == frames.size()) break;
+    const double next = clip.time_of_frame(frames[i + 1]);
+    for (int s = 1; s < n; ++s) times.push_back(t + (next - t) * s / n);
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+glm::dquat camera_rotation(const glm::dvec3& forward, const glm::dvec3& up) {
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, up));
+  return glm::normalize(glm::quat_cast(glm::dmat3(right, glm::cross(right, forward), -forward)));
+}
+
+std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container) {
+  if (desc.times.empty()) throw std::invalid_argument("export_gltf: no sample times");
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = std::string("wingbeat ") + WINGBEAT_VERSION;
+  BufferBuilder buf(m);
+  tinygltf::Scene scene;
+  scene.name = desc.clip_name;
+
+  std::vector<float> times(desc.times.begin(), desc.times.end());
+  const int input = buf.add_floats(times, TINYGLTF_TYPE_SCALAR, 0, true);
+  tinygltf::Animation anim;
+  anim.name = desc.clip_name;
+
+  // Species meshes: one glTF mesh per part per distinct model, shared by
+  // every bird that flies it (a flock of one species stores seven meshes).
+  std::map<std::string, std::array<int, motion::kPartCount>> meshes;
+  int route_material = -1;
+  for (const ExportBird& bird : desc.birds) {
+    auto [it, fresh] = meshes.try_emplace(bird.model_key);
+    if (fresh)
+      for (Part part : motion::kParts) {
+        const geometry::Mesh& mesh = bird.model->parts[static_cast<size_t>(motion::index(part))];
+        it->second[static_cast<size_t>(motion::index(part))] =
+            mesh_is_usable(mesh)
+                ? add_part_mesh(
+                      m, buf,
+                      bird.flight->desc.species.name + "." + std::string(motion::part_name(part)),
+                      mesh, bird.model->materials[static_cast<size_t>(motion::index(part))])
+                : -1;
+      }
+    const auto& part_mesh = it->second;
+
+    const int root = add_node(m, bird.name);
+    scene.nodes.push_back(root);
+    std::array<int, motion::kPartCount> node{};
+    for (Part part : motion::kParts) {
+      const int i = motion::index(part);
+      node[static_cast<size_t>(i)] =
+          add_node(m, bird.name + "." + std::string(motion::part_name(part)));
+      m.nodes[static_cast<size_t>(node[static_cast<size_t>(i)])].mesh =
+          part_mesh[static_cast<size_t>(i)];
+    }
+    for (Part part : motion::kParts) {
+      const int parent = part == Part::Body
+                             ? root
+                             : node[static_cast<size_t>(motion::index(motion::part_parent(part)))];
+      m.nodes[static_cast<size_t>(parent)].children.push_back(
+          node[static_cast<size_t>(motion::index(part))]);
+    }
+
+    std::array<Track, motion::kPartCount> tracks;
+    for (Part part : motion::kParts) {
+      Track& tr = tracks[static_cast<size_t>(motion::index(part))];
+      tr.node = node[static_cast<size_t>(motion::index(part))];
+      tr.translation.reserve(desc.times.size());
+      tr.rotation.reserve(desc.times.size());
+    }
+    for (double t : desc.times) {
+      const motion::Pose p = motion::pose(*bird.flight, t);
+      for (Part part : motion::kParts) {
+        const motion::RigidTransform& world =
+            p.part_to_world[static_cast<size_t>(motion::index(part))];
+        motion::RigidTransform local = world;
+        if (part != Part::Body) {
+          // A child's glTF transform is relative to its parent node (§3.5.3):
+          // local = parent⁻¹ · world.
+          const motion::RigidTransform& pw =
+              p.part_to_world[static_cast<size_t>(motion::index(motion::part_parent(part)))];
+          const glm::dquat inv = glm::conjugate(pw.rotation);
+          local.rotation = inv * world.rotation;
+          local.translation = inv * (world.translation - pw.translation);
+        }
+        Track& tr = tracks[static_cast<size_t>(motion::index(part))];
+        tr.translation.push_back(local.translation);
+        tr.rotation.push_back(glm::normalize(local.rotation));
+      }
+    }
+    // Rest transforms are the spec's zero pose (wings spread along ±X, every
+    // part unrotated at its pivot), Body where the first key has it: what an
+    // importer takes for the rig (docs/gltf.md), so the file reads back in.
+    for (Part part : motion::kParts) {
+      const size_t i = static_cast<size_t>(motion::index(part));
+      motion::RigidTransform rest;
+      rest.translation = part == Part::Body ? tracks[i].translation.front()
+                                            : bird.flight->desc.species.rig.pivot[i];
+      finish_track(m, anim, buf, input, tracks[i], rest);
+    }
+
+    if (desc.routes) {
+      if (route_material < 0) route_material = add_material(m, "route", desc.route_color, 1.0);
+      const int rn = add_node(m, bird.name + ".route");
+      m.nodes[static_cast<size_t>(rn)].mesh =
+          add_route_mesh(m, buf, bird.name + ".route", bird.flight->route, route_material);
+      scene.nodes.push_back(rn);
+    }
+  }
+
+  if (desc.camera) {
+    tinygltf::Camera cam;
+    cam.name = "camera";
+    cam.type = "perspective";
+    cam.perspective.yfov = desc.camera->yfov_rad;
+    cam.perspective.aspectRatio = desc.camera->aspect;
+    // tinygltf always writes zfar, and glTF needs it > 0: 5 km is past any
+    // scene's birds while a 24-bit depth buffer still separates wings at 50 m.
+    cam.perspective.znear = 0.05;
+    cam.perspective.zfar = 5000;
+    m.cameras.push_back(std::move(cam));
+    Track tr;
+    tr.node = add_node(m, "camera");
+    m.nodes[static_cast<size_t>(tr.node)].camera = 0;
+    for (const CameraKey& k : desc.camera->keys) {
+      tr.translation.push_back(k.position);
+      tr.rotation.push_back(k.rotation);
+    }
+    finish_track(m, anim, buf, input, tr, {tr.rotation.front(), tr.translation.front()});
+    scene.nodes.push_back(tr.node);
+  }
+
+  if (desc.sun) {
+    tinygltf::Light light;
+    light.name = "sun";
+    light.type = "directional";
+    light.color = {desc.sun->color.r, desc.sun->color.g, desc.sun->color.b};
+    light.intensity = desc.sun->intensity;
+    m.lights.push_back(std::move(light));
+    const int sn = add_node(m, "sun");
+    m.nodes[static_cast<size_t>(sn)].rotation = vec(sun_rotation(desc.sun->direction()));
+    m.nodes[static_cast<size_t>(sn)].extensions["KHR_lights_punctual"] = light_ref(0);
+    scene.nodes.push_back(sn);
+  }
+
+  // The shared time accessor is unused when nothing moves; glTF then gets
+  // no animation (one without channels is invalid, §3.11).
+  if (!anim.channels.empty()) m.animations.push_back(std::move(anim));
+  m.scenes.push_back(std::move(scene));
+  m.defaultScene = 0;
+  m.buffers[0].data.resize((m.buffers[0].data.size() + 3) / 4 * 4, 0);
+
+  std::ostringstream out;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&m, out, false, container == Container::Glb))
+    throw std::runtime_error("glTF serialisation failed");
+  const std::string bytes = out.str();
+  return {bytes.begin(), bytes.end()};
+}
+
+}  // namespace wingbeat::gltf

@@ -1,0 +1,63 @@
+// A scene's generated flight as glTF 2.0 (docs/gltf.md): one node per bird,
+// the rig under it as `<bird>.<Part>` nodes parented as spec §2, meshes
+// shared per species part, one LINEAR animation of every moving node, the
+// camera, the sun (KHR_lights_punctual) and the routes (LINE_STRIP).
+#pragma once
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/bird_mesh.h"
+#include "motion/flight.h"
+#include "scene/scene_desc.h"
+
+namespace wingbeat::gltf {
+
+// The camera at one sample time, as a glTF camera node: it looks down its
+// local −Z with +Y up (glTF §3.10.2).
+struct CameraKey {
+  glm::dvec3 position{0};
+  glm::dquat rotation{1, 0, 0, 0};
+};
+
+struct CameraTrack {
+  double yfov_rad = 0.7;
+  double aspect = 16.0 / 9.0;
+  std::vector<CameraKey> keys;  // one per ExportDesc::times
+};
+
+struct ExportBird {
+  std::string name;
+  const motion::Flight* flight = nullptr;
+  const geometry::BirdModel* model = nullptr;
+  std::string model_key;  // birds with one key share their meshes
+};
+
+struct ExportDesc {
+  std::string clip_name;
+  std::vector<ExportBird> birds;
+  std::vector<double> times;  // seconds, strictly increasing
+  bool routes = true;
+  glm::vec3 route_color{1.0f, 0.35f, 0.1f};
+  std::optional<CameraTrack> camera;
+  std::optional<scene::SunDesc> sun;
+};
+
+// The sample times of `frames` (each at (k − 1)/fps) with `samples_per_frame`
+// evenly spaced samples in each interval between consecutive listed frames.
+std::vector<double> sample_times(const motion::Clip& clip, const std::vector<int>& frames,
+                                 int samples_per_frame);
+
+// The rotation that turns glTF's camera frame (looking down −Z, +Y up) into
+// a camera looking along `forward` with `up` (both unit, orthogonal).
+glm::dquat camera_rotation(const glm::dvec3& forward, const glm::dvec3& up);
+
+enum class Container { Glb, Gltf };
+
+// The file's bytes: binary glTF, or JSON with the buffer as a data URI.
+std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container);
+
+}  // namespace wingbeat::gltf

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# `wingbeat export`: bad arguments exit 2 and write nothing; a good export is
+# a binary glTF (or JSON glTF) file, written whole, of the sizes a flock's
+# shared meshes imply. Arguments: the wingbeat binary, the source dir, a scratch dir.
+set -uo pipefail
+bin=$1 src=$2 scratch=$3
+rm -rf "$scratch"
+mkdir -p "$scratch/out"
+out=$scratch/out
+source "$(dirname "$0")/lib/report.sh"
+scene=$src/scenes/fig5_2_natural.toml
+
+expect_bad() {
+  local expect=$1
+  shift
+  rm -rf "$out" && mkdir -p "$out"
+  timeout 60 "$bin" export "$@" >"$scratch/stdout" 2>"$scratch/stderr"
+  local rc=$? err
+  err=$(<"$scratch/stderr")
+  [[ $rc == 2 ]] || fail "wingbeat export $*: exit $rc, expected 2; stderr: $err"
+  [[ "$err" == *"$expect"* ]] || fail "wingbeat export $*: stderr lacks '$expect'; it was: $err"
+  [[ $(wc -l <"$scratch/stderr") -le 1 ]] || fail "wingbeat export $*: more than one line: $err"
+  [[ -z $(find "$out" -mindepth 1) ]] || fail "wingbeat export $*: wrote $(find "$out" -mindepth 1)"
+}
+
+expect_bad "expected a .glb or .gltf" "$scene" -o "$out/a.obj"
+expect_bad "give -o" "$scene"
+expect_bad "expected a .html" "$scene" --html "$out/a.txt"
+expect_bad "--samples-per-frame: expected 1..64, got 0" "$scene" -o "$out/a.glb" --samples-per-frame 0
+expect_bad "--samples-per-frame: expected 1..64, got 65" "$scene" -o "$out/a.glb" --samples-per-frame 65
+expect_bad "--bird: no bird named or numbered 'crow'" "$scene" -o "$out/a.glb" --bird crow
+expect_bad "--frames:" "$scene" -o "$out/a.glb" --frames 1-100000
+expect_bad "no such file" "$src/scenes/nope.toml" -o "$out/a.glb"
+printf '[[bird]]\nspecies = "dodo"\n' >"$scratch/bad.toml"
+expect_bad "bad.toml:2:" "$scratch/bad.toml" -o "$out/a.glb"
+
+# A good export: GLB magic "glTF", version 2, the length field equal to the size.
+rm -rf "$out" && mkdir -p "$out"
+"$bin" export "$scene" -o "$out/f.glb" || fail "export to .glb failed"
+if [[ -f $out/f.glb ]]; then
+  magic=$(head -c 4 "$out/f.glb")
+  [[ $magic == glTF ]] || fail "f.glb starts with '$magic', not glTF"
+  length=$(od -An -tu4 -j8 -N4 "$out/f.glb" | tr -d ' ')
+  [[ $length == $(stat -c %s "$out/f.glb") ]] || fail "GLB header says $length bytes, file has $(stat -c %s "$out/f.glb")"
+fi
+"$bin" export "$scene" -o "$out/f.gltf" || fail "export to .gltf failed"
+grep -q '"asset":{"generator":"wingbeat' "$out/f.gltf" || grep -q '"generator":"wingbeat' "$out/f.gltf" ||
+  fail "f.gltf has no wingbeat asset.generator"
+grep -q '"uri":"data:application/octet-stream;base64,' "$out/f.gltf" || fail "f.gltf does not embed its buffer"
+[[ -z $(find "$out" -name '.*tmp*') ]] || fail "temporaries left: $(find "$out" -name '.*tmp*')"
+
+# A flock shares its meshes: 12 gulls cost far less than 12 times one gull.
+"$bin" export "$src/scenes/flock.toml" -o "$out/one.glb" --bird 0 --no-route --no-camera --frames 1 ||
+  fail "export of one flock bird failed"
+"$bin" export "$src/scenes/flock.toml" -o "$out/all.glb" --no-route --no-camera --frames 1 ||
+  fail "export of the flock failed"
+one=$(stat -c %s "$out/one.glb" 2>/dev/null || echo 0)
+all=$(stat -c %s "$out/all.glb" 2>/dev/null || echo 0)
+((one > 0 && all < 2 * one)) || fail "flock of 12: $all bytes, one bird $one bytes (meshes not shared?)"
+
+finish gltf_export "one bird $one B, flock of 12 $all B"

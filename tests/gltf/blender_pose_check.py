@@ -1,0 +1,78 @@
+# Run by Blender headless (tests/cli/gltf_blender.sh):
+#   blender -b --factory-startup -noaudio --python-exit-code 1 -P blender_pose_check.py -- \
+#       FILE.glb PARTS.csv FPS
+# Imports wingbeat's glTF export with Blender's own glTF add-on and compares
+# every bird part's world transform at each frame of PARTS.csv (written by
+# `wingbeat motion SCENE --parts`) with Blender's. Prints one line
+#   blender-agreement: <n> transforms, max <m> m, max <deg> deg
+# and fails (exit 1) past 1e-4 m or 0.05°.
+import csv
+import math
+import sys
+
+import numpy
+
+# Blender 3.4's glTF importer still uses numpy.bool, which numpy 1.24 removed.
+if not hasattr(numpy, "bool") or numpy.bool is not bool:
+    numpy.bool = bool
+
+import bpy  # noqa: E402
+from mathutils import Matrix, Quaternion, Vector  # noqa: E402
+
+MAX_M = 1e-4
+MAX_DEG = 0.05
+
+glb, parts_csv, fps = sys.argv[sys.argv.index("--") + 1:][:3]
+fps = float(fps)
+
+bpy.ops.wm.read_factory_settings(use_empty=True)
+scene = bpy.context.scene
+# The importer puts a key at time t on frame t·fps of the scene's rate.
+scene.render.fps = round(fps)
+scene.render.fps_base = round(fps) / fps
+bpy.ops.import_scene.gltf(filepath=glb)
+
+# glTF is +Y up, Blender +Z up: the importer maps (x, y, z) to (x, -z, y),
+# vertices and transforms alike, so a world matrix M in Blender is C·M_gltf·C⁻¹.
+C = Matrix(((1, 0, 0), (0, 0, -1), (0, 1, 0)))
+C_inv = C.transposed()
+
+rows = list(csv.DictReader(open(parts_csv)))
+if not rows:
+    sys.exit("no rows in " + parts_csv)
+by_frame = {}
+for r in rows:
+    by_frame.setdefault(int(r["frame"]), []).append(r)
+
+max_m = 0.0
+max_deg = 0.0
+count = 0
+worst = ""
+for frame, frame_rows in sorted(by_frame.items()):
+    t = float(frame_rows[0]["time_s"])
+    f = t * scene.render.fps / scene.render.fps_base
+    whole = math.floor(f + 1e-9)
+    scene.frame_set(whole, subframe=max(0.0, f - whole))
+    for r in frame_rows:
+        name = r["bird"] + "." + r["part"]
+        obj = bpy.data.objects.get(name)
+        if obj is None:
+            sys.exit("Blender has no object named " + name)
+        mw = obj.matrix_world
+        pos = C_inv @ mw.to_translation()
+        rot = (C_inv @ mw.to_3x3().normalized() @ C).to_quaternion()
+        want_p = Vector((float(r["x"]), float(r["y"]), float(r["z"])))
+        want_q = Quaternion((float(r["qw"]), float(r["qx"]), float(r["qy"]), float(r["qz"])))
+        dm = (pos - want_p).length
+        dot = min(1.0, abs(rot.normalized().dot(want_q.normalized())))
+        deg = math.degrees(2 * math.acos(dot))
+        count += 1
+        if dm > max_m or deg > max_deg:
+            worst = "%s at frame %d: %.3g m, %.3g deg" % (name, frame, dm, deg)
+        max_m = max(max_m, dm)
+        max_deg = max(max_deg, deg)
+
+print("blender-agreement: %d transforms, max %.3g m, max %.3g deg (worst %s)" %
+      (count, max_m, max_deg, worst))
+if max_m > MAX_M or max_deg > MAX_DEG:
+    sys.exit("Blender's pose differs from wingbeat's past %g m / %g deg" % (MAX_M, MAX_DEG))
