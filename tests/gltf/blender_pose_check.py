@@ -47,7 +47,7 @@ for r in rows:
 max_m = 0.0
 max_deg = 0.0
 count = 0
-worst = ""
+worst_m = worst_deg = "-"
 for frame, frame_rows in sorted(by_frame.items()):
     t = float(frame_rows[0]["time_s"])
     f = t * scene.render.fps / scene.render.fps_base
@@ -64,15 +64,19 @@ for frame, frame_rows in sorted(by_frame.items()):
         want_p = Vector((float(r["x"]), float(r["y"]), float(r["z"])))
         want_q = Quaternion((float(r["qw"]), float(r["qx"]), float(r["qy"]), float(r["qz"])))
         dm = (pos - want_p).length
-        dot = min(1.0, abs(rot.normalized().dot(want_q.normalized())))
-        deg = math.degrees(2 * math.acos(dot))
+        # The angle of the rotation between the two, from atan2 rather than
+        # acos(dot): acos is blind below ~0.05° in float data, the very limit.
+        d = want_q.normalized().conjugated() @ rot.normalized()
+        deg = math.degrees(2 * math.atan2(math.sqrt(d.x * d.x + d.y * d.y + d.z * d.z), abs(d.w)))
         count += 1
-        if dm > max_m or deg > max_deg:
-            worst = "%s at frame %d: %.3g m, %.3g deg" % (name, frame, dm, deg)
+        if dm > max_m:
+            worst_m = "%s at frame %d" % (name, frame)
+        if deg > max_deg:
+            worst_deg = "%s at frame %d" % (name, frame)
         max_m = max(max_m, dm)
         max_deg = max(max_deg, deg)
 
-print("blender-agreement: %d transforms, max %.3g m, max %.3g deg (worst %s)" %
-      (count, max_m, max_deg, worst))
+print("blender-agreement: %d transforms, max %.3g m (%s), max %.3g deg (%s)" %
+      (count, max_m, worst_m, max_deg, worst_deg))
 if max_m > MAX_M or max_deg > MAX_DEG:
     sys.exit("Blender's pose differs from wingbeat's past %g m / %g deg" % (MAX_M, MAX_DEG))
