@@ -7,6 +7,7 @@
 
 #include "app/cli_error.h"
 #include "app/scene_options.h"
+#include "app/user_birds.h"
 #include "geometry/bird_mesh.h"
 #include "gltf/export_scene.h"
 #include "gltf/web_page.h"
@@ -86,7 +87,8 @@ int run_export(const ExportArgs& args) {
   if (args.samples_per_frame < 1 || args.samples_per_frame > kMaxSamplesPerFrame)
     throw UsageError("--samples-per-frame: expected 1.." + std::to_string(kMaxSamplesPerFrame) +
                      ", got " + std::to_string(args.samples_per_frame));
-  const scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  const UserModels user_models = load_user_birds(sc);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const std::vector<size_t> chosen = chosen_birds(sc, args.birds);
 
@@ -101,6 +103,12 @@ int run_export(const ExportArgs& args) {
   // One model per distinct species shape, as the renderer shares prototypes.
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
   for (size_t b : chosen) {
+    if (user_models[b]) {  // an imported bird: its file's meshes
+      desc.birds.push_back(
+          {sc.bird_names[b], &flights[b], user_models[b].get(),
+           "user/" + sc.bird_meshes[b].path + "/" + std::to_string(sc.birds[b].species.span_m)});
+      continue;
+    }
     const motion::Species& sp = sc.birds[b].species;
     const std::string key = sp.name + "/" + std::to_string(sp.span_m);
     auto& model = models[key];

@@ -10,6 +10,7 @@
 #include "app/scene_options.h"
 #include "app/signals.h"
 #include "app/stale_temps.h"
+#include "app/user_birds.h"
 #include "image/frame_pattern.h"
 #include "image/frame_reader.h"
 #include "image/frame_writer.h"
@@ -95,6 +96,7 @@ int run_render(const RenderArgs& args) {
   install_interrupt_handlers();
   scene::SceneDesc sc = load_scene_or_throw(args.scene);
   args.quality.apply(sc);
+  const UserModels user_models = load_user_birds(sc);
   if (args.out) {
     if (!image::output_format(*args.out))
       throw UsageError("--out: unknown image format '" + *args.out +
@@ -142,7 +144,7 @@ int run_render(const RenderArgs& args) {
     return kInterrupted;
   }
 
-  render::Renderer renderer(sc);
+  render::Renderer renderer(sc, {}, user_models);
   image::Progress progress(static_cast<int>(frames.size()), args.quiet);
   image::WriteOptions options;
   options.alpha = sc.output.alpha;

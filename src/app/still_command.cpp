@@ -8,6 +8,7 @@
 #include "app/cli_error.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
+#include "app/user_birds.h"
 #include "image/frame_pattern.h"
 #include "image/frame_writer.h"
 #include "image/panel_grid.h"
@@ -45,8 +46,11 @@ std::vector<double> strobe_times(const scene::SceneDesc& sc, int k) {
 // Which Embree made the still, for its metadata (references check it).
 std::string g_embree_version, g_embree_isa;
 
-image::FrameImage render_one(const scene::SceneDesc& sc, int frame, bool strobe, int k) {
-  render::Renderer r(sc, strobe ? render::RenderVariant{strobe_times(sc, k)} : render::RenderVariant{});
+image::FrameImage render_one(const scene::SceneDesc& scene, int frame, bool strobe, int k) {
+  scene::SceneDesc sc = scene;
+  UserModels user_models = load_user_birds(sc);
+  render::Renderer r(sc, strobe ? render::RenderVariant{strobe_times(sc, k)} : render::RenderVariant{},
+                     std::move(user_models));
   g_embree_version = r.embree_version();
   g_embree_isa = r.isa();
   render::FrameTiming timing;

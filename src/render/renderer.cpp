@@ -8,8 +8,9 @@
 
 namespace wingbeat::render {
 
-Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant)
-    : scene_(scene), variant_(std::move(variant)) {
+Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
+                   std::vector<std::shared_ptr<const geometry::BirdModel>> user_models)
+    : scene_(scene), user_models_(std::move(user_models)), variant_(std::move(variant)) {
   const bool strobe = !variant_.strobe_times.empty();
   if (strobe) {
     scene_.render.shutter = 0;  // each exposure of a strobe is sharp
@@ -21,11 +22,17 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant)
   WorldDesc wd;
   for (const motion::FlightDesc& d : scene_.birds) {
     flights_.push_back(motion::plan(d, scene_.clip));
-    // Species meshes are shared prototypes: one model per distinct shape.
-    const std::string key = d.species.name + "/" + std::to_string(d.species.span_m);
-    auto& model = models_[key];
-    if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(d.species));
-    wd.birds.push_back(model.get());
+    // Species meshes are shared prototypes: one model per distinct shape (a
+    // user's model is shared by every bird that names its file).
+    const size_t b = flights_.size() - 1;
+    if (b < user_models_.size() && user_models_[b]) {
+      wd.birds.push_back(user_models_[b].get());
+    } else {
+      const std::string key = d.species.name + "/" + std::to_string(d.species.span_m);
+      auto& model = models_[key];
+      if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(d.species));
+      wd.birds.push_back(model.get());
+    }
     if (scene_.render.draw_route) {
       RouteCurve rc;
       for (const glm::dvec3& p : flights_.back().route.control_points())

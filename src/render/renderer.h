@@ -33,7 +33,10 @@ struct RenderVariant {
 
 class Renderer {
  public:
-  explicit Renderer(const scene::SceneDesc& scene, RenderVariant variant = {});
+  // `user_models[b]`, where given and not null, is bird b's own mesh (an
+  // imported glTF bird) instead of its species' procedural one.
+  explicit Renderer(const scene::SceneDesc& scene, RenderVariant variant = {},
+                    std::vector<std::shared_ptr<const geometry::BirdModel>> user_models = {});
 
   image::FrameImage render_frame(int frame, FrameTiming& timing,
                                  const std::atomic<bool>* cancel = nullptr);
@@ -60,6 +63,7 @@ class Renderer {
   scene::SceneDesc scene_;
   std::vector<motion::Flight> flights_;
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models_;
+  std::vector<std::shared_ptr<const geometry::BirdModel>> user_models_;
   std::unique_ptr<World> world_;
   Environment env_;
   Bounds bounds_;

@@ -1,6 +1,7 @@
 // [[bird]] tables: one motion::FlightDesc each.
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <unordered_map>
 
@@ -10,9 +11,10 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 15> kBirdKeys = {
-    "name", "species", "model",        "route",    "waypoints", "speed", "phase",       "frequency",
-    "mass", "span",    "aspect_ratio", "position", "heading",   "mode",  "freeze_phase"};
+constexpr std::array<std::string_view, 16> kBirdKeys = {
+    "name",    "species",   "model",        "route", "waypoints",    "speed",
+    "phase",   "frequency", "mass",         "span",  "aspect_ratio", "position",
+    "heading", "mode",      "freeze_phase", "mesh"};
 
 // Flapping in place (turntables, line-ups): `position` instead of a route,
 // facing `heading`, in one `mode`, optionally frozen at `freeze_phase`.
@@ -75,6 +77,24 @@ const motion::Species& lookup_species(const std::string& file, SourcePos pos,
 const motion::Species& read_species(const TableReader& t, std::string_view key) {
   const std::string name = t.string(key).value_or("gull");
   return lookup_species(t.file(), t.pos(key), t.key_path(key), name);
+}
+
+UserMesh read_mesh(const TableReader& t) {
+  UserMesh mesh;
+  const auto written = t.string("mesh");
+  if (!written) return mesh;
+  if (written->empty()) t.fail("mesh", "must not be empty");
+  for (const char c : *written)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      t.fail("mesh", "must not contain control characters, found \"" + printable(*written) + "\"");
+  mesh.as_written = *written;
+  const std::filesystem::path file(*written);
+  mesh.path = file.is_absolute() ? file.string()
+                                 : (std::filesystem::path(t.file()).parent_path() / file).string();
+  mesh.key = t.key_path("mesh");
+  mesh.pos = t.pos("mesh");
+  mesh.span_given = t.has("span");
+  return mesh;
 }
 
 motion::Model read_model(const TableReader& t) {
@@ -175,6 +195,8 @@ void parse_birds(const std::string& file, const toml::node& node, SceneDesc& sce
     scene.birds.push_back(std::move(bird));
     scene.bird_names.push_back(std::move(name));
     scene.bird_pos.push_back(t.pos());
+    scene.bird_meshes.resize(scene.birds.size() - 1);
+    scene.bird_meshes.push_back(read_mesh(t));
     timing.push_back(time);
   }
 }

@@ -12,10 +12,10 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 13> kFlockKeys = {
+constexpr std::array<std::string_view, 14> kFlockKeys = {
     "name",   "count", "species", "model",     "route",        "waypoints",
     "spread", "seed",  "speed",   "frequency", "speed_jitter", "frequency_jitter",
-    "phase"};
+    "phase",  "mesh"};
 
 // Total route points over all flock birds: each bird keeps its own copy.
 constexpr std::int64_t kMaxFlockPoints = 4'000'000;
@@ -104,6 +104,7 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
   std::string prefix = read_name(t, "name", 48);
   if (prefix.empty()) prefix = "flock";
 
+  const UserMesh mesh = read_mesh(t);
   const double length = route_length(file, route);
   std::unordered_map<std::string, std::size_t> taken;
   for (std::size_t i = 0; i < scene.bird_names.size(); ++i) taken.emplace(scene.bird_names[i], i);
@@ -141,6 +142,10 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     scene.birds.push_back(std::move(bird));
     scene.bird_names.push_back(std::move(name));
     scene.bird_pos.push_back(t.pos());
+    if (!mesh.path.empty()) {
+      scene.bird_meshes.resize(scene.birds.size() - 1);
+      scene.bird_meshes.push_back(mesh);
+    }
   }
   timing.push_back(longest);
 }

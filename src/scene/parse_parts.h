@@ -46,6 +46,9 @@ const motion::Species& read_species(const TableReader& table, std::string_view k
 const motion::Species& lookup_species(const std::string& file, SourcePos pos,
                                       const std::string& path, std::string_view name);
 motion::Model read_model(const TableReader& table);
+// `mesh = "file.glb"`, resolved against the scene file's folder; an empty
+// path when the key is absent.
+UserMesh read_mesh(const TableReader& table);
 std::string read_name(const TableReader& table, std::string_view key, std::size_t max_bytes);
 
 void parse_birds(const std::string& file, const toml::node& node, SceneDesc& scene,

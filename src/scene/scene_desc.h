@@ -113,6 +113,16 @@ struct OutputDesc {
   SourcePos pattern_pos;
 };
 
+// A user's bird (`mesh = "my_bird.glb"` on [[bird]] or [flock], docs/gltf.md):
+// loaded after the scene, by the glTF module, so messages point back here.
+struct UserMesh {
+  std::string path;        // resolved against the scene file's folder
+  std::string as_written;  // for messages
+  std::string key;         // "bird[0].mesh", "flock.mesh"
+  SourcePos pos;
+  bool span_given = false;  // `span = ...` rescales the file's own size
+};
+
 struct SceneDesc {
   std::string path;  // the scene file, as given
   std::string name;  // the clip's name; defaults to the file's stem
@@ -127,6 +137,9 @@ struct SceneDesc {
   std::vector<motion::FlightDesc> birds;  // [[bird]] tables first, then the flock
   std::vector<std::string> bird_names;    // parallel to birds, unique
   std::vector<SourcePos> bird_pos;        // parallel to birds: the [[bird]] or [flock] table
+  // Parallel to birds where given; a bird past its end, or with an empty
+  // path, is the species' procedural model.
+  std::vector<UserMesh> bird_meshes;
 
   CameraDesc camera;
   SunDesc sun;

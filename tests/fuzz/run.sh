@@ -19,7 +19,7 @@ jobs=${WINGBEAT_JOBS:-2}
 mkdir -p "$build"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS= \
   -DWINGBEAT_FUZZ=ON >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" -j "$jobs" --target fuzz_scene
+cmake --build "$build" -j "$jobs" --target fuzz_scene fuzz_gltf
 
 fuzzer=$build/fuzz_scene
 seeds=$build/seeds
@@ -65,5 +65,51 @@ if ((rc != 0 || ${#found[@]})); then
     echo "fuzz: kept $f as tests/fuzz/crashes/$kind-$sum and tests/bad_scenes/fuzz_${sum:0:8}.toml" >&2
   done
   echo "fuzz: FAILED (libFuzzer exit $rc); log in $build/fuzz.log" >&2
+  exit 1
+fi
+
+# The glTF bird reader (tests/fuzz/fuzz_gltf.cpp), for as long again, seeded
+# with exported birds (one bird, one frame: what a user file looks like) when
+# the Release build is there, else from nothing. Crashes are kept as
+# tests/fuzz/crashes/gltf-<kind>-<sha1>, replayed first like the scene's.
+gseeds=$build/gltf_seeds
+gcorpus=$build/gltf_corpus
+gartifacts=$build/gltf_artifacts
+rm -rf "$gseeds" "$gartifacts"
+mkdir -p "$gseeds" "$gcorpus" "$gartifacts"
+if [ -x build/wingbeat ]; then
+  for species in 0 1 2; do
+    build/wingbeat export scenes/lineup.toml --bird "$species" --no-route --no-camera --frames 1 \
+      -o "$gseeds/bird$species.glb"
+    build/wingbeat export scenes/lineup.toml --bird "$species" --no-route --no-camera --frames 1 \
+      -o "$gseeds/bird$species.gltf"
+  done
+fi
+gregressions=(tests/fuzz/crashes/gltf-*)
+if ((${#gregressions[@]})); then
+  "$build/fuzz_gltf" "${gregressions[@]}" >"$build/gltf_replay.log" 2>&1 || {
+    cat "$build/gltf_replay.log"
+    echo "fuzz: FAILED: a glTF case in tests/fuzz/crashes/ crashes again" >&2
+    exit 1
+  }
+fi
+rc=0
+"$build/fuzz_gltf" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=1048576 \
+  -artifact_prefix="$gartifacts/" -print_final_stats=1 "$gcorpus" "$gseeds" >"$build/gltf_fuzz.log" 2>&1 ||
+  rc=$?
+gstat() { sed -n "s/^stat::$1: *//p" "$build/gltf_fuzz.log" | tail -n1; }
+gfound=("$gartifacts"/*)
+echo "fuzz gltf: $(gstat number_of_executed_units) executions in ${seconds} s" \
+  "($(gstat average_exec_per_sec)/s), corpus $(ls "$gcorpus" | wc -l) inputs," \
+  "peak RSS $(gstat peak_rss_mb) MB, ${#gfound[@]} failing input(s)"
+if ((rc != 0 || ${#gfound[@]})); then
+  grep -E -A40 'ERROR|runtime error|SUMMARY|deadly|timeout|out-of-memory' "$build/gltf_fuzz.log" | head -80 >&2
+  for f in "${gfound[@]}"; do
+    sum=$(sha1sum "$f" | cut -c1-40)
+    kind=$(basename "$f" | cut -d- -f1)
+    cp "$f" "tests/fuzz/crashes/gltf-$kind-$sum"
+    echo "fuzz: kept $f as tests/fuzz/crashes/gltf-$kind-$sum" >&2
+  done
+  echo "fuzz: FAILED (libFuzzer exit $rc); log in $build/gltf_fuzz.log" >&2
   exit 1
 fi

@@ -1,0 +1,46 @@
+#include "app/user_birds.h"
+
+#include <cstdio>
+#include <map>
+
+#include "app/cli_error.h"
+#include "gltf/import_bird.h"
+#include "scene/scene_error.h"
+
+namespace wingbeat::app {
+
+UserModels load_user_birds(scene::SceneDesc& sc) {
+  UserModels models(sc.birds.size());
+  // Birds naming one file (a flock) share one model: the renderer makes one
+  // prototype of it, as for a species.
+  std::map<std::pair<std::string, double>, std::shared_ptr<gltf::ImportedBird>> loaded;
+  for (std::size_t b = 0; b < sc.birds.size() && b < sc.bird_meshes.size(); ++b) {
+    const scene::UserMesh& mesh = sc.bird_meshes[b];
+    if (mesh.path.empty()) continue;
+    motion::Species& species = sc.birds[b].species;
+    const double span = mesh.span_given ? species.span_m : 0.0;
+    auto& bird = loaded[{mesh.path, span}];
+    if (!bird) {
+      try {
+        bird = std::make_shared<gltf::ImportedBird>(gltf::import_bird(mesh.path));
+      } catch (const gltf::ImportError& e) {
+        throw UsageError(
+            scene::format_error(sc.path, mesh.pos, mesh.key, mesh.as_written + ": " + e.what()));
+      }
+      if (span > 0) gltf::rescale(*bird, span);
+      for (const std::string& w : bird->warnings) {
+        std::string line =
+            scene::format_error(sc.path, mesh.pos, mesh.key, mesh.as_written + ": " + w);
+        if (const auto at = line.find(": error: "); at != std::string::npos)
+          line.replace(at, 9, ": warning: ");
+        std::fprintf(stderr, "%s\n", line.c_str());
+      }
+    }
+    species.rig = bird->rig;
+    species.span_m = bird->span_m;
+    models[b] = std::shared_ptr<const geometry::BirdModel>(bird, &bird->model);
+  }
+  return models;
+}
+
+}  // namespace wingbeat::app

@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# `mesh = "file.glb"`: a user's bird. Round trip: a procedural gull exported
+# and imported renders as the procedural one within the reference thresholds.
+# Bad files (made here from a good export) exit 2 with one line naming
+# scene:line:col, the key and the file, and write nothing.
+# Arguments: the wingbeat binary, the source dir, a scratch dir.
+set -uo pipefail
+bin=$1 src=$2 scratch=$3
+rm -rf "$scratch"
+mkdir -p "$scratch/out"
+source "$(dirname "$0")/lib/report.sh"
+cd "$scratch" || exit 1
+
+cat >proc.toml <<'TOML'
+[clip]
+fps = 24
+frames = 12
+[[bird]]
+name = "gull"
+species = "gull"
+speed = 12
+route = [[0, 2, 0], [10, 6, 0], [20, 6, 0], [30, 2, 0]]
+[camera]
+mode = "follow"
+offset = [-3.5, 0.5, 1.5]
+fov = 35
+[render]
+resolution = [192, 108]
+spp = 4
+isa = "avx2"
+TOML
+"$bin" export proc.toml --no-route --no-camera --frames 1 -o gull.glb || fail "export of the gull failed"
+"$bin" export proc.toml --no-route --no-camera --frames 1 -o gull.gltf || fail "export of the gull failed"
+sed 's/^species = "gull"/species = "gull"\nmesh = "gull.glb"/' proc.toml >user.toml
+"$bin" render proc.toml --frames 7 --out "$scratch/out/proc.####.png" --quiet || fail "procedural render failed"
+"$bin" render user.toml --frames 7 --out "$scratch/out/user.####.png" --quiet || fail "render of the imported gull failed"
+read -ra thresholds <<<"$(grep -v '^#' "$src/tests/references/thresholds.txt" | tr '\n' ' ')"
+"$bin" compare out/proc.0007.png out/user.0007.png "${thresholds[@]}" >compare.txt
+rc=$?
+((rc <= 1)) || fail "imported gull differs from the procedural one: $(cat compare.txt)"
+roundtrip=$(grep -E 'over 0.004' compare.txt | head -n 1 | sed 's/^ *//')
+
+# Bad files, each from the good .gltf.
+python3 - <<'PY'
+import base64, json, struct
+g = json.load(open("gull.gltf"))
+def save(name, doc):
+    json.dump(doc, open(name, "w"))
+def copy():
+    return json.loads(json.dumps(g))
+d = copy()
+for n in d["nodes"]:
+    if n.get("name") == "gull.LeftArm2": n["name"] = "gull.LWing"
+save("nopart.gltf", d)
+d = copy()
+d["meshes"][0]["primitives"][0]["mode"] = 1
+save("lines.gltf", d)
+d = copy()
+d["buffers"][0]["uri"] = "missing.bin"
+save("nobuffer.gltf", d)
+for name, value in (("nan.gltf", float("nan")), ("huge.gltf", 1e30)):
+    d = copy()
+    buf = bytearray(base64.b64decode(d["buffers"][0]["uri"].split(",", 1)[1]))
+    acc = d["accessors"][d["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+    off = d["bufferViews"][acc["bufferView"]].get("byteOffset", 0)
+    struct.pack_into("<f", buf, off, value)
+    d["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(bytes(buf)).decode()
+    save(name, d)
+PY
+printf 'solid bird\nendsolid\n' >notgltf.glb
+head -c 2000 gull.glb >truncated.glb
+truncate -s 70M big.glb
+
+expect_bad() {  # file, expected text
+  local file=$1 expect=$2
+  sed "s/^species = \"gull\"/species = \"gull\"\nmesh = \"$file\"/" proc.toml >bad.toml
+  rm -rf out && mkdir out
+  timeout 60 "$bin" render bad.toml --frames 1 --out "$scratch/out/f.####.png" --quiet >stdout 2>stderr
+  local rc=$? err
+  err=$(<stderr)
+  [[ $rc == 2 ]] || fail "$file: exit $rc, expected 2; stderr: $err"
+  [[ "$err" == "bad.toml:7:8: error: bird[0].mesh: $file: "*"$expect"* ]] ||
+    fail "$file: expected 'bad.toml:7:8: error: bird[0].mesh: $file: ...$expect...', got: $err"
+  [[ $(wc -l <stderr) -le 1 ]] || fail "$file: more than one line: $err"
+  [[ -z $(find out -mindepth 1) ]] || fail "$file: wrote $(find out -mindepth 1)"
+}
+expect_bad nopart.gltf "no node or joint named LeftArm2 (found: gull, gull.Body, gull.Head,"
+expect_bad lines.gltf "only triangles (mode 4) are read"
+expect_bad nobuffer.gltf "missing.bin"
+expect_bad nan.gltf "lies at nan m"
+expect_bad huge.gltf "beyond the 1000 m a bird may span"
+expect_bad notgltf.glb "not a glTF file"
+expect_bad truncated.glb ""
+expect_bad big.glb "over the limit of 67108864"
+expect_bad nothere.glb "no such file"
+
+finish gltf_import "round trip: $roundtrip"
