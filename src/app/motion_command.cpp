@@ -8,6 +8,7 @@
 
 #include "app/cli_error.h"
 #include "app/scene_options.h"
+#include "app/user_birds.h"
 #include "image/atomic_file.h"
 #include "image/frame_pattern.h"
 #include "image/plot.h"
@@ -98,7 +99,10 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
 }
 
 int run_motion(const MotionArgs& args) {
-  const scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  // A user's bird brings its own rig (pivots, wing lengths): the record's
+  // wing tips and part transforms are that bird's.
+  (void)load_user_birds(sc);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const size_t plot_bird = find_bird(sc, args.bird);
   std::vector<motion::Flight> flights;

@@ -16,7 +16,9 @@ timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
   -P "$src/tests/gltf/make_blender_bird.py" -- "$scratch/kite.glb" >make.log 2>&1 ||
   fail "Blender could not make the bird: $(tail -n 3 make.log)"
 
-# A 4 Hz beat at 24 fps: frames 1 and 4 are half a beat apart.
+# Flapping in place at 4 Hz, 24 fps, facing a fixed camera: frames 1 and 4
+# are half a beat apart. Frozen at one phase, the same two frames match, so
+# what differs is the wing beat.
 cat >kite.toml <<'TOML'
 [clip]
 fps = 24
@@ -26,23 +28,35 @@ name = "kite"
 species = "pigeon"
 mesh = "kite.glb"
 frequency = 4
-speed = 8
-route = [[0, 3, 0], [5, 4, 0], [10, 4, 0], [15, 3, 0]]
+position = [0, 3, 0]
+mode = "level"
 [camera]
-mode = "follow"
-offset = [0, 0.6, 2.5]
+mode = "fixed"
+position = [0, 3.4, 3]
+look_at = [0, 3, 0]
 fov = 40
+[ground]
+kind = "none"   # only the bird's own pixels carry sampling noise
 [render]
 resolution = [320, 180]
 spp = 4
+shutter = 0
 TOML
+sed 's/^mode = "level"/mode = "level"\nfreeze_phase = 30/' kite.toml >frozen.toml
 "$bin" render kite.toml --frames 1,4 --out "$scratch/out/kite.####.png" --quiet 2>render.err ||
   fail "render of the Blender bird failed: $(cat render.err)"
 [[ -s render.err ]] && fail "warnings for a clean Blender bird: $(cat render.err)"
-"$bin" compare out/kite.0001.png out/kite.0004.png --fail 0.05 --failpercent 0.5 >flap.txt
+"$bin" render frozen.toml --frames 1,4 --out "$scratch/out/frozen.####.png" --quiet ||
+  fail "render of the frozen Blender bird failed"
+# A pixel "moves" when a channel changes by more than 0.2: more than the
+# sampling noise of 4 spp on the bird, far less than wing against sky.
+"$bin" compare out/kite.0001.png out/kite.0004.png --fail 0.2 --failpercent 0.3 >flap.txt
 rc=$?
-((rc == 2)) || fail "frames 1 and 4 do not differ: the wings do not move? $(cat flap.txt)"
-moved=$(grep -E 'over 0.05 \(--fail\)' flap.txt | sed 's/^ *//')
+((rc == 2)) || fail "frames 1 and 4 do not differ in 0.3% of the pixels: the wings do not move? $(cat flap.txt)"
+moved=$(grep -E 'over 0.2 \(--fail\)' flap.txt | sed 's/^ *//')
+"$bin" compare out/frozen.0001.png out/frozen.0004.png --fail 0.2 --failpercent 0.1 >frozen.txt
+(($? <= 1)) || fail "frozen at one phase, frames 1 and 4 differ: $(cat frozen.txt)"
+still=$(grep -E 'over 0.2 \(--fail\)' frozen.txt | sed 's/^ *//')
 
 "$bin" export kite.toml -o kite_flight.glb || fail "export of the Blender bird's flight failed"
 node "$src/tools/node/validate-gltf.mjs" kite_flight.glb >validate.txt 2>&1 ||
@@ -52,4 +66,4 @@ timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
   -P "$src/tests/gltf/blender_pose_check.py" -- kite_flight.glb parts.csv 24 >pose.log 2>&1 ||
   fail "Blender's pose check failed: $(grep -E 'agreement|differs|Error' pose.log | head -n 3)"
 agreement=$(grep '^blender-agreement:' pose.log)
-finish gltf_blender_bird "flap: $moved; ${agreement#blender-agreement: }"
+finish gltf_blender_bird "flapping: $moved; frozen: $still; ${agreement#blender-agreement: }"
