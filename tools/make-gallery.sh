@@ -20,3 +20,28 @@ run $W still scenes/keyframe_vs_generated.toml -o $G/keyframe_vs_generated.png -
 run $W still scenes/paper_vs_natural.toml -o $G/paper_vs_natural.png --layout compare --panel strobe --count 6 --resolution 400x225
 run $W still scenes/flock.toml -o $G/flock.png --layout strobe --count 1 --resolution 800x450
 run $W render scenes/turntable_gull.toml --frames 1-48x2 --resolution 240x135 --spp 8 --out /tmp/wingbeat-gallery/tt.####.png --preview $G/turntable_gull.gif --quiet
+# glTF (docs/gltf.md): the same frame 50 played by the exported three.js page
+# in headless Chromium, and a bird modelled in Blender flying in wingbeat.
+mkdir -p /tmp/wingbeat-gallery
+run $W export scenes/fig5_2_natural.toml --html /tmp/wingbeat-gallery/fig5_2.html
+run chromium --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update \
+  --disable-sync --no-first-run --user-data-dir="$(mktemp -d)" --enable-unsafe-swiftshader --hide-scrollbars \
+  --virtual-time-budget=20000 --screenshot=$G/fig5_2_web.png --window-size=960,540 \
+  "file:///tmp/wingbeat-gallery/fig5_2.html#t=2.041667&noui"
+run blender -b --factory-startup -noaudio --python-exit-code 1 -P tests/gltf/make_blender_bird.py -- \
+  /tmp/wingbeat-gallery/kite.glb >/dev/null
+cat >/tmp/wingbeat-gallery/kite.toml <<'TOML'
+[clip]
+fps = 24
+frames = 24
+[[bird]]
+name = "kite"
+species = "pigeon"
+mesh = "kite.glb"
+frequency = 4
+speed = 8
+route = [[0, 3, 0], [5, 4.5, 2], [10, 4.5, 2], [15, 3, 0]]
+[render]
+draw_route = true
+TOML
+run $W still /tmp/wingbeat-gallery/kite.toml -o $G/blender_bird_strobe.png --layout strobe --count 7 --resolution 800x340
