@@ -11,6 +11,8 @@
 
 #include "geometry/bird_mesh.h"
 #include "gltf/export_scene.h"
+#include "gltf/import_bird.h"
+#include "motion/species.h"
 #include "scene/scene.h"
 
 namespace {
@@ -312,6 +314,108 @@ mode = "level"
   // One key per frame misses the beat's shape; the docs' rule recovers it.
   EXPECT_GT(one, 20.0);
   EXPECT_LT(ruled, 0.2 * one);
+}
+
+}  // namespace
+
+namespace {
+
+// One bird exported in its zero pose (one frame), as a user would hand it in.
+std::vector<unsigned char> exported_bird(const std::string& name, const motion::Species& species,
+                                         const geometry::BirdModel& model, motion::Flight& flight) {
+  scene::SceneDesc sc = scene::parse_scene(R"(
+[clip]
+frames = 2
+[[bird]]
+position = [0, 2, 0]
+)",
+                                           "b.toml");
+  sc.birds[0].species = species;
+  flight = motion::plan(sc.birds[0], sc.clip);
+  gltf::ExportDesc desc;
+  desc.clip_name = "b";
+  desc.times = {0.0};
+  desc.routes = false;
+  desc.birds.push_back({name, &flight, &model, species.name});
+  return gltf::export_gltf(desc, gltf::Container::Glb);
+}
+
+TEST(GltfImport, AnExportReadsBackWithTheSpeciesRigAndMeshes) {
+  for (const char* name : {"gull", "sparrow", "buzzard"}) {
+    const motion::Species& sp = *motion::find_species(name);
+    const geometry::BirdModel model = geometry::build_bird(sp);
+    motion::Flight flight;
+    const auto bytes = exported_bird(std::string(name) + ".", sp, model, flight);
+    const gltf::ImportedBird bird = gltf::import_bird_from_memory(bytes.data(), bytes.size(), "");
+    EXPECT_TRUE(bird.warnings.empty()) << name << ": " << bird.warnings.front();
+    for (motion::Part part : motion::kParts) {
+      const size_t i = static_cast<size_t>(motion::index(part));
+      EXPECT_LT(glm::length(bird.rig.pivot[i] - sp.rig.pivot[i]), 1e-6)
+          << name << " " << motion::part_name(part);
+      EXPECT_EQ(bird.model.parts[i].triangles.size(), model.parts[i].triangles.size());
+      double worst = 0;
+      for (size_t v = 0; v < model.parts[i].positions.size(); ++v)
+        worst = std::max(worst, double(glm::length(bird.model.parts[i].positions[v] -
+                                                   model.parts[i].positions[v])));
+      EXPECT_LT(worst, 1e-6) << name << " " << motion::part_name(part);
+    }
+    EXPECT_NEAR(bird.rig.arm1_length, sp.rig.arm1_length, 1e-6) << name;
+    // The mesh's tip reaches the rig's arm2 length (the procedural wing ends there).
+    EXPECT_NEAR(bird.rig.arm2_length, sp.rig.arm2_length, 0.05 * sp.rig.arm2_length) << name;
+    EXPECT_NEAR(bird.span_m, sp.span_m, 0.05 * sp.span_m) << name;
+  }
+}
+
+TEST(GltfImport, PartNamesMayCarryAPrefixEndingInDotColonOrUnderscore) {
+  const motion::Species& sp = *motion::find_species("pigeon");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  for (const char* prefix : {"a.", "kite:", "Bird_"}) {
+    const auto bytes =
+        exported_bird(std::string(prefix).substr(0, std::strlen(prefix) - 1), sp, model, flight);
+    std::string text(bytes.begin(), bytes.end());
+    // The exporter names parts "<bird>.<Part>": swap its '.' for the prefix's separator.
+    const char sep = prefix[std::strlen(prefix) - 1];
+    for (motion::Part part : motion::kParts) {
+      const std::string from = std::string(prefix).substr(0, std::strlen(prefix) - 1) + "." +
+                               std::string(motion::part_name(part)) + "\"";
+      std::string to = from;
+      to[std::strlen(prefix) - 1] = sep;
+      for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + 1))
+        text.replace(at, from.size(), to);
+    }
+    const std::vector<unsigned char> renamed(text.begin(), text.end());
+    EXPECT_NO_THROW(gltf::import_bird_from_memory(renamed.data(), renamed.size(), "")) << prefix;
+  }
+  // "MyBody" is not a Body: the prefix must end in a separator.
+  auto bytes = exported_bird("a", sp, model, flight);
+  std::string text(bytes.begin(), bytes.end());
+  text.replace(text.find("\"a.Body\""), 8, "\"aaBody\"");
+  const std::vector<unsigned char> renamed(text.begin(), text.end());
+  try {
+    gltf::import_bird_from_memory(renamed.data(), renamed.size(), "");
+    ADD_FAILURE() << "aaBody was taken for Body";
+  } catch (const gltf::ImportError& e) {
+    EXPECT_NE(std::string(e.what()).find("no node or joint named Body (found: a, aaBody"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(GltfImport, RescaleScalesMeshesPivotsAndSpanTogether) {
+  const motion::Species& sp = *motion::find_species("gull");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  const auto bytes = exported_bird("g", sp, model, flight);
+  gltf::ImportedBird bird = gltf::import_bird_from_memory(bytes.data(), bytes.size(), "");
+  const gltf::ImportedBird before = bird;
+  gltf::rescale(bird, 2 * before.span_m);
+  EXPECT_DOUBLE_EQ(bird.span_m, 2 * before.span_m);
+  EXPECT_NEAR(bird.rig.arm1_length, 2 * before.rig.arm1_length, 1e-12);
+  const size_t wrist = static_cast<size_t>(motion::index(motion::Part::LeftArm2));
+  EXPECT_NEAR(bird.rig.pivot[wrist].x, 2 * before.rig.pivot[wrist].x, 1e-12);
+  EXPECT_NEAR(bird.model.parts[wrist].positions[5].z, 2 * before.model.parts[wrist].positions[5].z,
+              1e-6);
 }
 
 }  // namespace
