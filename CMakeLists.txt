@@ -25,6 +25,7 @@ find_package(TBB REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # Warnings are errors, for every target of the project.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
@@ -103,8 +104,24 @@ wingbeat_module(scene MODULES motion flock LIBS wingbeat_toml)
 wingbeat_module(frames MODULES util LIBS glm::glm OpenImageIO::OpenImageIO GIF::GIF)
 wingbeat_module(figure MODULES frames)
 wingbeat_module(regress MODULES figure frames)
+# glTF in and out: no Embree, no OpenImageIO (docs/gltf.md).
+wingbeat_module(gltf MODULES geometry scene LIBS TinyGLTF::TinyGLTF)
+# three.js for `export --html`, from the npm package tools/install-deps.sh
+# installs (tools/node/package-lock.json pins it), built into the binary.
+set(WINGBEAT_THREE_DIR ${CMAKE_SOURCE_DIR}/tools/node/node_modules/three)
+set(_three_files build/three.core.js build/three.module.js examples/jsm/loaders/GLTFLoader.js
+    examples/jsm/utils/BufferGeometryUtils.js examples/jsm/utils/SkeletonUtils.js package.json)
+list(TRANSFORM _three_files PREPEND ${WINGBEAT_THREE_DIR}/)
+foreach(f ${_three_files})
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "${f} is missing: run tools/install-deps.sh (it runs npm ci in tools/node)")
+  endif()
+endforeach()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/gltf/three_sources.cpp PROPERTIES
+  COMPILE_DEFINITIONS "WINGBEAT_THREE_DIR=\"${WINGBEAT_THREE_DIR}\""
+  OBJECT_DEPENDS "${_three_files}")
 wingbeat_module(render MODULES geometry scene frames LIBS embree TBB::tbb Threads::Threads)
-wingbeat_module(app MODULES render scene regress figure frames LIBS CLI11::CLI11)
+wingbeat_module(app MODULES render scene regress figure frames gltf LIBS CLI11::CLI11)
 
 add_executable(wingbeat src/main.cpp)
 target_link_libraries(wingbeat PRIVATE wingbeat_app)
@@ -113,6 +130,9 @@ if(WINGBEAT_FUZZ)
   add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
   target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_scene PRIVATE wingbeat_scene)
+  add_executable(fuzz_gltf tests/fuzz/fuzz_gltf.cpp)
+  target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_gltf PRIVATE wingbeat_gltf)
 endif()
 
 enable_testing()

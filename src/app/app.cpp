@@ -11,6 +11,7 @@
 #include "app/cli_suggest.h"
 #include "app/compare_command.h"
 #include "app/farm_command.h"
+#include "app/export_command.h"
 #include "app/motion_command.h"
 #include "app/render_command.h"
 #include "app/still_command.h"
@@ -26,7 +27,7 @@ int run(int argc, char** argv) {
   std::vector<std::function<int()>> commands = {add_motion_command(app), add_render_command(app),
                                                 add_still_command(app),  add_compare_command(app),
                                                 add_bench_command(app),  add_check_command(app),
-                                                add_farm_command(app)};
+                                                add_farm_command(app),   add_export_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

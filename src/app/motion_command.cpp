@@ -16,6 +16,8 @@
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/write_error.h"
+#include "app/user_birds.h"
+#include "motion/part_record.h"
 #include "motion/record.h"
 #include "util/angles.h"
 
@@ -28,6 +30,7 @@ struct MotionArgs {
   std::string scene;
   std::string csv;
   std::string plot;
+  std::string parts;  // every part's world transform per frame
   std::string bird;  // name or index for the plot
   std::optional<std::string> frames;
   std::optional<int> threads;
@@ -44,6 +47,17 @@ std::string csv_text(const scene::SceneDesc& sc, const std::vector<motion::Fligh
                                 flights[b].desc.species);
       out += '\n';
     }
+  return out;
+}
+
+std::string parts_text(const scene::SceneDesc& sc, const std::vector<motion::Flight>& flights,
+                       const std::vector<int>& frames) {
+  std::string out(motion::part_record_header());
+  out += '\n';
+  for (int k : frames)
+    for (size_t b = 0; b < flights.size(); ++b)
+      out += motion::part_record_rows(k, sc.bird_names[b],
+                                      motion::pose(flights[b], sc.clip.time_of_frame(k)));
   return out;
 }
 
@@ -101,7 +115,10 @@ int run_motion(const MotionArgs& args) {
       limit.emplace(tbb::global_control::max_allowed_parallelism,
                     static_cast<std::size_t>(*args.threads));
   }
-  const scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  // A user's bird brings its own rig (pivots, wing lengths): the record's
+  // wing tips and part transforms are that bird's.
+  (void)load_user_birds(sc);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const size_t plot_bird = find_bird(sc, args.bird);
   // Bad output paths are bad arguments: exit 2 before any work, as render does.
@@ -112,7 +129,16 @@ int run_motion(const MotionArgs& args) {
   std::vector<motion::Flight> flights;
   for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
   try {
-    if (args.csv.empty() && args.plot.empty()) {
+    if (!args.plot.empty()) {
+      if (image::output_format(args.plot) != "png")
+        throw UsageError("--plot: expected a .png file, got '" + args.plot + "'");
+    }
+    if (!args.parts.empty()) {
+      const std::string text = parts_text(sc, flights, frames);
+      image::write_file_atomically(
+          args.parts, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    }
+    if (args.csv.empty() && args.plot.empty() && args.parts.empty()) {
       std::cout << csv_text(sc, flights, frames);
       return kOk;
     }
@@ -136,6 +162,7 @@ std::function<int()> add_motion_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("motion", "write the per-frame motion record and plot");
   cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
   cmd->add_option("--csv", args->csv, "per-frame record (spec §10 columns); stdout without --csv/--plot");
+  cmd->add_option("--parts", args->parts, "every rig part's world transform per frame (CSV)");
   cmd->add_option("--plot", args->plot, "function curves of one bird as PNG");
   cmd->add_option("--bird", args->bird, "the bird to plot, by name or index (default the first)");
   cmd->add_option("--frames", args->frames, "frames of the record: 1-120, 1-120x4, 1,5,10-20");

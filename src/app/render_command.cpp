@@ -12,6 +12,7 @@
 #include "app/scene_options.h"
 #include "app/signals.h"
 #include "app/stale_temps.h"
+#include "app/user_birds.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
 #include "frames/preview.h"
@@ -42,6 +43,7 @@ struct RenderPlan {
   std::vector<std::string> paths;  // parallel to frames
   std::string hash;                // pixel_hash(scene)
   std::unique_ptr<image::Preview> preview;
+  UserModels user_models;  // the birds' own mesh files, read once
 };
 
 // What the run did, for its last lines.
@@ -83,6 +85,7 @@ RenderPlan plan_render(const RenderArgs& args) {
   plan.scene = load_scene_or_throw(args.scene);
   scene::SceneDesc& sc = plan.scene;
   args.quality.apply(sc);
+  plan.user_models = load_user_birds(sc);
   if (args.out) {
     if (!image::output_format(*args.out))
       throw UsageError("--out: unknown image format '" + *args.out +
@@ -170,7 +173,7 @@ int interrupted_exit(image::Progress& progress, const std::string& what, int wri
 // Returns kOk, or kInterrupted when a signal stopped it.
 int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
                   RenderCounts& counts) {
-  render::Renderer renderer(plan.scene);
+  render::Renderer renderer(plan.scene, {}, plan.user_models);
   image::WriteOptions options;
   options.alpha = plan.scene.output.alpha;
   for (std::size_t i = 0; i < plan.frames.size(); ++i) {

@@ -10,6 +10,7 @@
 #include "app/cli_error.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
+#include "app/user_birds.h"
 #include "figure/panel_grid.h"
 #include "figure/text.h"
 #include "frames/frame_pattern.h"
@@ -234,6 +235,8 @@ StillPlan plan_still(StillArgs& a) {
   for (const std::string& path : a.scenes) {
     scenes.push_back(load_scene_or_throw(path));
     a.quality.apply(scenes.back());
+    scene::SceneDesc checked = scenes.back();
+    (void)load_user_birds(checked);  // a bad mesh file fails now, not after other panels
   }
   // Grid panels are half the scene's resolution unless --resolution says.
   if (a.layout != Layout::Strobe && !a.quality.resolution) {
@@ -267,9 +270,12 @@ StillPlan plan_still(StillArgs& a) {
 }
 
 image::FrameImage render_job(const PanelJob& job, EmbreeBuild& build) {
-  render::Renderer r(job.scene, job.strobe_count > 0 ? render::RenderVariant{strobe_times(
-                                                           job.scene, job.strobe_count)}
-                                                     : render::RenderVariant{});
+  scene::SceneDesc sc = job.scene;
+  UserModels user_models = load_user_birds(sc);  // a user's bird brings its own rig
+  render::Renderer r(sc,
+                     job.strobe_count > 0 ? render::RenderVariant{strobe_times(sc, job.strobe_count)}
+                                          : render::RenderVariant{},
+                     std::move(user_models));
   build = {r.embree_version(), r.isa()};
   render::FrameTiming timing;
   return r.render_frame(job.frame, timing);

@@ -15,10 +15,10 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 17> kFlockKeys = {
+constexpr std::array<std::string_view, 18> kFlockKeys = {
     "name",   "count",     "species",    "model",       "route",        "waypoints",
     "spread", "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
-    "phase",  "behaviour", "neighbours", "min_spacing", "formation"};
+    "phase",  "behaviour", "neighbours", "min_spacing", "formation", "mesh"};
 
 // The routes reach this far past the clip's last frame: the shutter and the
 // follow camera look a little beyond it.
@@ -156,6 +156,7 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
   std::string prefix = read_name(t, "name", 48);
   if (prefix.empty()) prefix = "flock";
 
+  const UserMesh mesh = read_mesh(t);
   const double length = route_length(file, route);
   std::unordered_map<std::string, std::size_t> taken;
   for (std::size_t i = 0; i < scene.bird_names.size(); ++i) taken.emplace(scene.bird_names[i], i);
@@ -207,6 +208,10 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     scene.birds.push_back(std::move(bird));
     scene.bird_names.push_back(std::move(name));
     scene.bird_pos.push_back(t.pos());
+    if (!mesh.path.empty()) {
+      scene.bird_meshes.resize(scene.birds.size() - 1);
+      scene.bird_meshes.push_back(mesh);
+    }
   }
   timing.push_back(longest);
   if (behaviour == Behaviour::Flock) {
