@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "gltf/three_sources.h"
+#include "util/html_text.h"
 
 namespace wingbeat::gltf {
 
@@ -46,29 +47,6 @@ std::string rename_import(std::string source, std::string_view from, std::string
 void replace_all(std::string& s, std::string_view from, const std::string& to) {
   for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
     s.replace(p, from.size(), to);
-}
-
-std::string html_escape(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string css_color(const glm::dvec3& linear) {
@@ -208,8 +186,8 @@ std::string web_page(const std::vector<unsigned char>& glb, const WebPageDesc& d
 
   std::string page(kTemplate);
   replace_all(page, "@VERSION@", WINGBEAT_VERSION);
-  replace_all(page, "@THREE@", html_escape(three.version));
-  replace_all(page, "@TITLE@", html_escape(desc.title));
+  replace_all(page, "@THREE@", util::html_escape(three.version));
+  replace_all(page, "@TITLE@", util::html_escape(desc.title));
   replace_all(page, "@BG@", css_color(desc.background));
   replace_all(page, "@START@", start);
   replace_all(page, "@END@", end);

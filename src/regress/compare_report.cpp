@@ -11,6 +11,7 @@
 #include "regress/compare_display.h"
 #include "regress/compare_run.h"
 #include "regress/compare_text.h"
+#include "util/html_text.h"
 
 namespace fs = std::filesystem;
 
@@ -18,29 +19,6 @@ namespace wingbeat::image {
 namespace {
 
 constexpr const char* kPictureSuffixes[] = {"-reference.png", "-result.png", "-difference.png"};
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -68,7 +46,7 @@ double display_scale(int widest) {
 
 std::string img(const std::string& src, int width, int height, double scale,
                 const char* cls = nullptr) {
-  std::string tag = "<img src=\"" + escape(src) + "\" width=\"" +
+  std::string tag = "<img src=\"" + util::html_escape(src) + "\" width=\"" +
                     std::to_string(std::lround(width * scale)) + "\" height=\"" +
                     std::to_string(std::lround(height * scale)) + "\"";
   if (cls) tag += std::string(" class=\"") + cls + "\"";
@@ -80,8 +58,9 @@ std::string figure(const Picture& p, double scale, const std::string& caption) {
   if (p.src.empty())
     return "<figure class=\"absent\"><div>not available</div><figcaption>" + caption +
            "</figcaption></figure>\n";
-  return "<figure><a href=\"" + escape(p.src) + "\">" + img(p.src, p.width, p.height, scale) +
-         "</a><figcaption>" + caption + "</figcaption></figure>\n";
+  return "<figure><a href=\"" + util::html_escape(p.src) + "\">" +
+         img(p.src, p.width, p.height, scale) + "</a><figcaption>" + caption +
+         "</figcaption></figure>\n";
 }
 
 std::string legend(const DiffOptions& options) {
@@ -109,7 +88,7 @@ std::string stats_cells(const FrameResult& f) {
     std::snprintf(at, sizeof at, "(%d, %d, %s)", s->max_x, s->max_y, s->max_channel.c_str());
   return "<td>" + compare_number(s->mean_error) + "</td><td>" + compare_number(s->rms_error) +
          "</td><td>" + compare_number(s->psnr) + "</td><td>" + compare_number(s->max_error) + " " +
-         escape(at) + "</td><td>" + std::to_string(s->over_warn) + "</td><td>" +
+         util::html_escape(at) + "</td><td>" + std::to_string(s->over_warn) + "</td><td>" +
          std::to_string(s->over_fail) + "</td>";
 }
 
@@ -176,8 +155,8 @@ std::string CompareReport::finish(const CompareRun& run) {
   h += std::string("<style>") + kStyle + "</style>\n</head>\n<body>\n";
   h += std::string("<h1>wingbeat compare: <span class=\"") + css_class(verdict) + "\">" +
        verdict_word(verdict) + "</span></h1>\n";
-  h += "<p>A (reference): <code>" + escape(rq.a) + "</code><br>B (result): <code>" + escape(rq.b) +
-       "</code><br>" + escape(frame_counts(run)) + "</p>\n";
+  h += "<p>A (reference): <code>" + util::html_escape(rq.a) + "</code><br>B (result): <code>" +
+       util::html_escape(rq.b) + "</code><br>" + util::html_escape(frame_counts(run)) + "</p>\n";
   h += "<p class=\"small\">--fail " + compare_number(t.fail) + " --failpercent " +
        compare_number(t.fail_percent) + " --hardfail " + compare_number(t.hard_fail) +
        " --allowfailures " + std::to_string(t.allow_failures) + " --warn " +
@@ -198,7 +177,7 @@ std::string CompareReport::finish(const CompareRun& run) {
         pictures_.count(key) ? "<a href=\"#f" + key + "\">" + name + "</a>" : name;
     h += "<tr><td>" + label + "</td><td class=\"" + css_class(f.comparison.verdict) + "\">" +
          frame_word(f) + "</td>" + stats_cells(f) + "<td class=\"why\">" +
-         escape(f.comparison.reason) + "</td></tr>\n";
+         util::html_escape(f.comparison.reason) + "</td></tr>\n";
   }
   h += "</table>\n";
   if (!pictures_.empty()) h += "<p class=\"small\">" + legend(rq.diff_options) + "</p>\n";
@@ -210,9 +189,10 @@ std::string CompareReport::finish(const CompareRun& run) {
     const std::string title = f.pair.frame ? "Frame " + std::to_string(*f.pair.frame) : "Image";
     h += "<section id=\"f" + it->first + "\">\n<h2>" + title + ": <span class=\"" +
          css_class(f.comparison.verdict) + "\">" + frame_word(f) + "</span></h2>\n";
-    h += "<p>" + escape(f.comparison.reason) +
-         "<br><span class=\"small\">A: " + escape(f.pair.a.empty() ? "(none)" : f.pair.a) +
-         " &nbsp; B: " + escape(f.pair.b.empty() ? "(none)" : f.pair.b) + "</span></p>\n";
+    h += "<p>" + util::html_escape(f.comparison.reason) + "<br><span class=\"small\">A: " +
+         util::html_escape(f.pair.a.empty() ? "(none)" : f.pair.a) +
+         " &nbsp; B: " + util::html_escape(f.pair.b.empty() ? "(none)" : f.pair.b) +
+         "</span></p>\n";
     h += "<div class=\"images\">\n";
     const double scale =
         display_scale(std::max({p.reference.width, p.result.width, p.difference.width}));
@@ -222,7 +202,7 @@ std::string CompareReport::finish(const CompareRun& run) {
     const Picture& a = p.reference;
     const Picture& b = p.result;
     if (!b.src.empty() && !a.src.empty() && a.width == b.width && a.height == b.height) {
-      h += "<figure class=\"flip\"><a href=\"" + escape(b.src) + "\">" +
+      h += "<figure class=\"flip\"><a href=\"" + util::html_escape(b.src) + "\">" +
            img(b.src, b.width, b.height, scale, "main") +
            img(a.src, a.width, a.height, scale, "alt") +
            "</a><figcaption>B, result (hover: flips to A)</figcaption></figure>\n";

@@ -14,6 +14,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "render/cpu_isa.h"
 #include "render/embree_world_impl.h"
 
 namespace wingbeat::render {
@@ -24,17 +25,6 @@ void check(RTCDevice device, const char* what) {
   if (e != RTC_ERROR_NONE)
     throw std::runtime_error(std::string("Embree failed while ") + what + " (error " +
                              std::to_string(static_cast<int>(e)) + ")");
-}
-
-std::string best_cpu_isa() {
-  // Debian's Embree carries SSE2 … AVX-512 kernels and picks the best the CPU
-  // has; report the same choice.
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return "avx512";
-  if (__builtin_cpu_supports("avx2")) return "avx2";
-  if (__builtin_cpu_supports("avx")) return "avx";
-  if (__builtin_cpu_supports("sse4.2")) return "sse4.2";
-  return "sse2";
 }
 
 constexpr int kRouteSplit = 32;
@@ -197,7 +187,7 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   if (desc.threads > 0) config += ",threads=" + std::to_string(desc.threads);
   w.device = rtcNewDevice(config.c_str());
   if (!w.device) throw std::runtime_error("Embree refused its configuration '" + config + "'");
-  w.isa = desc.isa.empty() ? best_cpu_isa() + " (auto)" : desc.isa;
+  w.isa = desc.isa.empty() ? cpu_isa() + " (auto)" : desc.isa;
   w.time_steps = std::max(1, desc.time_steps);
   w.threads = desc.threads;
   w.top = rtcNewScene(w.device);
