@@ -45,7 +45,7 @@ std::vector<std::string> split(const std::string& line) {
 
 // Runs `wingbeat motion` and reads the record by column name.
 Record record_of(const std::string& scene, const std::string& extra = "") {
-  const fs::path csv = temp_dir("flock_record") /
+  const fs::path csv = test_case_dir("flock_record") /
                        (fs::path(scene).stem().string() + std::to_string(extra.size()) + ".csv");
   const CommandRun r =
       run_wingbeat("motion " + source_path(scene) + " --csv " + csv.string() + " " + extra);
