@@ -45,8 +45,8 @@ template <bool kAvx>
     float tf[4];
     for (int l = 0; l < 4; ++l) {
       const int k = std::min(i + l, count - 1);  // lanes past the end repeat the last pixel
-      const glm::vec2 j = samplers[k].get2(s, 0);
-      tf[l] = st.motion_blur ? samplers[k].get1(s, 0) : 0.5f;
+      const glm::vec2 j = samplers[k].get2(s, dim2::kPixel);
+      tf[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
       px[l] = double(x + k) + j.x;
       py[l] = double(y) + j.y;
       t[l] = double(tf[l]);
@@ -143,7 +143,8 @@ void shadow_rays4(const Environment& env, const Lane* const* lane,
     const Lane& a = *lane[k];
     px[l] = a.position.x, py[l] = a.position.y, pz[l] = a.position.z;
     nx[l] = a.surface.normal.x, ny[l] = a.surface.normal.y, nz[l] = a.surface.normal.z;
-    const glm::vec2 u1 = sampler[k]->get2(s[k], 1), u2 = sampler[k]->get2(s[k], 2);
+    const glm::vec2 u1 = sampler[k]->get2(s[k], dim2::kSun),
+                    u2 = sampler[k]->get2(s[k], dim2::kSky);
     u1x[l] = u1.x, u1y[l] = u1.y, u2x[l] = u2.x, u2y[l] = u2.y;
   }
   const F4 zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};

@@ -30,8 +30,8 @@ struct Lane {
 // another checker square at the horizon.
 inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
                        const PixelSampler& sampler, int x, int y, std::uint32_t s) {
-  const glm::vec2 j = sampler.get2(s, 0);
-  const float time = st.motion_blur ? sampler.get1(s, 0) : 0.5f;
+  const glm::vec2 j = sampler.get2(s, dim2::kPixel);
+  const float time = st.motion_blur ? sampler.get1(s, dim1::kShutter) : 0.5f;
   Ray r = cams.moving ? Camera::ray_between(cams.open, cams.close, time, double(x) + j.x,
                                             double(y) + j.y, st.width, st.height)
                       : cams.open.ray(double(x) + j.x, double(y) + j.y, st.width, st.height);
@@ -82,8 +82,9 @@ inline void shadow_rays(const Environment& env, const Lane& l, const PixelSample
                         std::uint32_t s, float time, Ray& sun, Ray& sky) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const glm::vec3 org = l.position + l.surface.normal * offset_scale(l.position);
-  sun = {org, env.sample_sun(sampler.get2(s, 1)), 0, kInf, time};
-  sky = {org, sample_cosine_hemisphere(l.surface.normal, sampler.get2(s, 2)), 0, kInf, time};
+  sun = {org, env.sample_sun(sampler.get2(s, dim2::kSun)), 0, kInf, time};
+  sky = {org, sample_cosine_hemisphere(l.surface.normal, sampler.get2(s, dim2::kSky)), 0, kInf,
+         time};
 }
 
 // shadow_rays of n ≤ 4 lit lanes, to the bit: the same float operations

@@ -28,6 +28,19 @@ inline float to_unit_float(std::uint32_t x) {
   return static_cast<float>(x >> 8) * (1.0f / 16777216.0f);  // [0, 1) with 24 bits
 }
 
+// The sampler's dimensions, one name per decision a sample makes: pairs for
+// get2 and single dimensions for get1. A new decision takes a new number so
+// that it does not correlate with the others.
+namespace dim2 {
+inline constexpr std::uint32_t kPixel = 0;  // position inside the pixel (jitter)
+inline constexpr std::uint32_t kSun = 1;    // a direction inside the sun's disc
+inline constexpr std::uint32_t kSky = 2;    // a cosine-weighted sky direction
+inline constexpr std::uint32_t kCount = 3;  // pairs whose rotations are precomputed
+}  // namespace dim2
+namespace dim1 {
+inline constexpr std::uint32_t kShutter = 0;  // time inside the shutter interval
+}  // namespace dim1
+
 // Samples of one pixel: an R2 low-discrepancy sequence over the sample index
 // (well stratified for any sample count), rotated per pixel and per dimension
 // by a hash (Cranley–Patterson), so neighbouring pixels do not correlate.
@@ -42,10 +55,10 @@ class PixelSampler {
       offset2_[pair][0] = to_unit_float(r);
       offset2_[pair][1] = to_unit_float(hash32(r));
     }
-    offset1_ = to_unit_float(hash_combine(key_, 2 * 0 + 1000));
+    offset1_ = to_unit_float(hash_combine(key_, 2 * dim1::kShutter + 1000));
   }
 
-  // Dimension pairs: 0 pixel position, 1 sun, 2 sky; `dim1` dims: 0 shutter time.
+  // `pair` is a dim2 name, `dim` a dim1 name.
   glm::vec2 get2(std::uint32_t sample, std::uint32_t pair) const {
     constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // R2 (plastic number)
     double ox, oy;
@@ -70,12 +83,13 @@ class PixelSampler {
   }
   float get1(std::uint32_t sample, std::uint32_t dim) const {
     constexpr double golden = 0.6180339887498949;
-    const double o = dim == 0 ? offset1_ : to_unit_float(hash_combine(key_, 2 * dim + 1000));
+    const double o =
+        dim == dim1::kShutter ? offset1_ : to_unit_float(hash_combine(key_, 2 * dim + 1000));
     return fract(o + golden * (sample + 1));
   }
 
  private:
-  static constexpr std::uint32_t kPairs = 3;
+  static constexpr std::uint32_t kPairs = dim2::kCount;
   static float fract(double x) {
     const float f = static_cast<float>(x - static_cast<double>(static_cast<std::int64_t>(x)));
     return f < 1.0f ? f : 0.0f;
