@@ -10,6 +10,7 @@
 
 #include "frames/frame_reader.h"
 #include "frames/frame_writer.h"
+#include "render/part_ids.h"
 #include "render/renderer.h"
 #include "render/sample_rays.h"
 
@@ -70,7 +71,7 @@ TEST(Render, BirdPixelsWhereTheForwardKinematicsProjectIt) {
   const render::Camera cam = r.camera_for_frame(frame);
   glm::dvec2 body;
   ASSERT_TRUE(cam.project(p.state.position, img.width, img.height, body));
-  EXPECT_EQ(id_at(img, body), float(motion::index(motion::Part::Body) + 1));
+  EXPECT_EQ(id_at(img, body), float(render::frame_id(0, motion::index(motion::Part::Body))));
   // Along each wing, halfway out on the hand wing, the pixel shows that wing.
   for (motion::Part part : {motion::Part::LeftArm2, motion::Part::RightArm2}) {
     const double len =
@@ -290,4 +291,27 @@ TEST(Render, SamplerPairsMatchTheirScalarFormula) {
       }
     }
   }
+}
+
+// Both (bird, part) numberings are one-to-one and come back through their
+// inverses; the ID channel keeps 0 for "no bird" and the 8-slot layout that
+// reference EXRs and user tools read (bird 1's body is 9).
+TEST(Render, BirdPartNumberingsRoundTrip) {
+  std::vector<char> seen_id(size_t(render::frame_id(1000, 0)), 0);
+  for (int bird = 0; bird < 1000; ++bird)
+    for (int part = 0; part < motion::kPartCount; ++part) {
+      const int id = render::frame_id(bird, part);
+      ASSERT_GT(id, 0);
+      EXPECT_EQ(seen_id[size_t(id)]++, 0) << bird << " " << part;
+      const render::BirdPart a = render::bird_part_of_frame_id(id);
+      EXPECT_EQ(a.bird, bird);
+      EXPECT_EQ(a.part, part);
+      const unsigned prim = render::part_primitive(bird, part);
+      EXPECT_EQ(prim, unsigned(bird * motion::kPartCount + part));  // dense: instance index
+      const render::BirdPart b = render::bird_part_of_primitive(prim);
+      EXPECT_EQ(b.bird, bird);
+      EXPECT_EQ(b.part, part);
+    }
+  EXPECT_EQ(render::frame_id(1, 0), 9);
+  EXPECT_EQ(render::frame_id(0, motion::kPartCount - 1), 7);
 }

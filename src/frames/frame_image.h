@@ -13,7 +13,7 @@ struct FrameImage {
   std::vector<float> rgba;        // linear, premultiplied alpha, 4 per pixel
   std::vector<float> depth;       // Z: camera distance, +inf where nothing was hit
   std::vector<glm::vec3> normal;  // world normal, 0 where nothing was hit
-  std::vector<float> id;          // bird * 8 + part + 1, 0 = nothing (float for EXR)
+  std::vector<float> id;          // render::frame_id(bird, part), 0 = nothing (float for EXR)
 
   std::size_t pixel_count() const { return std::size_t(width) * std::size_t(height); }
 };

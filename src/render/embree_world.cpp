@@ -16,6 +16,7 @@
 
 #include "render/cpu_isa.h"
 #include "render/embree_world_impl.h"
+#include "render/part_ids.h"
 
 namespace wingbeat::render {
 namespace {
@@ -202,9 +203,12 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
     for (int part = 0; part < motion::kPartCount; ++part)
       w.prototypes.push_back(w.build_prototype(model->parts[part], model->materials[part]));
   }
+  w.instances.resize(desc.birds.size() * motion::kPartCount);
   for (size_t b = 0; b < desc.birds.size(); ++b)
-    for (int part = 0; part < motion::kPartCount; ++part)
-      w.instances.push_back({static_cast<int>(b), part, first_prototype[desc.birds[b]] + part});
+    for (int part = 0; part < motion::kPartCount; ++part) {
+      const int bird = static_cast<int>(b);
+      w.instances[part_primitive(bird, part)] = {bird, part, first_prototype[desc.birds[b]] + part};
+    }
   const size_t n = w.instances.size();
   const size_t steps = static_cast<size_t>(w.time_steps);
   w.rotation.assign(n * steps, glm::quat(1, 0, 0, 0));

@@ -77,7 +77,7 @@ struct World::Impl {
   struct Instance {
     int bird = 0, part = 0, prototype = 0;
   };
-  std::vector<Instance> instances;  // primitive ID = index (bird * 7 + part)
+  std::vector<Instance> instances;  // index = part_primitive(bird, part)
   RTCGeometry parts = nullptr;      // the user geometry of all instances
   unsigned parts_id = 0;
 

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <vector>
 
+#include "render/part_ids.h"
 #include "render/sample_rays.h"
 #include "render/sampler.h"
 
@@ -250,7 +251,7 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
           px.depth = l.surface.t;
           px.normal = l.surface.normal;
           px.id = l.surface.kind == SurfaceHit::Kind::Bird
-                      ? static_cast<float>(l.surface.bird * 8 + l.surface.part + 1)
+                      ? static_cast<float>(frame_id(l.surface.bird, l.surface.part))
                       : 0.0f;
         }
       }
