@@ -111,141 +111,182 @@ enum class State {
   Lost,        // not TOML as modelled: no quote opens a string any more
 };
 
-}  // namespace
+// The walk through the file: one method per state of the grammar, each
+// deciding what one ASCII character outside a string means there.
+class TomlScan {
+ public:
+  explicit TomlScan(std::string_view text) : c_(text) {}
+  std::optional<GuardProblem> run();
 
-std::optional<GuardProblem> find_unsafe_toml(std::string_view text) {
-  Cursor c(text);
-  State state = State::KeyStart;
-  std::string open;  // '[' array, '{' inline table, 'h' table header, 'H' [[array of tables]]
-  SourcePos lost_at;
-  unsigned char lost_char = 0;
-  const auto top = [&] { return open.empty() ? '\0' : open.back(); };
-  const auto lose = [&](unsigned char ch) {
-    if (state == State::Lost) return;
-    state = State::Lost;
-    lost_at = c.pos();
-    lost_char = ch;
-  };
-  const auto after_close = [&] {
-    open.pop_back();
-    state = State::AfterValue;
-  };
+ private:
+  char top() const { return open_.empty() ? '\0' : open_.back(); }
+  void lose(unsigned char ch);
+  void after_close() {
+    open_.pop_back();
+    state_ = State::AfterValue;
+  }
+  GuardProblem non_ascii() const;
+  void skip_comment();
+  void line_end();
+  void key_start(unsigned char ch, bool space);
+  void in_key(unsigned char ch, bool space);
+  void value_start(unsigned char ch, bool space);
+  void after_value(unsigned char ch, bool space);
 
-  while (!c.done()) {
-    const unsigned char ch = c.peek();
-    if (ch >= 0x80) {
-      if (state == State::Lost) {
-        // Our model stopped following the file at lost_at, which is most likely
-        // the real syntax error; report that rather than a later character.
-        char shown[8];
-        std::snprintf(shown, sizeof shown,
-                      lost_char >= 0x20 && lost_char < 0x7f ? "'%c'" : "0x%02x", lost_char);
-        return GuardProblem{lost_at, "unexpected character " + std::string(shown)};
-      }
-      return GuardProblem{c.pos(),
-                          "non-ASCII character " + c.code_point() + " outside a string or comment"};
+  Cursor c_;
+  State state_ = State::KeyStart;
+  std::string open_;  // '[' array, '{' inline table, 'h' table header, 'H' [[array of tables]]
+  SourcePos lost_at_;
+  unsigned char lost_char_ = 0;
+};
+
+void TomlScan::lose(unsigned char ch) {
+  if (state_ == State::Lost) return;
+  state_ = State::Lost;
+  lost_at_ = c_.pos();
+  lost_char_ = ch;
+}
+
+GuardProblem TomlScan::non_ascii() const {
+  if (state_ == State::Lost) {
+    // Our model stopped following the file at lost_at_, which is most likely
+    // the real syntax error; report that rather than a later character.
+    char shown[8];
+    std::snprintf(shown, sizeof shown, lost_char_ >= 0x20 && lost_char_ < 0x7f ? "'%c'" : "0x%02x",
+                  lost_char_);
+    return GuardProblem{lost_at_, "unexpected character " + std::string(shown)};
+  }
+  return GuardProblem{c_.pos(),
+                      "non-ASCII character " + c_.code_point() + " outside a string or comment"};
+}
+
+void TomlScan::skip_comment() {
+  while (!c_.done() && c_.peek() != '\n') c_.advance();
+}
+
+void TomlScan::line_end() {
+  if (state_ != State::Lost) {
+    if (top() == '[') {
+      if (state_ == State::Bare) state_ = State::AfterValue;
+    } else {
+      open_.clear();  // a line ends everything but an array
+      state_ = State::KeyStart;
     }
-    if (ch == '#' && state != State::Lost) {
-      while (!c.done() && c.peek() != '\n') c.advance();
+  }
+  c_.advance();
+}
+
+void TomlScan::key_start(unsigned char ch, bool space) {
+  if (is_bare_key_char(ch)) {
+    state_ = State::InKey;
+  } else if (ch == '[' && open_.empty()) {
+    open_ += 'h';
+    if (c_.peek(1) == '[') {
+      open_.back() = 'H';
+      c_.advance();
+    }
+  } else if (ch == '}' && top() == '{') {
+    after_close();
+  } else if (!space) {
+    lose(ch);
+  }
+}
+
+void TomlScan::in_key(unsigned char ch, bool space) {
+  if (ch == '"' || ch == '\'') {
+    lose(ch);
+  } else if (ch == '.') {
+    state_ = State::KeyStart;
+  } else if (ch == '=' && (top() == '\0' || top() == '{')) {
+    state_ = State::ValueStart;
+  } else if (ch == ']' && (top() == 'h' || top() == 'H')) {
+    if (top() == 'H') {
+      if (c_.peek(1) != ']') return lose(ch);
+      c_.advance();
+    }
+    after_close();
+  } else if (!space && !is_bare_key_char(ch)) {
+    lose(ch);
+  }
+}
+
+void TomlScan::value_start(unsigned char ch, bool space) {
+  if (ch == '[') {
+    open_ += '[';
+  } else if (ch == '{') {
+    open_ += '{';
+    state_ = State::KeyStart;
+  } else if (ch == ']' && top() == '[') {
+    after_close();  // [] or a trailing comma
+  } else if (!space) {
+    state_ = State::Bare;
+  }
+}
+
+// State::Bare and State::AfterValue.
+void TomlScan::after_value(unsigned char ch, bool space) {
+  if (space) {
+    state_ = State::AfterValue;
+  } else if (ch == ',' && top() == '[') {
+    state_ = State::ValueStart;
+  } else if (ch == ',' && top() == '{') {
+    state_ = State::KeyStart;
+  } else if ((ch == ']' && top() == '[') || (ch == '}' && top() == '{')) {
+    after_close();
+  } else if (state_ == State::AfterValue && ch >= '0' && ch <= '9') {
+    state_ = State::Bare;  // the time of "1979-05-27 07:32:00"
+  } else if (state_ == State::AfterValue) {
+    lose(ch);
+  }
+  // Anything else, quotes included, is part of the bare value.
+}
+
+std::optional<GuardProblem> TomlScan::run() {
+  while (!c_.done()) {
+    const unsigned char ch = c_.peek();
+    if (ch >= 0x80) return non_ascii();
+    if (ch == '#' && state_ != State::Lost) {
+      skip_comment();
       continue;
     }
     if (ch == '\n') {
-      if (state == State::Lost) {
-        c.advance();
-        continue;
-      }
-      if (top() == '[') {
-        if (state == State::Bare) state = State::AfterValue;
-      } else {
-        open.clear();  // a line ends everything but an array
-        state = State::KeyStart;
-      }
-      c.advance();
+      line_end();
       continue;
     }
     const bool space = ch == ' ' || ch == '\t' || ch == '\r';
     const bool quote = ch == '"' || ch == '\'';
-    switch (state) {
+    // Where a key or a value may start, a quote opens a string.
+    if (quote && (state_ == State::KeyStart || state_ == State::ValueStart)) {
+      if (auto problem = skip_string(c_)) return problem;
+      state_ = state_ == State::KeyStart ? State::InKey : State::AfterValue;
+      continue;
+    }
+    switch (state_) {
       case State::KeyStart:
-        if (quote) {
-          if (auto problem = skip_string(c)) return problem;
-          state = State::InKey;
-          continue;
-        }
-        if (is_bare_key_char(ch)) {
-          state = State::InKey;
-        } else if (ch == '[' && open.empty()) {
-          open += 'h';
-          if (c.peek(1) == '[') {
-            open.back() = 'H';
-            c.advance();
-          }
-        } else if (ch == '}' && top() == '{') {
-          after_close();
-        } else if (!space) {
-          lose(ch);
-        }
+        key_start(ch, space);
         break;
       case State::InKey:
-        if (quote) {
-          lose(ch);
-        } else if (ch == '.') {
-          state = State::KeyStart;
-        } else if (ch == '=' && (top() == '\0' || top() == '{')) {
-          state = State::ValueStart;
-        } else if (ch == ']' && (top() == 'h' || top() == 'H')) {
-          if (top() == 'H') {
-            if (c.peek(1) != ']') {
-              lose(ch);
-              break;
-            }
-            c.advance();
-          }
-          after_close();
-        } else if (!space && !is_bare_key_char(ch)) {
-          lose(ch);
-        }
+        in_key(ch, space);
         break;
       case State::ValueStart:
-        if (quote) {
-          if (auto problem = skip_string(c)) return problem;
-          state = State::AfterValue;
-          continue;
-        }
-        if (ch == '[') {
-          open += '[';
-        } else if (ch == '{') {
-          open += '{';
-          state = State::KeyStart;
-        } else if (ch == ']' && top() == '[') {
-          after_close();  // [] or a trailing comma
-        } else if (!space) {
-          state = State::Bare;
-        }
+        value_start(ch, space);
         break;
       case State::Bare:
       case State::AfterValue:
-        if (space) {
-          state = State::AfterValue;
-        } else if (ch == ',' && top() == '[') {
-          state = State::ValueStart;
-        } else if (ch == ',' && top() == '{') {
-          state = State::KeyStart;
-        } else if ((ch == ']' && top() == '[') || (ch == '}' && top() == '{')) {
-          after_close();
-        } else if (state == State::AfterValue && ch >= '0' && ch <= '9') {
-          state = State::Bare;  // the time of "1979-05-27 07:32:00"
-        } else if (state == State::AfterValue) {
-          lose(ch);
-        }
-        // Anything else, quotes included, is part of the bare value.
+        after_value(ch, space);
         break;
       case State::Lost:
         break;
     }
-    c.advance();
+    c_.advance();
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<GuardProblem> find_unsafe_toml(std::string_view text) {
+  return TomlScan(text).run();
 }
 
 }  // namespace wingbeat::scene
