@@ -43,8 +43,8 @@ std::string csv_text(const scene::SceneDesc& sc, const std::vector<motion::Fligh
   for (int k : frames)
     for (size_t b = 0; b < flights.size(); ++b) {
       const motion::Pose p = motion::pose(flights[b], sc.clip.time_of_frame(k));
-      out += motion::record_row(k, sc.bird_names[b], flights[b].desc.model, p,
-                                flights[b].desc.species);
+      out +=
+          motion::record_row(k, sc.bird_names[b], flights[b].model(), p, flights[b].desc.species);
       out += '\n';
     }
   return out;
@@ -74,7 +74,7 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
                           const std::string& name) {
   image::PlotData d;
   d.title = sc.name + " — " + name + " (" + f.desc.species.name + ", " +
-            std::string(motion::model_name(f.desc.model)) + " model)";
+            std::string(motion::model_name(f.model())) + " model)";
   const double duration = sc.clip.duration();
   const int n = std::clamp(static_cast<int>(duration * 240), 200, 20000);
   image::PlotPanel arm1{"inner wing (arm1)", "degrees", {}}, arm2{"hand wing (arm2)", "degrees", {}},

@@ -67,7 +67,7 @@ std::string ground_line(const scene::SceneDesc& sc, std::size_t b, const motion:
   std::string line = where(sc, b) + "flies under the ground (y = " + fixed(sc.ground.height, 2) +
                      ") from " + seconds(g.from_s) + " to " + seconds(g.to_s) + ", " +
                      fixed(g.depth_m, 2) + " m deep at " + seconds(g.deepest_s);
-  if (!f.desc.in_place) line += " in " + segment_text(f, g.segment);
+  if (!f.in_place()) line += " in " + segment_text(f, g.segment);
   return line;
 }
 

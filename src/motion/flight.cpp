@@ -116,7 +116,7 @@ std::optional<Model> parse_model(std::string_view name) {
 
 Flight plan(const FlightDesc& desc, const Clip& clip) {
   Flight f;
-  f.desc = desc;
+  f.desc = static_cast<const FlightSetup&>(desc);  // model and in_place go to f.hot
   f.clip = clip;
   // In place: a 1 m straight stand-in route along the heading keeps every
   // route query defined (straight, so no turn and no bank).

@@ -26,22 +26,28 @@ struct Clip {
   double duration() const { return (frame_count - 1) / fps; }
 };
 
-struct FlightDesc {
+// A flight's description but for the two facts pose() reads from
+// PoseConstants (model, in_place): what a planned Flight keeps as `desc`.
+struct FlightSetup {
   Species species;
-  Model model = Model::Natural;
   RouteKind route_kind = RouteKind::Bezier;
   std::vector<glm::dvec3> route_points;  // metres, world space
   double speed_mps = 0;                  // natural/keyframe timing; 0 = species cruise
   double phase_offset_rad = 0;
   std::optional<double> frequency_hz;  // overrides the species' wing-beat frequency
 
-  // Flapping in place (turntables, line-ups): no route is flown; the bird
-  // stays at `position` facing `heading_rad`, level, unbanked.
-  bool in_place = false;
+  // Where a bird flapping in place (FlightDesc::in_place) stays and faces.
   glm::dvec3 position{0};
   double heading_rad = 0;
   std::optional<Mode> forced_mode;         // one motion for the whole clip, no mode choice
   std::optional<double> frozen_phase_rad;  // a still pose: the phase stops here
+};
+
+struct FlightDesc : FlightSetup {
+  Model model = Model::Natural;
+  // Flapping in place (turntables, line-ups): no route is flown; the bird
+  // stays at `position` facing `heading_rad`, level, unbanked.
+  bool in_place = false;
 };
 
 // What the bird is doing at one instant (the per-frame record of spec §10).
@@ -103,8 +109,11 @@ struct Flight {
   std::vector<double> bank_table;
   double bank_t0 = 0, bank_step = 1;
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
-  FlightDesc desc;
+  FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;
+
+  Model model() const { return hot.model; }
+  bool in_place() const { return hot.in_place; }
 };
 
 Flight plan(const FlightDesc& desc, const Clip& clip);

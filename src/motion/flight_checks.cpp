@@ -37,7 +37,7 @@ int segment_at(const Route& route, double u) {
 }  // namespace
 
 std::optional<RouteOverrun> route_overrun(const Flight& f) {
-  if (f.desc.in_place || f.desc.model == Model::Paper) return std::nullopt;
+  if (f.in_place() || f.model() == Model::Paper) return std::nullopt;
   const double speed = f.hot.speed_mps;
   const double end = f.route.length() / speed;
   const double last = f.clip.duration();
@@ -47,7 +47,7 @@ std::optional<RouteOverrun> route_overrun(const Flight& f) {
 }
 
 std::optional<BankShortfall> bank_shortfall(const Flight& f) {
-  if (f.desc.in_place || f.desc.model != Model::Natural) return std::nullopt;
+  if (f.in_place() || f.model() != Model::Natural) return std::nullopt;
   const double limit = f.desc.species.max_bank_rad;
   // The bank the turn needs, averaged as the shown bank is (over
   // ±kBankSmoothing): a join of two segments can spike the curvature for an

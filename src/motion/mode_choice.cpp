@@ -27,15 +27,14 @@ Mode natural_mode(double u_y, Mode current) {
 double blend_rate(const Flight& flight, Mode target) {
   // natural: the paper's per-frame increments per 1/60 s (its 60-frame loops).
   const double per_frame = blend_rate_per_frame(target);
-  return flight.desc.model == Model::Natural ? per_frame * 60.0 : per_frame;
+  return flight.model() == Model::Natural ? per_frame * 60.0 : per_frame;
 }
 
 std::vector<ModeEvent> choose_modes(const Flight& flight) {
   constexpr double kBeforeEverything = -std::numeric_limits<double>::max();
   std::vector<ModeEvent> events;
-  if (flight.desc.model == Model::Keyframe || flight.desc.forced_mode) {
-    const Mode only =
-        flight.desc.model == Model::Keyframe ? Mode::Keyframe : *flight.desc.forced_mode;
+  if (flight.model() == Model::Keyframe || flight.desc.forced_mode) {
+    const Mode only = flight.model() == Model::Keyframe ? Mode::Keyframe : *flight.desc.forced_mode;
     events.push_back({kBeforeEverything, only, 1, blend_rate(flight, only)});
     return events;
   }
@@ -52,7 +51,7 @@ std::vector<ModeEvent> choose_modes(const Flight& flight) {
     }
     events.push_back({start, mode, alpha, blend_rate(flight, mode)});
   };
-  if (flight.desc.model == Model::Paper) {
+  if (flight.model() == Model::Paper) {
     const int n = flight.clip.frame_count;
     for (int k = 0; k < n; ++k) {
       const double u = n > 1 ? double(k) / (n - 1) : 0.0;

@@ -49,13 +49,13 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
 [[gnu::always_inline]] inline RouteSample sample_route(const Flight& flight, double time) {
   const Route& route = flight.route;
   RouteSample r;
-  if (flight.desc.in_place) {
+  if (flight.in_place()) {
     r.position = flight.desc.position;
     r.direction = travel_direction(route, 0);
     r.speed = 0;
     return r;
   }
-  if (flight.desc.model == Model::Paper) {
+  if (flight.model() == Model::Paper) {
     const double period = std::max(flight.clip.duration(), 1e-9);
     const double u = time / period;
     r.u = std::clamp(u, 0.0, 1.0);
