@@ -5,22 +5,13 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$1 scratch=$3  # $2, the source dir, is not needed
-rm -rf "$scratch"
-mkdir -p "$scratch/in"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" in
 work=$scratch/out
-source "$(dirname "$0")/lib/report.sh"
 
 # A scene whose clip is 12 frames long, its length set on line 2.
 good=$scratch/in/good.toml
-cat >"$good" <<'EOF'
-[clip]
-frames = 12
-[[bird]]
-route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
-[render]
-resolution = [32, 18]
-spp = 1
-EOF
+write_clip_scene "$good" 12 "32, 18" 1
 
 # expect_bad "what is expected in stderr" wingbeat-arguments...
 expect_bad() {

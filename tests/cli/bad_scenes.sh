@@ -5,10 +5,9 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
-rm -rf "$scratch"
-mkdir -p "$scratch"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch"
 work=$scratch/out
-source "$(dirname "$0")/lib/report.sh"
 checked=0
 
 for scene in "$src"/tests/bad_scenes/*.toml; do

@@ -7,22 +7,12 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$(realpath "$1") scratch=$(realpath -m "$3")  # $2, the source dir, is not needed
-rm -rf "$scratch"
-mkdir -p "$scratch"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch"
 cd "$scratch" || exit 1
-source "$(dirname "$0")/lib/report.sh"
 
 # PNG frames of about 60-90 KB: a 200 KiB disk holds two or three of them.
-cat >clip.toml <<'EOF'
-[clip]
-frames = 6
-[[bird]]
-route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
-speed = 12
-[render]
-resolution = [320, 180]
-spp = 2
-EOF
+write_clip_scene clip.toml 6 "320, 180" 2 12
 timeout 600 "$bin" render clip.toml --quiet --out ref/frame.####.png || fail "the reference render failed"
 
 # check_failed_write DIR LOG REASON: exit 1 (in $rc), the failing frame named

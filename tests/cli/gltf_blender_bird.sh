@@ -7,11 +7,10 @@
 # dir, scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
-rm -rf "$scratch"
-mkdir -p "$scratch/out"
-source "$(dirname "$0")/lib/report.sh"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" out
 cd "$scratch" || exit 1
-command -v blender >/dev/null || fail "blender is not installed: run tools/install-deps.sh"
+need_tool blender
 timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
   -P "$src/tests/gltf/make_blender_bird.py" -- "$scratch/kite.glb" >make.log 2>&1 ||
   fail "Blender could not make the bird: $(tail -n 3 make.log)"

@@ -4,10 +4,9 @@
 # shared meshes imply. Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
-rm -rf "$scratch"
-mkdir -p "$scratch/out"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" out
 out=$scratch/out
-source "$(dirname "$0")/lib/report.sh"
 scene=$src/scenes/fig5_2_natural.toml
 
 expect_bad() {

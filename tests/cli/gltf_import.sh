@@ -6,9 +6,8 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
-rm -rf "$scratch"
-mkdir -p "$scratch/out"
-source "$(dirname "$0")/lib/report.sh"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" out
 cd "$scratch" || exit 1
 
 cat >proc.toml <<'TOML'

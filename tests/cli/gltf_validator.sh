@@ -5,9 +5,8 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
-rm -rf "$scratch"
-mkdir -p "$scratch"
-source "$(dirname "$0")/lib/report.sh"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch"
 validator=$src/tools/node/validate-gltf.mjs
 [[ -d $src/tools/node/node_modules/gltf-validator ]] ||
   fail "gltf-validator is not installed: run tools/install-deps.sh"

@@ -5,10 +5,9 @@
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
-rm -rf "$scratch"
-mkdir -p "$scratch"
-source "$(dirname "$0")/lib/report.sh"
-command -v chromium >/dev/null || fail "chromium is not installed: run tools/install-deps.sh"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch"
+need_tool chromium
 
 # A gull crossing a fixed camera's view left to right, 12 m/s.
 cat >"$scratch/cross.toml" <<'TOML'

@@ -7,27 +7,14 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$(realpath "$1") scratch=$(realpath -m "$3")  # $2, the source dir, is not needed
-rm -rf "$scratch"
-mkdir -p "$scratch"
-source "$(dirname "$0")/lib/report.sh"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch"
 
 # 12 frames of about 0.1 s each (Release; several times that under ASan), so
 # there is time to stop the render between frames and inside one.
 frames=12
 scene=$scratch/clip.toml
-cat >"$scene" <<EOF
-[clip]
-frames = $frames
-[[bird]]
-route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
-speed = 12
-[camera]
-position = [15, 6, -25]
-look_at = [15, 6, 0]
-[render]
-resolution = [160, 90]
-spp = 12
-EOF
+write_clip_scene "$scene" "$frames" "160, 90" 12 12 "15, 6, -25" "15, 6, 0"
 
 render() {  # render DIR [flags...]
   local dir=$1

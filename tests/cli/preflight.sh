@@ -5,21 +5,12 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$1 scratch=$3  # $2, the source dir, is not needed
-rm -rf "$scratch"
-mkdir -p "$scratch/in"
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" in
 work=$scratch/out
-source "$(dirname "$0")/lib/report.sh"
 
 scene=$scratch/in/scene.toml
-cat >"$scene" <<'EOF'
-[clip]
-frames = 3
-[[bird]]
-route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
-[render]
-resolution = [32, 18]
-spp = 1
-EOF
+write_clip_scene "$scene" 3 "32, 18" 1
 
 # run "name" env-and-wingbeat-arguments...: sets rc and err.
 run() {

@@ -10,14 +10,9 @@
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 bin=$(realpath "$1") src=$(realpath "$2") scratch=$(realpath -m "$3")
-rm -rf "$scratch"
-mkdir -p "$scratch"
-source "$src/tests/cli/lib/report.sh"
-cluster=$src/tools/slurm/cluster.sh
-
-trap '"$cluster" stop "$scratch/cluster"' EXIT
-trap 'exit 130' INT TERM HUP  # so that the EXIT trap runs on these too
-eval "$("$cluster" start "$scratch/cluster" 2)" || {
+source "$src/tests/cli/lib/setup.sh"
+fresh_scratch "$scratch"
+start_cluster "$scratch/cluster" 2 || {
   fail "the one-node cluster did not start"
   finish farm.slurm
   exit 1
@@ -28,19 +23,7 @@ eval "$("$cluster" start "$scratch/cluster" 2)" || {
 # frame; spp 96 makes a frame take about 0.3 s on one thread,
 # so a task can be stopped between its first frame and its last.
 scene=$scratch/clip.toml
-cat >"$scene" <<'TOML'
-[clip]
-frames = 12
-[[bird]]
-route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
-speed = 12
-[camera]
-position = [3, 3.5, -7]
-look_at = [3, 3, 0]
-[render]
-resolution = [160, 90]
-spp = 96
-TOML
+write_clip_scene "$scene" 12 "160, 90" 96 12 "3, 3.5, -7" "3, 3, 0"
 cd "$scratch" || exit 1
 
 farm() {  # farm DIR [flags...]: the array and its check, into DIR

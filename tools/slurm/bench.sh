@@ -8,12 +8,9 @@ set -uo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$src/build}/wingbeat")
 scratch=$(realpath -m "${2:-/tmp/wingbeat-farm-bench}")
-rm -rf "$scratch"
-mkdir -p "$scratch"
-cluster=$src/tools/slurm/cluster.sh
-trap '"$cluster" stop "$scratch/cluster"' EXIT
-trap 'exit 130' INT TERM HUP  # so that the EXIT trap runs on these too
-eval "$("$cluster" start "$scratch/cluster" 2)" || exit 1
+source "$src/tests/cli/lib/setup.sh"
+fresh_scratch "$scratch"
+start_cluster "$scratch/cluster" 2 || exit 1
 
 scene=$src/scenes/fig5_2_natural.toml
 flags=(--frames 1-24 --resolution 640x360 --spp 16)
@@ -43,18 +40,7 @@ for run in 1 2; do
 done
 
 # check on 1000 frames: 1000 small frames rendered once, then checked.
-cat >"$scratch/k.toml" <<'TOML'
-[clip]
-frames = 1000
-[[bird]]
-route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]
-[camera]
-position = [15, 6, -25]
-look_at = [15, 6, 0]
-[render]
-resolution = [160, 90]
-spp = 1
-TOML
+write_clip_scene "$scratch/k.toml" 1000 "160, 90" 1 "" "15, 6, -25" "15, 6, 0"
 "$bin" render "$scratch/k.toml" --out "$scratch/k/f.####.png" --quiet || exit 1
 t0=$(now)
 "$bin" check "$scratch/k/f.####.png" --scene "$scratch/k.toml" --quiet
