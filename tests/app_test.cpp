@@ -22,12 +22,6 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return out;
 }
 
-size_t count_files(const fs::path& dir) {
-  size_t n = 0;
-  for (auto& e : fs::recursive_directory_iterator(dir)) n += e.is_regular_file();
-  return n;
-}
-
 }  // namespace
 
 TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {

@@ -53,12 +53,6 @@ double mean_abs_diff(const image::FrameImage& a, const image::FrameImage& b) {
   return sum / double(a.rgba.size());
 }
 
-size_t files_in(const fs::path& dir) {
-  size_t n = 0;
-  for (auto& e : fs::recursive_directory_iterator(dir)) n += e.is_regular_file();
-  return n;
-}
-
 }  // namespace
 
 TEST(Strobe, ShowsKSeparateBirdSilhouettes) {
@@ -161,5 +155,5 @@ TEST(Still, BadRequestsExitTwoAndWriteNothing) {
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.fragment), std::string::npos) << c.args << "\n" << r.output;
   }
-  EXPECT_EQ(files_in(dir), 0u);
+  EXPECT_EQ(count_files(dir), 0u);
 }

@@ -63,4 +63,11 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
   std::ofstream(p) << text;
 }
 
+// Regular files anywhere below `dir`: what a command wrote (or did not).
+inline std::size_t count_files(const std::filesystem::path& dir) {
+  std::size_t n = 0;
+  for (auto& e : std::filesystem::recursive_directory_iterator(dir)) n += e.is_regular_file();
+  return n;
+}
+
 }  // namespace wingbeat::testing
