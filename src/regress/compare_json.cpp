@@ -81,14 +81,9 @@ std::string comparison_json(const CompareRun& run) {
        ", \"allowfailures\": " + std::to_string(t.allow_failures) + ", \"warn\": " + num(t.warn) +
        ", \"warnrelative\": " + num(t.warn_relative) + ", \"warnpercent\": " + num(t.warn_percent) +
        ", \"hardwarn\": " + num(t.hard_warn) + "}";
-  std::size_t counts[5] = {};
-  std::string only_a, only_b;
-  for (const FrameResult& f : run.frames) {
-    ++counts[int(f.comparison.verdict)];
-    const std::string n = f.pair.frame ? std::to_string(*f.pair.frame) : "null";
-    if (f.pair.b.empty()) only_a += (only_a.empty() ? "" : ", ") + n;
-    if (f.pair.a.empty()) only_b += (only_b.empty() ? "" : ", ") + n;
-  }
+  const FrameTally tally = tally_frames(run, "null");
+  const auto& counts = tally.counts;
+  const std::string &only_a = tally.only_a, &only_b = tally.only_b;
   j += ",\n  \"summary\": {\"frames\": " + std::to_string(run.frames.size()) +
        ", \"pass\": " + std::to_string(counts[0]) + ", \"warning\": " + std::to_string(counts[1]) +
        ", \"failure\": " + std::to_string(counts[2]) +

@@ -98,15 +98,21 @@ std::string frame_line(const FrameResult& f, const CompareThresholds& t) {
   return out + "\n";
 }
 
-std::string frame_counts(const CompareRun& run) {
-  std::size_t counts[5] = {};
-  std::string only_a, only_b;
+FrameTally tally_frames(const CompareRun& run, std::string_view unnumbered) {
+  FrameTally t;
   for (const FrameResult& f : run.frames) {
-    ++counts[int(f.comparison.verdict)];
-    const std::string n = f.pair.frame ? std::to_string(*f.pair.frame) : "?";
-    if (f.pair.b.empty()) only_a += (only_a.empty() ? "" : ", ") + n;
-    if (f.pair.a.empty()) only_b += (only_b.empty() ? "" : ", ") + n;
+    ++t.counts[int(f.comparison.verdict)];
+    const std::string n = f.pair.frame ? std::to_string(*f.pair.frame) : std::string(unnumbered);
+    if (f.pair.b.empty()) t.only_a += (t.only_a.empty() ? "" : ", ") + n;
+    if (f.pair.a.empty()) t.only_b += (t.only_b.empty() ? "" : ", ") + n;
   }
+  return t;
+}
+
+std::string frame_counts(const CompareRun& run) {
+  const FrameTally tally = tally_frames(run, "?");
+  const auto& counts = tally.counts;
+  const std::string &only_a = tally.only_a, &only_b = tally.only_b;
   std::string out = format("%zu %s: %zu pass", run.frames.size(),
                            run.frames.size() == 1 ? "frame" : "frames", counts[0]);
   if (counts[1]) out += format(", %zu warning", counts[1]);

@@ -2,7 +2,9 @@
 // for sequences one line per frame and a summary.
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "regress/compare_run.h"
 
@@ -22,6 +24,15 @@ std::string single_text(const CompareRun& run);
 std::string sequence_header(const CompareRequest& request);
 std::string frame_line(const FrameResult& frame, const CompareThresholds& t);
 std::string sequence_summary(const CompareRun& run);
+
+// The frames of a run counted by verdict (indexed by int(Verdict)), and the
+// frames on one side only as a list "3, 7", a frame without a number written
+// `unnumbered`: what the text summary and the JSON both report.
+struct FrameTally {
+  std::size_t counts[5] = {};
+  std::string only_a, only_b;
+};
+FrameTally tally_frames(const CompareRun& run, std::string_view unnumbered);
 
 // "24 frames: 20 pass, 1 warning, 3 failing (frame 13 only in A)": also the
 // report's headline.
