@@ -11,17 +11,6 @@ namespace wingbeat::motion {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2 * std::numbers::pi;
-
-// Phase into [0, 2π); the piecewise functions are defined on one cycle.
-double wrap(double phi) {
-  // fmod is exact, so a phase already in [0, 2π) (pose's own) is returned as
-  // it would be, without the call.
-  if (phi >= 0 && phi < kTwoPi) return phi;
-  double p = std::fmod(phi, kTwoPi);
-  if (p < 0) p += kTwoPi;
-  return p >= kTwoPi ? 0.0 : p;
-}
 
 // A sine whose amplitude differs between the down- and up-stroke halves, the
 // shape shared by eqs. 4.2, 4.3 and 4.5; p in [0, 2π), sin_p its sine.
@@ -71,7 +60,7 @@ std::optional<Mode> parse_mode(std::string_view name) {
 
 // eq. 4.1, the trapezoid. (fix) the last piece's slope is +2/3, not −2/3.
 double level_arm1_flap(double phi) {
-  const double p = wrap(phi);
+  const double p = util::wrap_turn(phi);
   if (p < kPi / 2) return 0.0;
   if (p < kPi) return -(2.0 / 3.0) * p + kPi / 3.0;
   if (p < 3 * kPi / 2) return -kPi / 3.0;
@@ -79,21 +68,21 @@ double level_arm1_flap(double phi) {
 }
 
 double level_arm2_flap(double phi) {
-  const double p = wrap(phi);
+  const double p = util::wrap_turn(phi);
   return g_of(p, fast::sin(p));
 }
 double ascent_arm1_flap(double phi) {
   return level_arm2_flap(phi);
 }
 double ascent_arm2_flap(double phi) {
-  const double p = wrap(phi);
+  const double p = util::wrap_turn(phi);
   return h_of(p, fast::sin(p));
 }
 double descent_arm1_sweep(double phi) {
-  return arm1_flutter(fast::sin(wrap(phi)));
+  return arm1_flutter(fast::sin(util::wrap_turn(phi)));
 }
 double descent_arm2_sweep(double phi) {
-  const double p = wrap(phi);
+  const double p = util::wrap_turn(phi);
   return arm2_flutter(p, fast::sin(p));
 }
 
@@ -134,7 +123,7 @@ WingAngles wing_angles(Mode mode, double phi, double sin_phi, double cos_phi) {
 }
 
 WingAngles wing_angles(Mode mode, double phi) {
-  const double p = wrap(phi);
+  const double p = util::wrap_turn(phi);
   double s, c;
   fast::sincos(p, s, c);
   return wing_angles(mode, p, s, c);

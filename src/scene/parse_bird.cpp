@@ -7,6 +7,7 @@
 
 #include "motion/species.h"
 #include "scene/parse_parts.h"
+#include "util/angles.h"
 
 namespace wingbeat::scene::detail {
 namespace {
@@ -25,8 +26,7 @@ void read_in_place(const TableReader& t, motion::FlightDesc& bird) {
   bird.position = *t.vec3("position", Range::closed(-1e6, 1e6));
   bird.heading_rad = t.angle_deg("heading").value_or(0);  // angle_deg() gives radians
   if (const auto freeze = t.angle_deg("freeze_phase"))
-    bird.frozen_phase_rad = std::fmod(
-        std::fmod(*freeze, 2 * std::numbers::pi) + 2 * std::numbers::pi, 2 * std::numbers::pi);
+    bird.frozen_phase_rad = util::wrap_turn(*freeze);
 }
 
 constexpr std::array<std::string_view, 3> kCustomKeys = {"mass", "span", "aspect_ratio"};
@@ -172,8 +172,7 @@ void parse_birds(const std::string& file, const toml::node& node, SceneDesc& sce
     }
     bird.speed_mps = t.number("speed", Range::above_to(0, 1000)).value_or(0);
     const double phase = t.angle_deg("phase").value_or(0);
-    bird.phase_offset_rad = std::fmod(std::fmod(phase, 2 * std::numbers::pi) + 2 * std::numbers::pi,
-                                      2 * std::numbers::pi);
+    bird.phase_offset_rad = util::wrap_turn(phase);
     bird.frequency_hz = t.number("frequency", Range::above_to(0, 1000));
 
     BirdTiming time{kPaperSeconds, in_place ? t.pos("position") : route.pos,

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "scene/parse_parts.h"
+#include "util/angles.h"
 
 namespace wingbeat::scene::detail {
 namespace {
@@ -33,8 +34,7 @@ void parse_sun(const std::string& file, const toml::node* node, SunDesc& sun) {
   const TableReader t(file, expect_table(file, *node, "sun"), "sun", kSunKeys);
   sun.elevation_rad = t.angle_deg("elevation", Range::closed(-90, 90)).value_or(sun.elevation_rad);
   const double azimuth = t.angle_deg("azimuth").value_or(sun.azimuth_rad);
-  constexpr double kTurn = 2 * std::numbers::pi;
-  sun.azimuth_rad = std::fmod(std::fmod(azimuth, kTurn) + kTurn, kTurn);
+  sun.azimuth_rad = util::wrap_turn(azimuth);
   sun.angular_diameter_rad =
       t.angle_deg("angular_diameter", Range::closed(0, 45)).value_or(sun.angular_diameter_rad);
   sun.intensity = t.number("intensity", kIntensity).value_or(sun.intensity);
