@@ -97,6 +97,14 @@ TEST(MemoryEstimate, PreviewIsCountedAndNamedOnlyWhenThereIsOne) {
   EXPECT_NE(e.describe("png").find("+ preview 4.8 GiB"), std::string::npos) << e.describe("png");
 }
 
+TEST(MemoryEstimate, AFrameHeldByTheWriterThreadIsAnotherFilm) {
+  MemoryRequest r{1920, 1080, 1, "png"};
+  const std::uint64_t one = estimate_memory(r).film;
+  r.frames_in_writer = 1;  // render's writer thread: a frame encoding while the next renders
+  EXPECT_EQ(estimate_memory(r).film, 2 * one);
+  EXPECT_EQ(one, 1920ull * 1080 * 36);
+}
+
 TEST(CheckMemory, RefusesWithTheEstimateAndWhatIsAvailable) {
   const ScopedEnv limit("WINGBEAT_MEMORY_LIMIT_MB", "300");
   EXPECT_EQ(available_memory().bytes, 300ull << 20);

@@ -59,7 +59,7 @@ MemoryEstimate estimate_memory(const MemoryRequest& r) {
       std::uint64_t(std::max(r.width, 0)) * std::uint64_t(std::max(r.height, 0));
   MemoryEstimate e;
   // FrameImage: rgba 16 B + depth 4 B + normal 12 B + id 4 B per pixel.
-  e.film = px * 36;
+  e.film = px * 36 * std::uint64_t(1 + std::max(r.frames_in_writer, 0));
   e.encode = px * encode_bytes_per_pixel(r.format);
   // Libraries, Embree's device and one species' meshes (136 MiB measured),
   // then per bird its flight plan, instances and poses (20 KiB measured with
@@ -84,7 +84,7 @@ void check_memory(const MemoryRequest& request) {
 }
 
 void check_memory(int width, int height, int birds) {
-  check_memory(MemoryRequest{width, height, birds, "png", 0, 0, 0});
+  check_memory(MemoryRequest{width, height, birds, "png", 0, 0, 0, 0});
 }
 
 void check_output_folder(const std::string& path) {

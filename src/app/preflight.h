@@ -16,6 +16,9 @@ struct MemoryRequest {
   // own (smaller) size, until the GIF is written at the end. Leave 0 without one.
   int preview_frames = 0;
   int preview_width = 0, preview_height = 0;
+  // Frames held by the writer thread (waiting or being encoded) besides the
+  // one rendering; each is a whole film, and the one encoding its encoder copy.
+  int frames_in_writer = 0;
 };
 
 // The estimate, in bytes, part by part so the message can say what is large.

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <new>
 
 #include "app/cli_error.h"
@@ -16,8 +17,8 @@
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
 #include "frames/preview.h"
-#include "app/progress.h"
 #include "frames/write_error.h"
+#include "frames/write_queue.h"
 #include "render/renderer.h"
 #include "scene/output_pattern.h"
 
@@ -25,6 +26,9 @@ namespace wingbeat::app {
 namespace {
 
 constexpr int kPreviewWidth = 360;  // px: small enough to attach to a message
+// Rendered frames the writer thread holds: one, written while the next one
+// renders, is all the overlap needs while a write is shorter than a render.
+constexpr std::size_t kFramesInWriter = 1;
 
 struct RenderArgs {
   std::string scene;
@@ -104,6 +108,7 @@ RenderPlan plan_render(const RenderArgs& args) {
   memory.height = sc.render.height;
   memory.birds = static_cast<int>(sc.birds.size());
   memory.format = image::output_format(pattern).value_or("png");
+  memory.frames_in_writer = static_cast<int>(kFramesInWriter);
   plan.preview = plan_preview(args, sc, plan.frames, memory);
   check_memory(memory);
   check_output_folder(plan.paths.front());
@@ -132,10 +137,7 @@ bool keep_frame_on_disk(RenderPlan& plan, std::size_t i, image::Progress& progre
 }
 
 image::FrameImage render_one(render::Renderer& renderer, const scene::SceneDesc& sc, int frame,
-                             image::Progress& progress, render::FrameTiming& timing) {
-  const render::TileDone tiles = [&](int done, int total) {
-    progress.tiles_done(frame, done, total);
-  };
+                             const render::TileDone& tiles, render::FrameTiming& timing) {
   try {
     return renderer.render_frame(frame, timing, &interrupted(), &tiles);
   } catch (const std::bad_alloc&) {
@@ -169,31 +171,70 @@ int interrupted_exit(image::Progress& progress, const std::string& what, int wri
   return kInterrupted;
 }
 
-// The frame loop: kept, or rendered and written, one frame at a time.
-// Returns kOk, or kInterrupted when a signal stopped it.
+// Progress is told from the render threads (tiles) and the writer thread
+// (a frame written); one lock keeps its lines whole.
+struct SharedProgress {
+  image::Progress& progress;
+  std::mutex mutex;
+};
+
+image::FrameImage render_one(render::Renderer& renderer, const scene::SceneDesc& sc, int frame,
+                             SharedProgress& shared, render::FrameTiming& timing) {
+  const render::TileDone tiles = [&](int done, int total) {
+    const std::lock_guard lock(shared.mutex);
+    shared.progress.tiles_done(frame, done, total);
+  };
+  return render_one(renderer, sc, frame, tiles, timing);
+}
+
+// Frame i, rendered, handed to the writer thread: written (atomically, after
+// the frames before it), added to the preview, then reported.
+image::WriteQueue::Write write_later(RenderPlan& plan, std::size_t i, image::FrameImage img,
+                                     image::FrameMetadata meta, const image::WriteOptions& options,
+                                     const render::FrameTiming& timing, SharedProgress& shared,
+                                     RenderCounts& counts) {
+  auto frame = std::make_shared<image::FrameImage>(std::move(img));
+  return [&plan, i, frame, meta = std::move(meta), options, timing, &shared, &counts] {
+    write_one(plan.paths[i], *frame, meta, options);
+    ++counts.written;
+    if (plan.preview) plan.preview->add(*frame);
+    const std::lock_guard lock(shared.mutex);
+    shared.progress.frame_done(plan.frames[i], timing.update_seconds + timing.integrate.seconds,
+                               timing.integrate.rays, plan.paths[i]);
+  };
+}
+
+// The frame loop: kept, or rendered here and written by the writer thread
+// while the next frame renders. Returns kOk, or kInterrupted when a signal
+// stopped it; either way every frame rendered before is written whole.
 int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
                   RenderCounts& counts) {
   render::Renderer renderer(plan.scene, {}, plan.user_models);
   image::WriteOptions options;
   options.alpha = plan.scene.output.alpha;
+  SharedProgress shared{progress, {}};
+  image::WriteQueue writer(kFramesInWriter);
+  auto stop = [&](const std::string& what) {
+    writer.finish();  // the frames already rendered are written, whole
+    return interrupted_exit(progress, what, counts.written);
+  };
   for (std::size_t i = 0; i < plan.frames.size(); ++i) {
     const int frame = plan.frames[i];
-    if (interrupted())
-      return interrupted_exit(progress, "before frame " + std::to_string(frame), counts.written);
-    if (args.resume && keep_frame_on_disk(plan, i, progress, counts)) continue;
+    if (interrupted()) return stop("before frame " + std::to_string(frame));
+    if (args.resume) {
+      if (plan.preview) writer.finish();  // the preview takes frames in clip order, kept ones too
+      const std::lock_guard lock(shared.mutex);
+      if (keep_frame_on_disk(plan, i, progress, counts)) continue;
+    }
     render::FrameTiming timing;
-    const image::FrameImage img = render_one(renderer, plan.scene, frame, progress, timing);
-    if (interrupted())
-      return interrupted_exit(progress, "during frame " + std::to_string(frame) + " (not written)",
-                              counts.written);
-    write_one(plan.paths[i], img,
-              frame_metadata(plan.scene, frame, renderer.embree_version(), renderer.isa()),
-              options);
-    ++counts.written;
-    if (plan.preview) plan.preview->add(img);
-    progress.frame_done(frame, timing.update_seconds + timing.integrate.seconds,
-                        timing.integrate.rays, plan.paths[i]);
+    image::FrameImage img = render_one(renderer, plan.scene, frame, shared, timing);
+    if (interrupted()) return stop("during frame " + std::to_string(frame) + " (not written)");
+    writer.push(
+        write_later(plan, i, std::move(img),
+                    frame_metadata(plan.scene, frame, renderer.embree_version(), renderer.isa()),
+                    options, timing, shared, counts));
   }
+  writer.finish();
   progress.finish();
   return kOk;
 }

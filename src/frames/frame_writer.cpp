@@ -21,6 +21,9 @@
 namespace wingbeat::image {
 namespace {
 
+constexpr int kPngCompressionLevel = 1;  // zlib: 0 stores, 9 is smallest
+constexpr int kPngFilterNone = 0x08;     // libpng's PNG_FILTER_NONE
+
 [[noreturn]] void fail(const std::string& path, const std::string& why) {
   throw WriteError("cannot write " + path + ": " + why);
 }
@@ -158,7 +161,17 @@ Encoded encode_srgb(const FrameImage& image, bool alpha, OIIO::TypeDesc type,
 
 Encoded encode(const std::string& format, const FrameImage& image, const WriteOptions& options) {
   if (format == "exr") return encode_exr(image);
-  if (format == "png") return encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT8, quantize8);
+  if (format == "png") {
+    Encoded e = encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT8, quantize8);
+    // Chosen for speed (docs/performance.md has the table): on the default
+    // clip's frame, zlib level 1 without row filters takes 15 ms of one core
+    // for 448 kB where OIIO's default (level 6, adaptive filters) takes
+    // 117 ms for 410 kB. Rendered frames are smooth, so filtering rows
+    // gains little.
+    e.spec.attribute("png:compressionLevel", kPngCompressionLevel);
+    e.spec.attribute("png:filter", kPngFilterNone);
+    return e;
+  }
   if (format == "tif") {
     Encoded e = encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT16, quantize16);
     e.spec.attribute("compression", "zip");
