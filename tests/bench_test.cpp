@@ -42,8 +42,8 @@ std::string json_object(const std::string& json, const std::string& key) {
 std::string tiny_bench(const std::string& json_path, const std::string& extra) {
   return "bench " + source_path("scenes/fig5_1_natural.toml") +
          " --resolution 64x36 --spp 1 --flock " + source_path("scenes/flock.toml") +
-         " --flock-sizes 1,10 --repeat 1 --method-seconds 0.01 --motion-seconds 0.05 --quiet" +
-         " --json " + json_path + " " + extra;
+         " --flock-sizes 1,10 --repeat 1 --method-seconds 0.01 --motion-seconds 0.05" +
+         " --clip-frames 3 --quiet" + " --json " + json_path + " " + extra;
 }
 
 }  // namespace
@@ -53,13 +53,15 @@ TEST(Bench, RunsOnATinyCaseWithFinitePositiveNumbers) {
   const std::string json_path = (dir / "bench.json").string();
   const CommandRun r = run_wingbeat(tiny_bench(json_path, "--no-rss"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* row : {"Embree alone", "render efficiency", "update, flock of 1 / 10 birds",
+  for (const char* row : {"Embree alone", "render efficiency", "render efficiency, Embree on AVX2",
+                          "clip of 3 frames on disk", "update, flock of 1 / 10 birds",
                           "motion, one core", "thread scaling"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << " missing from\n" << r.output;
 
   const std::string json = read_text(json_path);
-  for (const char* key : {"embree_limit_mrays", "render_mrays", "render_efficiency",
-                          "motion_bird_frames_per_s", "thread_scaling", "frame_ms"}) {
+  for (const char* key :
+       {"embree_limit_mrays", "render_mrays", "render_efficiency", "motion_bird_frames_per_s",
+        "thread_scaling", "frame_ms", "render_efficiency_avx2", "clip_frame_ratio"}) {
     const double v = json_number(json, key);
     EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " = " << v << " in\n" << json;
   }

@@ -12,6 +12,7 @@
 #include <span>
 #include <string>
 
+#include "app/bench_perf.h"
 #include "app/bench_probes.h"
 #include "app/bench_result.h"
 #include "app/cli_error.h"
@@ -38,6 +39,7 @@ struct BenchArgs {
   int repeat = 2;
   double method_seconds = 0.25;
   double motion_seconds = 0.5;
+  int clip_frames = 12;
   bool quiet = false;
 };
 
@@ -209,6 +211,29 @@ void measure_frame(const BenchArgs& args, const BenchPlan& p, const Stage& stage
   all.image = {};
 }
 
+// Issue 15: the efficiency on AVX2 beside the machine's own ISA, and a clip
+// written to disk while it renders.
+void measure_isa_and_clip(const BenchArgs& args, const BenchPlan& p, const Stage& stage,
+                          const ScratchDir& scratch, BenchResult& r) {
+  constexpr const char* kIsa = "avx2";
+  if (r.machine.isa.rfind(kIsa, 0) == 0) {  // the frame above ran on AVX2 already
+    r.limit_avx2_mrays = r.limit.mrays;
+    r.render_avx2_mrays = r.render_mrays();
+  } else {
+    stage("Embree alone and the renderer again, Embree pinned to AVX2");
+    if (const auto e =
+            measure_isa_efficiency(p.scene, p.frame, kIsa, args.repeat, args.method_seconds)) {
+      r.limit_avx2_mrays = e->limit_mrays;
+      r.render_avx2_mrays = e->render_mrays;
+    }
+  }
+  stage(("a clip of " + std::to_string(args.clip_frames) + " frames written to disk").c_str());
+  const ClipRun clip = measure_clip(p.scene, p.frame, args.clip_frames, scratch.path);
+  r.clip_frames = clip.frames;
+  r.clip_wall_seconds = clip.wall_seconds;
+  r.clip_render_seconds = clip.render_seconds;
+}
+
 // The peak memory of a child process rendering the flock.
 void measure_rss(const BenchArgs& args, const BenchPlan& p, const Stage& stage,
                  const ScratchDir& scratch, BenchResult& r) {
@@ -251,6 +276,7 @@ int run_bench(const BenchArgs& args) {
   const BenchPlan p = check_bench(args);
   const ScratchDir scratch;
   measure_frame(args, p, stage, scratch, r);
+  measure_isa_and_clip(args, p, stage, scratch, r);
   stage("flock updates");
   r.flock_update_seconds = flock_update_seconds(p.flock, p.sizes);
   stage("motion alone, one core");
@@ -290,6 +316,10 @@ std::function<int()> add_bench_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--motion-seconds", args->motion_seconds, "least time spent posing birds")
       ->capture_default_str();
+  cmd->add_option("--clip-frames", args->clip_frames,
+                  "frames of the clip written to disk for clip_frame_ratio")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   return [args, cmd]() -> int { return cmd->parsed() ? run_bench(*args) : -1; };
 }

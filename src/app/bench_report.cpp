@@ -18,6 +18,7 @@ constexpr int kFlockTargetBirds = 1000;
 constexpr double kMotionTarget = 10e6;     // bird-frames per second, one core
 constexpr double kScalingPerThread = 0.9;  // 1.8 on 2 cores
 constexpr double kRssTargetMb = 1024;
+constexpr double kClipFrameRatioTarget = 1.05;  // issue 15: writing hides behind rendering
 
 double scaling_target(int threads) {
   return kScalingPerThread * threads;
@@ -83,11 +84,21 @@ void print_bench_table(const BenchResult& r, std::FILE* out) {
   row(out, "renderer, same frame", fmt("%.2f Mrays/s", r.render_mrays()));
   row(out, "render efficiency", fmt("%.3f", r.efficiency()), fmt(">= %.2g", kEfficiencyTarget),
       verdict(r.efficiency() >= kEfficiencyTarget));
+  if (const auto e = r.efficiency_avx2())
+    row(out, "render efficiency, Embree on AVX2",
+        fmt("%.3f", *e) + fmt(" (%.2f", *r.render_avx2_mrays) +
+            fmt(" / %.2f Mrays/s)", *r.limit_avx2_mrays),
+        fmt(">= %.2g", kEfficiencyTarget), verdict(*e >= kEfficiencyTarget));
+  else
+    row(out, "render efficiency, Embree on AVX2", "not measured (no AVX2)");
   row(out, "frame: update + integrate", fmt("%.1f ms", r.frame_seconds * 1e3));
   row(out, "  update: pose, transforms, commit",
       fmt("%.3f ms", r.update_seconds * 1e3) + fmt(" = %.3f %%", 100 * r.update_share()),
       fmt("<= %.0f %%", 100 * kUpdateShareTarget), verdict(r.update_share() <= kUpdateShareTarget));
   row(out, "  write (outside the frame)", fmt("%.1f ms", r.write_seconds * 1e3));
+  row(out, "clip of " + std::to_string(r.clip_frames) + " frames on disk, per frame",
+      fmt("%.3f x the render", r.clip_frame_ratio()), fmt("<= %.2f", kClipFrameRatioTarget),
+      verdict(r.clip_frame_ratio() <= kClipFrameRatioTarget));
   std::string sizes, times;
   for (const auto& [n, s] : r.flock_update_seconds) {
     sizes += (sizes.empty() ? "" : " / ") + std::to_string(n);
@@ -143,6 +154,15 @@ std::string bench_json(const BenchResult& r) {
                           ",\n    \"kinds\": {\n" + kinds + "\n    }\n  }");
   key("render_mrays", num(r.render_mrays()));
   key("render_efficiency", num(r.efficiency()));
+  const std::optional<double> eff_avx2 = r.efficiency_avx2();
+  key("render_efficiency_avx2", eff_avx2 ? num(*eff_avx2) : "null");
+  key("avx2", eff_avx2 ? "{\"embree_limit_mrays\": " + num(*r.limit_avx2_mrays) +
+                             ", \"render_mrays\": " + num(*r.render_avx2_mrays) + "}"
+                       : "null");
+  key("clip_frame_ratio", num(r.clip_frame_ratio()));
+  key("clip", "{\"frames\": " + std::to_string(r.clip_frames) +
+                  ", \"wall_ms\": " + num(r.clip_wall_seconds * 1e3) +
+                  ", \"render_ms\": " + num(r.clip_render_seconds * 1e3) + "}");
   key("frame_ms", num(r.frame_seconds * 1e3));
   key("integrate_ms", num(r.integrate_seconds * 1e3));
   key("write_ms", num(r.write_seconds * 1e3));
@@ -171,7 +191,10 @@ std::string bench_json(const BenchResult& r) {
       ", \"thread_scaling\": " +
       (r.threads > 1 ? (r.thread_scaling() >= scaling_target(r.threads) ? "true" : "false")
                      : "null") +
-      ", \"peak_rss\": " +
+      ", \"render_efficiency_avx2\": " +
+      (eff_avx2 ? (*eff_avx2 >= kEfficiencyTarget ? "true" : "false") : "null") +
+      ", \"clip_frame_ratio\": " +
+      (r.clip_frame_ratio() <= kClipFrameRatioTarget ? "true" : "false") + ", \"peak_rss\": " +
       (r.peak_rss_mb ? (*r.peak_rss_mb < kRssTargetMb ? "true" : "false") : "null") + "}";
   key("targets_met", targets, true);
   return j + "}\n";

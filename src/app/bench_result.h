@@ -39,6 +39,19 @@ struct BenchResult {
   std::string rss_command, rss_resolution;
   int rss_birds = 0;
 
+  // Issue 15 (app/bench_perf.h): the efficiency with Embree pinned to AVX2
+  // (nullopt on a CPU without it), and the clip written while it renders.
+  std::optional<double> limit_avx2_mrays, render_avx2_mrays;
+  int clip_frames = 0;
+  double clip_wall_seconds = 0, clip_render_seconds = 0;
+  std::optional<double> efficiency_avx2() const {
+    if (!limit_avx2_mrays || !render_avx2_mrays || *limit_avx2_mrays <= 0) return std::nullopt;
+    return *render_avx2_mrays / *limit_avx2_mrays;
+  }
+  double clip_frame_ratio() const {
+    return clip_render_seconds > 0 ? clip_wall_seconds / clip_render_seconds : 0;
+  }
+
   double render_mrays() const { return frame_seconds > 0 ? render_rays / frame_seconds * 1e-6 : 0; }
   double efficiency() const { return limit.mrays > 0 ? render_mrays() / limit.mrays : 0; }
   double update_share() const { return frame_seconds > 0 ? update_seconds / frame_seconds : 0; }
