@@ -38,6 +38,8 @@ endforeach()
 # the Release build, never skipped.
 set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web cli.gltf_blender_bird PROPERTIES
   LABELS real_tool TIMEOUT 1500)
+# tools/bench-vs-cycles.sh and tools/quality-vs-cycles.sh against Blender's Cycles (issues 15, 16).
+set_tests_properties(cli.vs_cycles PROPERTIES LABELS real_tool TIMEOUT 1500)
 add_subdirectory(references)
 
 # `wingbeat farm` on a real one-node Slurm (tools/slurm/cluster.sh): real_tool,
