@@ -232,7 +232,7 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
     }
 }
 
-TEST(Render, BatchedShadowRaysMatchTheScalarOnesToTheBit) {
+TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {
   scene::SceneDesc sc = side_view();
   sc.sun.angular_diameter_rad = 0.05;
   const render::Environment env = render::Environment::from(sc);
@@ -266,8 +266,16 @@ TEST(Render, BatchedShadowRaysMatchTheScalarOnesToTheBit) {
           render::Ray one_sun, one_sky;
           render::shadow_rays(env, lanes[first + i], samplers[first + i], ss[i], times[i], one_sun,
                               one_sky);
-          ASSERT_EQ(std::memcmp(&one_sun, &sun[i], sizeof(render::Ray)), 0) << first + i;
-          ASSERT_EQ(std::memcmp(&one_sky, &sky[i], sizeof(render::Ray)), 0) << first + i;
+          // Origins, times and extents to the bit; directions within a few
+          // float ulps, libmvec's sin and cos (render/vector_libm.h) being
+          // within 4 ulp where scalar libm is within 1.
+          for (const auto& [one, four] : {std::pair(one_sun, sun[i]), std::pair(one_sky, sky[i])}) {
+            ASSERT_EQ(std::memcmp(&one.org, &four.org, sizeof one.org), 0) << first + i;
+            ASSERT_EQ(one.time, four.time);
+            ASSERT_EQ(one.tnear, four.tnear);
+            ASSERT_EQ(one.tfar, four.tfar);
+            for (int c = 0; c < 3; ++c) ASSERT_NEAR(one.dir[c], four.dir[c], 1e-6f) << first + i;
+          }
         }
       }
 }

@@ -37,7 +37,10 @@ void tile_rays(const World& world, const ShutterCameras& cams, const Environment
           if (!visible_surface(env, prim[i], hits[i], lane)) continue;
           const PixelSampler sampler(st.seed, st.frame, static_cast<std::uint32_t>(x + i),
                                      static_cast<std::uint32_t>(y));
-          shadow_rays(env, lane, sampler, us, prim[i].time, sun, sky);
+          // The integrator's batched set-up (one lane), so that these are its rays to the bit.
+          const Lane* lanes[1] = {&lane};
+          const PixelSampler* samplers[1] = {&sampler};
+          shadow_rays4(env, lanes, samplers, &us, &prim[i].time, 1, &sun, &sky);
           out.sun.push_back(sun);
           out.sky.push_back(sky);
         }

@@ -19,6 +19,7 @@
 #include "render/part_ids.h"
 #include "render/sample_rays.h"
 #include "render/sampler.h"
+#include "render/vector_libm.h"
 
 namespace wingbeat::render {
 namespace {
@@ -66,11 +67,10 @@ void shade4(const Environment& env, const Lane* const* lane, const glm::vec3* wo
   const F4 lobe = spec * (shininess + 8) / (8 * kPi);
   const F4 cos_h = max_of(zero, (nx * hx + ny * hy) + nz * hz);
   bool lit[4];
-  F4 power = zero;
-  for (int i = 0; i < n; ++i) {
-    lit[i] = !sun_blocked[i] && cos_sun[i] > 0;
-    if (lit[i]) power[i] = std::pow(cos_h[i], shininess[i]);
-  }
+  // pow for all four lanes at once (render/vector_libm.h); unlit lanes are
+  // not read. cos_h >= 0 and shininess > -2 keep every lane finite.
+  const F4 power = pow4(cos_h, shininess);
+  for (int i = 0; i < n; ++i) lit[i] = !sun_blocked[i] && cos_sun[i] > 0;
   const F4 sp = lobe * power;
   const glm::vec3& e = env.sun_irradiance;
   const F4 tx = ((ax / kPi + sp) * e.x) * cos_sun, ty = ((ay / kPi + sp) * e.y) * cos_sun,

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numbers>
 
+#include "render/vector_libm.h"
+
 namespace wingbeat::render {
 namespace {
 
@@ -157,11 +159,7 @@ void shadow_rays4(const Environment& env, const Lane* const* lane,
   const F4 cos_t = 1.0f - u1x * (1.0f - env.sun_cos_radius);
   const F4 sin_t = sqrt_ps(max_of(zero, 1.0f - cos_t * cos_t));
   const F4 phi1 = kTwoPi * u1y, phi2 = kTwoPi * u2y;
-  F4 c1, s1, c2, s2;
-  for (int l = 0; l < 4; ++l) {
-    c1[l] = std::cos(phi1[l]), s1[l] = std::sin(phi1[l]);
-    c2[l] = std::cos(phi2[l]), s2[l] = std::sin(phi2[l]);
-  }
+  const F4 c1 = cos4(phi1), s1 = sin4(phi1), c2 = cos4(phi2), s2 = sin4(phi2);
   const glm::vec3 &sd = env.sun_direction, &st = env.sun_tangent, &sb = env.sun_bitangent;
   F4 sx = sd.x * cos_t + (st.x * c1 + sb.x * s1) * sin_t;
   F4 sy = sd.y * cos_t + (st.y * c1 + sb.y * s1) * sin_t;
