@@ -86,8 +86,7 @@ void print_bench_table(const BenchResult& r, std::FILE* out) {
       verdict(r.efficiency() >= kEfficiencyTarget));
   if (const auto e = r.efficiency_avx2())
     row(out, "render efficiency, Embree on AVX2",
-        fmt("%.3f", *e) + fmt(" (%.2f", *r.render_avx2_mrays) +
-            fmt(" / %.2f Mrays/s)", *r.limit_avx2_mrays),
+        fmt("%.3f", *e) + fmt(" (%.2f", *r.render_avx2_mrays) + fmt("/%.2f)", *r.limit_avx2_mrays),
         fmt(">= %.2g", kEfficiencyTarget), verdict(*e >= kEfficiencyTarget));
   else
     row(out, "render efficiency, Embree on AVX2", "not measured (no AVX2)");
