@@ -45,8 +45,9 @@ scene_with "$work/m1.toml" "$work/mask.toml" ground kind '"none"'  # the birds a
   die "wingbeat export failed"
 
 echo "wingbeat, shutter closed..." >&2
-wb_closed=$(wingbeat_seconds "$work/closed.toml" "$frame" "$w" "$h" "$spp" "$threads" "$repeat" "$work/wb.png")
-wb_blur=$(wingbeat_seconds "$work/blur.toml" "$frame" "$w" "$h" "$spp" "$threads" "$repeat" "$work/wb_blur.png")
+read -r wb_closed wb_closed_cpu < <(wingbeat_seconds "$work/closed.toml" "$frame" "$w" "$h" "$spp" "$threads" "$repeat" "$work/wb.png")
+read -r wb_blur wb_blur_cpu < <(wingbeat_seconds "$work/blur.toml" "$frame" "$w" "$h" "$spp" "$threads" "$repeat" "$work/wb_blur.png")
+[[ -n $wb_closed && -n $wb_blur ]] || die "no wingbeat times"
 "$bin" render "$work/mask.toml" --frames "$frame" --resolution "${w}x$h" --spp 16 --quiet \
   --out "$work/wb_mask.####.png" || die "wingbeat mask render failed"
 wb_mask=$(printf '%s/wb_mask.%04d.png' "$work" "$frame")
@@ -60,18 +61,23 @@ cy_blur=$(cycles_run "$work/cycles_blur.log" "${common[@]}" --shutter "$shutter"
 
 mkdir -p "$(dirname "$json")"
 python3 - "$json" "$scene" "$frame" "$w" "$h" "$spp" "$threads" "$shutter" \
-  "$wb_closed" "$wb_blur" "$cy_closed" "$cy_blur" <<'EOF'
+  "$wb_closed" "$wb_blur" "$cy_closed" "$cy_blur" "$wb_closed_cpu" "$wb_blur_cpu" <<'EOF'
 import json, math, os, sys
-path, scene, frame, w, h, spp, threads, shutter, wb_c, wb_b, cy_c, cy_b = sys.argv[1:]
+(path, scene, frame, w, h, spp, threads, shutter, wb_c, wb_b, cy_c, cy_b, wb_c_cpu,
+ wb_b_cpu) = sys.argv[1:]
 cy_c, cy_b = json.loads(cy_c), json.loads(cy_b)
-wb_c, wb_b = float(wb_c), float(wb_b)
+wb_c, wb_b, wb_c_cpu, wb_b_cpu = float(wb_c), float(wb_b), float(wb_c_cpu), float(wb_b_cpu)
+def pair(wb, wb_cpu, cy):
+    # cpu: Cycles' render call against wingbeat's whole process (an upper
+    # bound for it), steadier than wall seconds on a shared machine.
+    return {"wingbeat_s": wb, "cycles_s": cy["seconds"], "ratio": cy["seconds"] / wb,
+            "wingbeat_process_cpu_s": wb_cpu, "cycles_cpu_s": cy["cpu_seconds"],
+            "cpu_ratio": cy["cpu_seconds"] / wb_cpu}
 r = {
     "scene": scene, "frame": int(frame), "resolution": [int(w), int(h)], "spp": int(spp),
     "threads": int(threads), "blender": cy_c["blender"],
-    "shutter_closed": {"wingbeat_s": wb_c, "cycles_s": cy_c["seconds"],
-                       "ratio": cy_c["seconds"] / wb_c},
-    "motion_blur": {"shutter": float(shutter), "wingbeat_s": wb_b, "cycles_s": cy_b["seconds"],
-                    "ratio": cy_b["seconds"] / wb_b},
+    "shutter_closed": pair(wb_c, wb_c_cpu, cy_c),
+    "motion_blur": dict(shutter=float(shutter), **pair(wb_b, wb_b_cpu, cy_b)),
     "silhouette_iou": cy_c["iou"],
     "silhouette_pixels": {"cycles": cy_c["mask_pixels"][0], "wingbeat": cy_c["mask_pixels"][1]},
     "load_average": os.getloadavg()[0],
@@ -86,8 +92,8 @@ os.replace(tmp, path)
 c, b = r["shutter_closed"], r["motion_blur"]
 print(f"frame {frame} of {scene} at {w}x{h}, {spp} spp, {threads} threads, Blender {r['blender']}")
 print(f"shutter closed: wingbeat {c['wingbeat_s']:.3f} s, Cycles {c['cycles_s']:.3f} s: "
-      f"{c['ratio']:.1f}x (target >= 10x)")
+      f"{c['ratio']:.1f}x (target >= 10x); CPU {c['cpu_ratio']:.1f}x")
 print(f"motion blur {shutter}: wingbeat {b['wingbeat_s']:.3f} s, Cycles {b['cycles_s']:.3f} s: "
-      f"{b['ratio']:.1f}x")
+      f"{b['ratio']:.1f}x; CPU {b['cpu_ratio']:.1f}x")
 print(f"bird silhouette IoU {r['silhouette_iou']:.4f} (>= 0.95: the same frame); wrote {path}")
 EOF

@@ -30,19 +30,23 @@ scene_with() {
 
 # The frame's seconds as wingbeat's progress log reports it (update +
 # integrate; not the file write, as Cycles' render call is timed without
-# its write): the fastest of `repeat` runs. wingbeat_seconds SCENE FRAME
-# W H SPP THREADS REPEAT OUT.png
+# its write), the fastest of `repeat` runs, and that run's CPU seconds (user
+# + system of the whole process: loading and writing too, so an upper bound).
+# wingbeat_seconds SCENE FRAME W H SPP THREADS REPEAT OUT.png → "SECONDS CPU"
 wingbeat_seconds() {
-  local scene=$1 frame=$2 w=$3 h=$4 spp=$5 threads=$6 repeat=$7 out=$8 best="" s k
+  local scene=$1 frame=$2 w=$3 h=$4 spp=$5 threads=$6 repeat=$7 out=$8 best="" cpu="" s c k
   for ((k = 0; k < repeat; k++)); do
-    s=$("$bin" render "$scene" --frames "$frame" --resolution "${w}x$h" --spp "$spp" \
-      --threads "$threads" --out "${out%.png}.####.png" 2>&1 >/dev/null |
-      sed -n -E 's/^frame [0-9]+ \([0-9]+\/[0-9]+\) .* ([0-9.]+) s [0-9.]+ Mrays\/s$/\1/p')
-    [[ -n $s ]] || die "wingbeat render of $scene printed no frame time"
-    best=$(python3 -c "print(min(float('$s'), float('${best:-inf}')))")
+    s=$( { TIMEFORMAT='cpu %U %S'; time "$bin" render "$scene" --frames "$frame" \
+      --resolution "${w}x$h" --spp "$spp" --threads "$threads" --out "${out%.png}.####.png" \
+      2>&1 >/dev/null; } 2>&1)
+    c=$(sed -n 's/^cpu \([0-9.]*\) \([0-9.]*\)$/\1 \2/p' <<<"$s")
+    s=$(sed -n -E 's/^frame [0-9]+ \([0-9]+\/[0-9]+\) .* ([0-9.]+) s [0-9.]+ Mrays\/s$/\1/p' <<<"$s")
+    [[ -n $s && -n $c ]] || die "wingbeat render of $scene printed no frame time"
+    read -r best cpu < <(python3 -c "import sys; s, u, y, b, c = sys.argv[1:]; s = float(s)
+print(*((s, float(u) + float(y)) if s < float(b) else (b, c)))" "$s" $c "${best:-inf}" "${cpu:-inf}")
   done
   mv "$(printf '%s.%04d.png' "${out%.png}" "$frame")" "$out"
-  echo "$best"
+  echo "$best $cpu"
 }
 
 # cycles_run LOGFILE ARGS...: wingbeat_scene.py in Blender; prints its JSON.

@@ -10,7 +10,7 @@
 # renders it. Prints one line
 #   cycles: {"seconds": ..., "spp": ..., "iou": ...}
 # seconds: the fastest of --repeat calls of bpy.ops.render.render (scene sync,
-# BVH build, render; not the file write). --out saves the last render as
+# BVH build, render; not the file write); cpu_seconds: that call's CPU time. --out saves the last render as
 # 8-bit sRGB PNG or float linear EXR; --mask renders the birds alone (ground hidden, transparent
 # film) and saves their coverage as the PNG's alpha; --mask-of compares that
 # mask with another one (wingbeat's) and prints their IoU (alpha >= 0.5).
@@ -192,12 +192,15 @@ def settings(scene, a, spp, shutter):
 
 
 def timed_render(repeat):
-    best = math.inf
+    """The fastest render call's wall seconds, and its CPU seconds (all threads)."""
+    best, cpu = math.inf, math.inf
     for _ in range(max(1, repeat)):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         bpy.ops.render.render()
-        best = min(best, time.perf_counter() - t0)
-    return best
+        wall = time.perf_counter() - t0
+        if wall < best:
+            best, cpu = wall, time.process_time() - c0
+    return best, cpu
 
 
 def save_render(path, rgba):
@@ -261,8 +264,8 @@ def main():
 
     spp = a.spp
     settings(scene, a, spp, a.shutter)
-    seconds = timed_render(a.repeat)
-    result = {"seconds": seconds, "spp": spp, "width": a.width, "height": a.height,
+    seconds, cpu_seconds = timed_render(a.repeat)
+    result = {"seconds": seconds, "cpu_seconds": cpu_seconds, "spp": spp, "width": a.width, "height": a.height,
               "threads": a.threads, "shutter": a.shutter, "blender": bpy.app.version_string}
     if a.out:
         save_render(a.out, rgba=False)
