@@ -120,7 +120,10 @@ endforeach()
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/gltf/three_sources.cpp PROPERTIES
   COMPILE_DEFINITIONS "WINGBEAT_THREE_DIR=\"${WINGBEAT_THREE_DIR}\""
   OBJECT_DEPENDS "${_three_files}")
-wingbeat_module(render MODULES geometry scene frames LIBS embree TBB::tbb Threads::Threads)
+# Cryptomatte's MurmurHash3_x86_32 (Debian's libmurmurhash-dev).
+find_library(MURMURHASH_LIBRARY murmurhash REQUIRED)
+wingbeat_module(render MODULES geometry scene frames LIBS embree TBB::tbb Threads::Threads
+                ${MURMURHASH_LIBRARY})
 wingbeat_module(app MODULES render scene regress figure frames gltf LIBS CLI11::CLI11)
 
 add_executable(wingbeat src/main.cpp)

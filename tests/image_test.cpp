@@ -287,11 +287,11 @@ TEST(WriteFrame, ExrChannelsAreNamedTypedAndZipped) {
   auto in = OIIO::ImageInput::open(path);
   ASSERT_TRUE(in) << OIIO::geterror();
   const OIIO::ImageSpec& spec = in->spec();
-  for (const char* name : {"R", "G", "B", "A", "Z", "N.x", "N.y", "N.z", "id"})
+  for (const char* name : {"R", "G", "B", "A", "Z", "Normal.X", "Normal.Y", "Normal.Z", "id"})
     EXPECT_GE(spec.channelindex(name), 0) << name;
   EXPECT_EQ(spec.nchannels, 9);
   EXPECT_EQ(spec.channelformat(spec.channelindex("R")), OIIO::TypeDesc::HALF);
-  EXPECT_EQ(spec.channelformat(spec.channelindex("N.y")), OIIO::TypeDesc::HALF);
+  EXPECT_EQ(spec.channelformat(spec.channelindex("Normal.Y")), OIIO::TypeDesc::HALF);
   EXPECT_EQ(spec.channelformat(spec.channelindex("Z")), OIIO::TypeDesc::FLOAT);
   EXPECT_EQ(spec.channelformat(spec.channelindex("id")), OIIO::TypeDesc::FLOAT);
   EXPECT_EQ(spec.get_string_attribute("compression"), "zip");

@@ -84,6 +84,8 @@ std::string pixel_hash(const scene::SceneDesc& sc) {
   mix(static_cast<std::uint64_t>(sc.render.spp));
   mix(sc.render.seed);
   mix(sc.output.alpha ? 1 : 0);
+  // --cryptomatte-levels (the passes themselves are in the file's hash).
+  if (sc.render.passes.cryptomatte) mix(static_cast<std::uint64_t>(sc.render.cryptomatte_levels));
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;

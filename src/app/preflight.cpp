@@ -61,6 +61,16 @@ MemoryEstimate estimate_memory(const MemoryRequest& r) {
   // FrameImage: rgba 16 B + depth 4 B + normal 12 B + id 4 B per pixel.
   e.film = px * 36;
   e.encode = px * encode_bytes_per_pixel(r.format);
+  // Cryptomatte: while rendering, per pixel and rank a (key, coverage) pair of
+  // 8 B for objects and for materials; in the frame, 2 × 8 B per rank; in an
+  // EXR, 4 float channels per two ranks and type, 8 B each (the interleaved
+  // copy and the compressed bytes, as the 64 B above for 9 channels).
+  const std::uint64_t ranks = std::uint64_t(std::max(r.cryptomatte_levels, 0));
+  const std::uint64_t crypto_channels = 2 * 4 * ((ranks + 1) / 2);
+  e.film += px * (16 * ranks + 16 * ranks);
+  // Vector: the nearest surface per pixel (28 B) and 4 floats of motion.
+  if (r.vector) e.film += px * (28 + 16);
+  if (r.format == "exr") e.encode += px * 8 * (crypto_channels + (r.vector ? 4 : 0));
   // Libraries, Embree's device and one species' meshes (136 MiB measured),
   // then per bird its flight plan, instances and poses (20 KiB measured with
   // 20,000 birds at 5 time steps).

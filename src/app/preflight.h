@@ -16,11 +16,15 @@ struct MemoryRequest {
   // own (smaller) size, until the GIF is written at the end. Leave 0 without one.
   int preview_frames = 0;
   int preview_width = 0, preview_height = 0;
+  // The compositing passes ([render] passes): each adds to the film and, in
+  // an EXR, to the encoding.
+  int cryptomatte_levels = 0;  // 0 without the cryptomatte pass
+  bool vector = false;
 };
 
 // The estimate, in bytes, part by part so the message can say what is large.
 struct MemoryEstimate {
-  std::uint64_t film = 0;     // linear RGBA + depth + normal + id, as floats
+  std::uint64_t film = 0;     // linear RGBA + depth + normal + id, as floats; compositing films
   std::uint64_t encode = 0;   // the encoder's copy and the file's bytes in memory
   std::uint64_t scene = 0;    // meshes, Embree, per-bird poses, libraries
   std::uint64_t preview = 0;  // the preview's frames (0 without --preview)

@@ -13,11 +13,13 @@
 #include "app/signals.h"
 #include "app/stale_temps.h"
 #include "app/user_birds.h"
+#include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
 #include "frames/preview.h"
-#include "app/progress.h"
 #include "frames/write_error.h"
+#include "render/camera_track.h"
+#include "render/compositing_passes.h"
 #include "render/renderer.h"
 #include "scene/output_pattern.h"
 
@@ -34,6 +36,8 @@ struct RenderArgs {
   std::optional<std::string> preview;  // .gif or .mp4 of the clip
   bool resume = false;
   bool quiet = false;
+  std::optional<int> cryptomatte_levels;
+  std::optional<std::string> camera_track;  // a Nuke .chan file of the clip's camera
 };
 
 // Everything a render needs, settled before its first frame.
@@ -85,6 +89,17 @@ RenderPlan plan_render(const RenderArgs& args) {
   plan.scene = load_scene_or_throw(args.scene);
   scene::SceneDesc& sc = plan.scene;
   args.quality.apply(sc);
+  if (args.cryptomatte_levels) {
+    if (*args.cryptomatte_levels < 1 || *args.cryptomatte_levels > 16)
+      throw UsageError("--cryptomatte-levels: expected 1-16, got " +
+                       std::to_string(*args.cryptomatte_levels));
+    sc.render.cryptomatte_levels = *args.cryptomatte_levels;
+  }
+  if (args.camera_track) {
+    if (!args.camera_track->ends_with(".chan"))
+      throw UsageError("--camera-track: expected a .chan file, got '" + *args.camera_track + "'");
+    check_output_folder(*args.camera_track);
+  }
   plan.user_models = load_user_birds(sc);
   if (args.out) {
     if (!image::output_format(*args.out))
@@ -104,6 +119,10 @@ RenderPlan plan_render(const RenderArgs& args) {
   memory.height = sc.render.height;
   memory.birds = static_cast<int>(sc.birds.size());
   memory.format = image::output_format(pattern).value_or("png");
+  if (memory.format == "exr") {
+    memory.cryptomatte_levels = sc.render.passes.cryptomatte ? sc.render.cryptomatte_levels : 0;
+    memory.vector = sc.render.passes.vector;
+  }
   plan.preview = plan_preview(args, sc, plan.frames, memory);
   check_memory(memory);
   check_output_folder(plan.paths.front());
@@ -169,11 +188,24 @@ int interrupted_exit(image::Progress& progress, const std::string& what, int wri
   return kInterrupted;
 }
 
+// --camera-track: the clip's camera, every frame, as a Nuke .chan file.
+void write_camera_track(const std::string& path, const render::Renderer& renderer) {
+  const std::string text = render::chan_track(renderer);
+  try {
+    image::write_file_atomically(
+        path, {reinterpret_cast<const unsigned char*>(text.data()), text.size()});
+  } catch (const std::exception& e) {
+    throw RunError(std::string("--camera-track: ") + e.what());
+  }
+}
+
 // The frame loop: kept, or rendered and written, one frame at a time.
 // Returns kOk, or kInterrupted when a signal stopped it.
 int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
                   RenderCounts& counts) {
   render::Renderer renderer(plan.scene, {}, plan.user_models);
+  if (args.camera_track) write_camera_track(*args.camera_track, renderer);
+  const bool exr = image::output_format(plan.paths.front()) == std::optional<std::string>("exr");
   image::WriteOptions options;
   options.alpha = plan.scene.output.alpha;
   for (std::size_t i = 0; i < plan.frames.size(); ++i) {
@@ -186,9 +218,10 @@ int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& pro
     if (interrupted())
       return interrupted_exit(progress, "during frame " + std::to_string(frame) + " (not written)",
                               counts.written);
-    write_one(plan.paths[i], img,
-              frame_metadata(plan.scene, frame, renderer.embree_version(), renderer.isa()),
-              options);
+    image::FrameMetadata meta =
+        frame_metadata(plan.scene, frame, renderer.embree_version(), renderer.isa());
+    if (exr) meta.camera = render::camera_header(renderer.camera_for_frame(frame));
+    write_one(plan.paths[i], img, meta, options);
     ++counts.written;
     if (plan.preview) plan.preview->add(img);
     progress.frame_done(frame, timing.update_seconds + timing.integrate.seconds,
@@ -255,6 +288,13 @@ std::function<int()> add_render_command(CLI::App& app) {
                 "skip frames that are on disk, read back whole and were made from the same "
                 "scene at the same resolution, spp and seed");
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
+  cmd->add_option(
+      "--cryptomatte-levels", args->cryptomatte_levels,
+      "Cryptomatte ranks per type (1-16, default 6), with passes = [..., \"cryptomatte\"]");
+  cmd->add_option(
+      "--camera-track", args->camera_track,
+      "also write the clip's camera as a Nuke .chan file (frame, translate, rotate ZXY, "
+      "vertical field of view)");
   cmd->add_option(
       "--preview", args->preview,
       "also write the clip as an animated .gif (or .mp4 with ffmpeg), at most 360 px wide");

@@ -2,6 +2,7 @@
 // can be traced back to its scene, sample count, seed and Embree build.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,6 +11,17 @@
 #include <vector>
 
 namespace wingbeat::image {
+
+// The camera a frame was seen through, for the EXR header (OpenEXR's
+// standard worldToCamera and worldToNDC attributes; matrices row-major for
+// row vectors, p' = p · M, as Imath's M44f).
+struct CameraHeader {
+  std::array<float, 16> world_to_camera{};
+  std::array<float, 16> world_to_ndc{};
+  float focal_mm = 0;
+  float aperture_mm[2] = {0, 0};  // film back, horizontal and vertical
+  float clip[2] = {0, 0};         // near and far, metres
+};
 
 // Empty or unset fields are not written. `Software` ("wingbeat <version>") is
 // always written.
@@ -22,6 +34,7 @@ struct FrameMetadata {
   std::string embree_isa;             // wingbeat:embree_isa
   // The scene and every flag that changes a pixel, hashed (app/frame_check.h).
   std::string scene_hash;  // wingbeat:scene_hash
+  std::optional<CameraHeader> camera;  // EXR only
   // Read back only: the `Software` attribute every frame gets.
   std::string software;
 };

@@ -105,7 +105,11 @@ FrameImage read_frame(const std::string& path) {
     image.depth.resize(n);
     for (std::size_t i = 0; i < n; ++i) image.depth[i] = pixels[i * nc + std::size_t(z)];
   }
-  const int nx = channel(spec, "N.x"), ny = channel(spec, "N.y"), nz = channel(spec, "N.z");
+  // Normal.X/Y/Z since issue 17; N.x/y/z in frames written before.
+  int nx = channel(spec, "Normal.X"), ny = channel(spec, "Normal.Y"),
+      nz = channel(spec, "Normal.Z");
+  if (nx < 0 || ny < 0 || nz < 0)
+    nx = channel(spec, "N.x"), ny = channel(spec, "N.y"), nz = channel(spec, "N.z");
   if (nx >= 0 && ny >= 0 && nz >= 0) {
     image.normal.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

@@ -20,9 +20,9 @@ struct ReadError : std::runtime_error {
 bool frame_is_complete(const std::string& path);
 
 // The frame as the film had it: linear, premultiplied alpha. Channels are
-// found by name (OIIO may reorder them): R G B A, Z, N.x N.y N.z, id; missing
-// AOVs stay empty, a missing A reads as opaque. 8- and 16-bit files are taken
-// to be sRGB with unassociated alpha, as write_frame makes them.
+// found by name (OIIO may reorder them): R G B A, Z, Normal.X/Y/Z (or the older N.x/y/z), id;
+// missing AOVs stay empty, a missing A reads as opaque. 8- and 16-bit files are taken to be sRGB
+// with unassociated alpha, as write_frame makes them.
 FrameImage read_frame(const std::string& path);
 
 // The wingbeat attributes write_frame recorded (unset where absent).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -49,10 +50,38 @@ void check_sizes(const std::string& path, const FrameImage& image) {
   check_aov("depth", image.depth.size());
   check_aov("normal", image.normal.size());
   check_aov("id", image.id.size());
+  if (!image.motion.empty() && image.motion.size() != 4 * n)
+    bad("motion holds " + std::to_string(image.motion.size()) + " values, expected " +
+        std::to_string(4 * n));
+  for (const CryptomatteLayer& c : image.cryptomatte)
+    if (c.ranks < 1 || c.values.size() != 2 * std::size_t(c.ranks) * n)
+      bad(c.name + " holds " + std::to_string(c.values.size()) + " values for " +
+          std::to_string(c.ranks) + " ranks");
+}
+
+// The camera as OpenEXR's standard attributes (m44f) and wingbeat's own.
+void add_camera(OIIO::ImageSpec& spec, const CameraHeader& c) {
+  spec.attribute("worldToCamera", OIIO::TypeMatrix44, c.world_to_camera.data());
+  spec.attribute("worldToNDC", OIIO::TypeMatrix44, c.world_to_ndc.data());
+  spec.attribute("wingbeat:focal_mm", c.focal_mm);
+  spec.attribute("wingbeat:aperture_mm", OIIO::TypeFloat2, c.aperture_mm);
+  spec.attribute("wingbeat:clip", OIIO::TypeFloat2, c.clip);
+}
+
+// The metadata every Cryptomatte type needs (spec 1.2.0, "Metadata").
+void add_cryptomatte(OIIO::ImageSpec& spec, const std::vector<CryptomatteLayer>& layers) {
+  for (const CryptomatteLayer& c : layers) {
+    const std::string prefix = "cryptomatte/" + c.key + "/";
+    spec.attribute(prefix + "name", c.name);
+    spec.attribute(prefix + "hash", "MurmurHash3_32");
+    spec.attribute(prefix + "conversion", "uint32_to_float32");
+    spec.attribute(prefix + "manifest", c.manifest);
+  }
 }
 
 void add_metadata(OIIO::ImageSpec& spec, const std::string& format, const FrameMetadata& m) {
   spec.attribute("Software", "wingbeat " WINGBEAT_VERSION);
+  if (format == "exr" && m.camera) add_camera(spec, *m.camera);
   const auto fields = metadata_fields(m);
   for (const auto& [name, text] : fields) {
     // EXR keeps typed integers, which exrheader and Nuke show as numbers.
@@ -100,13 +129,35 @@ Encoded encode_exr(const FrameImage& image) {
     formats.push_back(OIIO::TypeDesc::FLOAT);  // half would band distances past 2048
   }
   if (has_n) {
-    for (const char* c : {"N.x", "N.y", "N.z"}) names.push_back(c);
+    // Blender's pass name and axes (its multilayer reader makes "Normal" a
+    // pass of X Y Z); Nuke shows the layer as Normal.X/Y/Z. docs/compositing.md
+    for (const char* c : {"Normal.X", "Normal.Y", "Normal.Z"}) names.push_back(c);
     formats.insert(formats.end(), 3, OIIO::TypeDesc::HALF);
   }
   if (has_id) {
     names.push_back("id");
     formats.push_back(OIIO::TypeDesc::FLOAT);  // ids must stay exact integers
   }
+  const bool has_motion = !image.motion.empty();
+  if (has_motion) {
+    // Nuke's reserved motion channels (its VectorBlur reads them as they are).
+    for (const char* c : {"forward.u", "forward.v", "backward.u", "backward.v"}) names.push_back(c);
+    formats.insert(formats.end(), 4, OIIO::TypeDesc::FLOAT);
+  }
+  // Cryptomatte: <name>00.R = ID rank 0, .G its coverage, .B ID rank 1, .A
+  // its coverage, <name>01 ranks 2 and 3, ...; 32-bit floats (the IDs are
+  // hash bits).
+  std::size_t crypto_channels = 0;
+  for (const CryptomatteLayer& c : image.cryptomatte) {
+    const int layers = (c.ranks + 1) / 2;
+    for (int l = 0; l < layers; ++l) {
+      char index[16];
+      std::snprintf(index, sizeof index, "%02d", l);
+      for (const char* rgba : {".R", ".G", ".B", ".A"}) names.push_back(c.name + index + rgba);
+    }
+    crypto_channels += 4 * std::size_t(layers);
+  }
+  formats.insert(formats.end(), crypto_channels, OIIO::TypeDesc::FLOAT);
 
   Encoded e;
   e.spec = OIIO::ImageSpec(image.width, image.height, int(names.size()), OIIO::TypeDesc::HALF);
@@ -124,7 +175,16 @@ Encoded encode_exr(const FrameImage& image) {
     if (has_n)
       for (int c = 0; c < 3; ++c) e.push(image.normal[i][c]);
     if (has_id) e.push(image.id[i]);
+    if (has_motion)
+      for (int c = 0; c < 4; ++c) e.push(image.motion[4 * i + std::size_t(c)]);
+    for (const CryptomatteLayer& c : image.cryptomatte) {
+      const std::size_t per = 2 * std::size_t(c.ranks);
+      const float* v = &c.values[i * per];
+      for (std::size_t k = 0; k < per; ++k) e.push(v[k]);
+      if (c.ranks % 2) e.push(0.0f), e.push(0.0f);  // the last layer's unused rank
+    }
   }
+  add_cryptomatte(e.spec, image.cryptomatte);
   return e;
 }
 

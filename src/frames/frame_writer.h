@@ -16,7 +16,7 @@ struct WriteOptions {
 };
 
 // By extension (case-insensitive):
-//   .exr         half R G B A, float Z, half N.x N.y N.z, float id (the AOVs
+//   .exr         half R G B A, float Z, half Normal.X Normal.Y Normal.Z, float id (the AOVs
 //                that are present), ZIP compression, linear premultiplied;
 //   .png         8-bit sRGB, alpha un-premultiplied;
 //   .tif .tiff   16-bit sRGB, alpha un-premultiplied, deflate compression;

@@ -16,7 +16,7 @@ struct StoredImage {
   std::string path;
   // Float pixels, the file's channels in the file's order, origin (0, 0).
   OIIO::ImageBuf pixels;
-  std::vector<std::string> channels;  // as OIIO names them: R G B A, Z, N.x …
+  std::vector<std::string> channels;  // as OIIO names them: R G B A, Z, Normal.X …
   int x = 0, y = 0;                   // the data window's origin in the file
   bool linear = false;                // float or half data (EXR); else display-encoded
 

@@ -259,6 +259,31 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
   }
 }
 
+// Each pixel's samples as the compositing passes see them (Cryptomatte,
+// motion vectors): what each primary ray hit, and where, at which time.
+void store_compositing(const RowSpan& row, const RowWork& w, CompositingFilm& film) {
+  std::vector<CompositingSample> samples(static_cast<size_t>(row.spp));
+  for (int x = row.x0; x < row.x_end; x += kLanes) {
+    const int count = std::min(kLanes, row.x_end - x);
+    for (int i = 0; i < count; ++i) {
+      for (int s = 0; s < row.spp; ++s) {
+        const size_t k = row.item(x, count, s, i);
+        CompositingSample& c = samples[static_cast<size_t>(s)];
+        c = CompositingSample{};
+        c.time = w.prim[k].time;
+        if (w.shadow[k] < 0) continue;  // the sky
+        const Lane& l = w.lanes[k];
+        c.hit = true;
+        if (l.surface.kind == SurfaceHit::Kind::Bird)
+          c.bird = l.surface.bird, c.part = l.surface.part;
+        c.t = l.surface.t;
+        c.position = l.position;
+      }
+      film.store(x + i, row.y, samples);
+    }
+  }
+}
+
 // One tile row, layered as pbrt layers Render → Li: trace the primaries,
 // batch the lit samples, trace their shadows, shade, accumulate.
 void render_row(const World& world, const ShutterCameras& cams, const Environment& env,
@@ -272,6 +297,7 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
   rays += static_cast<double>(row.items() + 2 * shadows);
   shade(env, shadows, w);
   accumulate(env, row, w, out);
+  if (st.compositing) store_compositing(row, w, *st.compositing);
 }
 
 }  // namespace

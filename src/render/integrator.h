@@ -9,6 +9,7 @@
 
 #include "frames/frame_image.h"
 #include "render/camera.h"
+#include "render/compositing_film.h"
 #include "render/environment.h"
 #include "render/world.h"
 
@@ -29,6 +30,9 @@ struct IntegratorSettings {
   // skipped and the caller must not use the image.
   const std::atomic<bool>* cancel = nullptr;
   const TileDone* tile_done = nullptr;  // optional; never changes a pixel
+  // Optional: filled with the Cryptomatte coverage and nearest surfaces of
+  // the same samples (render/compositing_film.h); never changes the beauty.
+  CompositingFilm* compositing = nullptr;
 };
 
 struct RenderStats {

@@ -144,7 +144,18 @@ image::FrameImage Renderer::render_frame(int frame, FrameTiming& timing,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   IntegratorSettings settings = integrator_settings(frame, cancel);
   settings.tile_done = tile_done;
-  return integrate(*world_, shutter_cameras(frame), env_, settings, timing.integrate);
+  const scene::PassSet& passes = scene_.render.passes;
+  std::unique_ptr<CompositingFilm> film;
+  if (passes.cryptomatte || passes.vector) {
+    film = std::make_unique<CompositingFilm>(
+        settings.width, settings.height, passes.cryptomatte ? scene_.render.cryptomatte_levels : 0,
+        passes.vector);
+    settings.compositing = film.get();
+  }
+  image::FrameImage img =
+      integrate(*world_, shutter_cameras(frame), env_, settings, timing.integrate);
+  finish_passes(frame, film.get(), img);
+  return img;
 }
 
 }  // namespace wingbeat::render

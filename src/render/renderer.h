@@ -62,6 +62,10 @@ class Renderer {
   std::vector<double> step_times(int frame) const;
 
  private:
+  // The selected passes into `img` (render/renderer_passes.cpp): Cryptomatte
+  // and motion vectors from `film`, the AOVs not selected dropped.
+  void finish_passes(int frame, const CompositingFilm* film, image::FrameImage& img) const;
+
   scene::SceneDesc scene_;
   std::vector<motion::Flight> flights_;
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models_;

@@ -9,9 +9,13 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 11> kRenderKeys = {
-    "resolution",          "spp",          "shutter", "seed",    "time_steps", "draw_route",
-    "draw_control_points", "route_radius", "isa",     "threads", "route_color"};
+constexpr std::array<std::string_view, 13> kRenderKeys = {
+    "resolution",          "spp",          "shutter", "seed",    "time_steps",  "draw_route",
+    "draw_control_points", "route_radius", "isa",     "threads", "route_color", "passes",
+    "cryptomatte_levels"};
+
+constexpr std::array<std::string_view, 6> kPasses = {"beauty",      "depth",  "normal",
+                                                     "cryptomatte", "vector", "id"};
 constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
 
 // Embree's `isa=` device option names (empty: let Embree choose).
@@ -27,6 +31,7 @@ constexpr std::array<std::pair<std::string_view, Format>, 6> kExtensions = {
      {".jpeg", Format::Jpeg}}};
 
 constexpr std::int64_t kMaxSide = util::kMaxImageSide;
+constexpr std::int64_t kMaxCryptomatteLevels = 16;  // eight EXR layers per Cryptomatte
 
 std::string lowercase(std::string s) {
   for (char& c : s) {
@@ -41,6 +46,34 @@ std::string extension_of(const std::string& pattern) {
   const auto dot = pattern.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
   return pattern.substr(dot);
+}
+
+// `passes = ["beauty", "depth", ...]`: each name once, beauty among them
+// (every format writes it; the EXR's other layers are added to it).
+PassSet parse_passes(const std::string& file, const TableReader& t, const toml::node& node) {
+  const std::string path = t.key_path("passes");
+  const auto* a = node.as_array();
+  if (!a) t.fail("passes", "expected an array of pass names, found " + describe(node));
+  PassSet set{false, false, false, false, false, false};
+  bool* flags[] = {&set.beauty, &set.depth, &set.normal, &set.cryptomatte, &set.vector, &set.id};
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& item = *a->get(i);
+    const auto* name = item.as_string();
+    if (!name)
+      throw scene_error(file, pos_of(item), index_path(path, i),
+                        "expected a pass name, found " + describe(item));
+    std::size_t k = 0;
+    while (k < kPasses.size() && kPasses[k] != name->get()) ++k;
+    if (k == kPasses.size())
+      throw scene_error(file, pos_of(item), index_path(path, i),
+                        unknown_name_message("pass", name->get(), kPasses));
+    if (*flags[k])
+      throw scene_error(file, pos_of(item), index_path(path, i),
+                        "pass \"" + name->get() + "\" is listed twice");
+    *flags[k] = true;
+  }
+  if (!set.beauty) t.fail("passes", "the passes must include \"beauty\" (R G B A)");
+  return set;
 }
 
 }  // namespace
@@ -92,6 +125,10 @@ void parse_render(const std::string& file, const toml::node* node, RenderDesc& r
     render.isa = *isa;
   }
   render.threads = static_cast<int>(t.integer("threads", 0, 1024).value_or(render.threads));
+  if (const auto* passes = t.find("passes")) render.passes = parse_passes(file, t, *passes);
+  render.cryptomatte_levels =
+      static_cast<int>(t.integer("cryptomatte_levels", 1, kMaxCryptomatteLevels)
+                           .value_or(render.cryptomatte_levels));
 }
 
 void parse_output(const std::string& file, const toml::node* node, const std::string& clip_name,

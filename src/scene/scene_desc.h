@@ -92,6 +92,17 @@ struct GroundDesc {
   double checker_size = 1.0;            // metres per square
 };
 
+// What an EXR frame holds ([render] passes, docs/compositing.md). Other
+// formats hold the beauty only.
+struct PassSet {
+  bool beauty = true;        // R G B A, premultiplied
+  bool depth = true;         // Z
+  bool normal = true;        // Normal.X/Y/Z
+  bool id = true;            // id: render::frame_id(bird, part)
+  bool cryptomatte = false;  // CryptoObject00.., CryptoMaterial00..
+  bool vector = false;       // forward.u/v, backward.u/v
+};
+
 struct RenderDesc {
   int width = 960;
   int height = 540;
@@ -105,6 +116,8 @@ struct RenderDesc {
   glm::dvec3 route_color{1.0, 0.35, 0.1};  // linear RGB of the drawn route
   std::string isa;                         // Embree ISA pin ("" = Embree's choice)
   int threads = 0;                         // 0 = all cores
+  PassSet passes;
+  int cryptomatte_levels = 6;  // ranks per Cryptomatte layer (two per EXR layer)
 
   SourcePos resolution_pos;
 };
