@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Blender (Debian's, headless) loads a wingbeat frame's EXR into its
+# compositor; its Cryptomatte node picks the bird by name and the hand wings
+# by part name, and each matte agrees with wingbeat's own (the bird's alpha;
+# the CryptoMaterial ranks decoded with the manifest's IDs) at IoU ≥ 0.98.
+# Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
+set -uo pipefail
+bin=$1 src=$2 scratch=$3
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch"
+need_tool blender
+need_tool oiiotool
+
+w=320 h=180
+cat >"$scratch/turn.toml" <<TOML
+[clip]
+fps = 24
+duration = 1.0
+[[bird]]
+name = "gull_a"
+species = "gull"
+speed = 10
+route = [[0, 10, 0], [8, 10, 0], [12, 10, 6], [12, 10, 14]]
+[camera]
+mode = "fixed"
+position = [4, 11, 3.5]
+look_at = [5.5, 10, 0.5]
+fov = 40
+[render]
+resolution = [$w, $h]
+spp = 16
+passes = ["beauty", "depth", "normal", "id", "cryptomatte", "vector"]
+[sky]
+kind = "none"
+[ground]
+kind = "none"
+TOML
+frame=$scratch/f.0012.exr
+"$bin" render "$scratch/turn.toml" --out "$scratch/f.####.exr" --frames 12 --quiet ||
+  fail "render failed"
+# wingbeat's own masks, as plain images Blender reads without its multilayer path.
+oiiotool "$frame" --ch R=A,G=A,B=A -d float -o "$scratch/alpha.exr" || fail "alpha"
+ranks=()
+for layer in 00 01 02; do
+  for pair in "R G" "B A"; do
+    set -- $pair
+    out=$scratch/rank_${layer}_$1.exr
+    oiiotool "$frame" --ch "R=CryptoMaterial$layer.$1,G=CryptoMaterial$layer.$2,B=0" -d float \
+      -o "$out" || fail "rank $layer $1"
+    ranks+=("$out")
+  done
+done
+timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
+  -P "$src/tests/compositing/blender_cryptomatte.py" -- "$frame" $w $h gull_a "$scratch/alpha.exr" \
+  "${ranks[@]}" "$scratch" 0.98 >"$scratch/blender.log" 2>&1 ||
+  fail "Blender's mattes disagree: $(grep -E 'blender-cryptomatte|Error' "$scratch/blender.log" | tail -n 3)"
+line=$(grep '^blender-cryptomatte:' "$scratch/blender.log")
+[[ -n $line ]] || fail "no result line from Blender"
+echo "$line"
+finish compositing_blender "${line#blender-cryptomatte: }"
