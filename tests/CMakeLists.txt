@@ -37,7 +37,7 @@ endforeach()
 # The glTF checks that drive outside programs (docs/gltf.md): run once, under
 # the Release build, never skipped.
 set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web cli.gltf_blender_bird
-  cli.compositing_blender PROPERTIES
+  cli.compositing_blender cli.camera_track_blender PROPERTIES
   LABELS real_tool TIMEOUT 1500)
 add_subdirectory(references)
 
