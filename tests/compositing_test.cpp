@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/preflight.h"
 #include "frames/frame_writer.h"
 #include "geometry/bird_mesh.h"
 #include "render/compositing_passes.h"
@@ -294,6 +295,26 @@ TEST(CameraHeader, WorldToNdcPutsTheWingtipsOnTheHandWings) {
     }
   }
   EXPECT_EQ(checked, 6);
+}
+
+TEST(Preflight, CompositingPassesCountInTheMemoryEstimate) {
+  app::MemoryRequest r{1920, 1080, 1, "exr", 0, 0, 0};
+  const app::MemoryEstimate plain = app::estimate_memory(r);
+  r.cryptomatte_levels = 6;
+  const app::MemoryEstimate crypto = app::estimate_memory(r);
+  r.vector = true;
+  const app::MemoryEstimate both = app::estimate_memory(r);
+  const std::uint64_t px = 1920ull * 1080ull;
+  // Two types × 6 ranks × (8 B ranked + 8 B in the frame), 24 float channels to encode.
+  EXPECT_EQ(crypto.film - plain.film, px * 6 * 32);
+  EXPECT_EQ(crypto.encode - plain.encode, px * 24 * 8);
+  EXPECT_EQ(both.film - crypto.film, px * 44);
+  // A PNG holds no passes: no encoding for them.
+  r.format = "png";
+  EXPECT_EQ(app::estimate_memory(r).encode,
+            app::estimate_memory({1920, 1080, 1, "png", 0, 0, 0}).encode);
+  // So a tight machine refuses the passes where it takes the plain frame.
+  EXPECT_GT(both.total(), plain.total() + (400ull << 20));
 }
 
 }  // namespace

@@ -59,12 +59,13 @@ void check_sizes(const std::string& path, const FrameImage& image) {
           std::to_string(c.ranks) + " ranks");
 }
 
-// The camera as OpenEXR's standard attributes (m44f) and wingbeat's own.
+// The camera as OpenEXR's standard attributes (StandardAttributes: "Position
+// and Orientation", "Lens State", "Camera Geometry"); the clip range has none.
 void add_camera(OIIO::ImageSpec& spec, const CameraHeader& c) {
   spec.attribute("worldToCamera", OIIO::TypeMatrix44, c.world_to_camera.data());
   spec.attribute("worldToNDC", OIIO::TypeMatrix44, c.world_to_ndc.data());
-  spec.attribute("wingbeat:focal_mm", c.focal_mm);
-  spec.attribute("wingbeat:aperture_mm", OIIO::TypeFloat2, c.aperture_mm);
+  spec.attribute("pinholeFocalLength", c.focal_mm);
+  spec.attribute("sensorOverallDimensions", OIIO::TypeFloat2, c.aperture_mm);
   spec.attribute("wingbeat:clip", OIIO::TypeFloat2, c.clip);
 }
 
@@ -141,8 +142,9 @@ Encoded encode_exr(const FrameImage& image) {
   const bool has_motion = !image.motion.empty();
   if (has_motion) {
     // Nuke's reserved motion channels (its VectorBlur reads them as they are).
+    // Half: 1/1024 px below 1 px of motion, 1/32 px at 32 px, a quarter of the size of float.
     for (const char* c : {"forward.u", "forward.v", "backward.u", "backward.v"}) names.push_back(c);
-    formats.insert(formats.end(), 4, OIIO::TypeDesc::FLOAT);
+    formats.insert(formats.end(), 4, OIIO::TypeDesc::HALF);
   }
   // Cryptomatte: <name>00.R = ID rank 0, .G its coverage, .B ID rank 1, .A
   // its coverage, <name>01 ranks 2 and 3, ...; 32-bit floats (the IDs are

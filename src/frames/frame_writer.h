@@ -16,8 +16,9 @@ struct WriteOptions {
 };
 
 // By extension (case-insensitive):
-//   .exr         half R G B A, float Z, half Normal.X Normal.Y Normal.Z, float id (the AOVs
-//                that are present), ZIP compression, linear premultiplied;
+//   .exr         half R G B A, float Z, half Normal.X Normal.Y Normal.Z, float id, half
+//                forward.u/v backward.u/v, float Cryptomatte layers (the AOVs that are
+//                present), ZIP compression, linear premultiplied (docs/compositing.md);
 //   .png         8-bit sRGB, alpha un-premultiplied;
 //   .tif .tiff   16-bit sRGB, alpha un-premultiplied, deflate compression;
 //   .jpg .jpeg   8-bit sRGB, quality 95, no alpha.
