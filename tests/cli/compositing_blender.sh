@@ -3,6 +3,7 @@
 # compositor; its Cryptomatte node picks the bird by name and the hand wings
 # by part name, and each matte agrees with wingbeat's own (the bird's alpha;
 # the CryptoMaterial ranks decoded with the manifest's IDs) at IoU ≥ 0.98.
+# docs/compositing.md's Blender node setup runs on the frame as printed.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
@@ -54,6 +55,15 @@ timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
   -P "$src/tests/compositing/blender_cryptomatte.py" -- "$frame" $w $h gull_a "$scratch/alpha.exr" \
   "${ranks[@]}" "$scratch" 0.98 >"$scratch/blender.log" 2>&1 ||
   fail "Blender's mattes disagree: $(grep -E 'blender-cryptomatte|Error' "$scratch/blender.log" | tail -n 3)"
+# docs/compositing.md's node setup, as printed, runs on the frame.
+awk '/^# blender -b --factory-startup -P comp.py/{f=1} f&&/^```/{exit} f' "$src/docs/compositing.md" \
+  >"$scratch/comp.py"
+printf 'scene.render.engine = "BLENDER_WORKBENCH"\nscene.render.resolution_x, scene.render.resolution_y = %s, %s\nscene.render.filepath = "%s"\nbpy.ops.render.render(write_still=True)\n' \
+  $w $h "$scratch/comp_out.png" >>"$scratch/comp.py"
+[[ $(wc -l <"$scratch/comp.py") -gt 10 ]] || fail "no node setup found in docs/compositing.md"
+timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 -P "$scratch/comp.py" -- "$frame" \
+  >"$scratch/comp.log" 2>&1 && [[ -s $scratch/comp_out.png ]] ||
+  fail "docs/compositing.md's node setup fails: $(grep -E 'Error' "$scratch/comp.log" | tail -n 2)"
 line=$(grep '^blender-cryptomatte:' "$scratch/blender.log")
 [[ -n $line ]] || fail "no result line from Blender"
 echo "$line"
