@@ -162,7 +162,8 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
 
 // The items whose primary ray found a surface, given their sun and sky
 // shadow rays; returns how many.
-size_t batch_lit_samples(const Environment& env, const RowSpan& row, RowWork& w) {
+size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const RowSpan& row,
+                         RowWork& w) {
   size_t shadows = 0;
   // Lit items four at a time: shadow_rays4 does each batch's arithmetic in
   // SSE lanes.
@@ -183,7 +184,7 @@ size_t batch_lit_samples(const Environment& env, const RowSpan& row, RowWork& w)
       for (int i = 0; i < count; ++i) {
         const size_t k = row.item(x, count, s, i);
         w.shadow[k] = -1;
-        if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
+        if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k], fp)) continue;
         w.shadow[k] = static_cast<int>(shadows);
         w.lit[shadows] = static_cast<int>(k);
         batch_lane[batched] = &w.lanes[k];
@@ -262,12 +263,12 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
 // One tile row, layered as pbrt layers Render → Li: trace the primaries,
 // batch the lit samples, trace their shadows, shade, accumulate.
 void render_row(const World& world, const ShutterCameras& cams, const Environment& env,
-                const IntegratorSettings& st, int y, int x0, int x_end, RowWork& w, Pixel* out,
-                double& rays) {
+                const PixelFootprint& fp, const IntegratorSettings& st, int y, int x0, int x_end,
+                RowWork& w, Pixel* out, double& rays) {
   const RowSpan row{y, x0, x_end, st.spp};
   prepare_row(st, row, w);
   trace_primaries(world, cams, st, row, w);
-  const size_t shadows = batch_lit_samples(env, row, w);
+  const size_t shadows = batch_lit_samples(env, fp, row, w);
   trace_shadows(world, row.items(), shadows, w);
   rays += static_cast<double>(row.items() + 2 * shadows);
   shade(env, shadows, w);
@@ -289,6 +290,7 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
   img.normal.assign(n, glm::vec3(0));
   img.id.assign(n, 0.0f);
   const int tiles_x = (st.width + kTile - 1) / kTile, tiles_y = (st.height + kTile - 1) / kTile;
+  const PixelFootprint fp = pixel_footprint(camera.open, st.width, st.height);
   std::atomic<double> total_rays{0};
   const int threads = st.threads > 0 ? st.threads : tbb::task_arena::automatic;
   tbb::task_arena arena(threads);
@@ -309,7 +311,7 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
         const int x0 = tx * kTile, x_end = std::min(st.width, (tx + 1) * kTile);
         for (int y = ty * kTile; y < std::min(st.height, (ty + 1) * kTile); ++y) {
           for (Pixel& p : row) p = Pixel{};
-          render_row(world, camera, env, st, y, x0, x_end, w, row, rays);
+          render_row(world, camera, env, fp, st, y, x0, x_end, w, row, rays);
           for (int i = 0; i < x_end - x0; ++i) {
             const size_t idx = static_cast<size_t>(y) * st.width + x0 + i;
             img.rgba[4 * idx + 0] = row[i].rgb.r;

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "render/environment.h"
+#include "render/ground_texture.h"
 #include "render/integrator.h"
 #include "render/sampler.h"
 #include "render/world.h"
@@ -49,9 +50,10 @@ void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
                   const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out);
 
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
-// whichever is nearer. False where it sees the sky.
+// whichever is nearer. False where it sees the sky. The ground's checker is
+// filtered over `fp` (ground_texture.h); the default is a point sample.
 inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit,
-                            Lane& l) {
+                            Lane& l, const PixelFootprint& fp = {}) {
   l = Lane{};
   const float tg = env.intersect_ground(prim.org, prim.dir);
   const bool scene = hit.kind != SurfaceHit::Kind::None;
@@ -67,7 +69,7 @@ inline bool visible_surface(const Environment& env, const Ray& prim, const Surfa
   }
   if (!l.hit) return false;
   l.position = prim.org + l.surface.t * prim.dir;
-  if (l.ground) l.surface.albedo = env.ground_albedo(l.position);
+  if (l.ground) l.surface.albedo = filtered_ground_albedo(env, fp, prim, l.position);
   return true;
 }
 

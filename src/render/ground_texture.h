@@ -1,0 +1,44 @@
+// The checker ground filtered over each primary ray's footprint, so that
+// squares smaller than a pixel fade to their mean instead of aliasing into
+// moiré towards the horizon.
+//
+// The footprint comes from ray differentials as pbrt-v4 makes them
+// (Camera::GenerateRayDifferential, then SurfaceInteraction::
+// ComputeDifferentials): the rays half a pixel to the right and half a pixel
+// down, met with the ground plane, give a box one pixel's footprint wide
+// around each sample (pbrt scales by 1/√spp instead; why not: the .cpp). The
+// checker is then box-filtered over that footprint in closed form (pbrt-v3's
+// "closed-form box-filtered" checkerboard: the integral of a square wave is a
+// ramp-and-step function).
+#pragma once
+
+#include <glm/vec3.hpp>
+
+#include "render/camera.h"
+#include "render/environment.h"
+#include "render/world.h"
+
+namespace wingbeat::render {
+
+// One pixel step on the film, as a change of the camera ray's direction
+// scaled so that its component along `forward` is 1.
+struct PixelFootprint {
+  bool enabled = false;  // false: the unfiltered checker (a point sample)
+  glm::vec3 forward{0, 0, 1};
+  glm::vec3 step_x{0}, step_y{0};  // half a film pixel (x right, y down)
+};
+
+// The footprint of `camera`'s rays at `width`×`height`.
+PixelFootprint pixel_footprint(const Camera& camera, int width, int height);
+
+// The fraction of [x − r, x + r] that lies in odd cells (floor(t) odd):
+// the box-filtered square wave. r ≥ 0; r = 0 gives the point value.
+double odd_fraction(double x, double r);
+
+// The ground's albedo seen by `prim` at the ground point `p`, averaged over
+// the ray's footprint: env.ground_albedo(p) where the footprint lies inside
+// one square, the squares' mean where it spans many or reaches the horizon.
+glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& fp, const Ray& prim,
+                                 const glm::vec3& p);
+
+}  // namespace wingbeat::render
