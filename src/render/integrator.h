@@ -25,6 +25,7 @@ struct IntegratorSettings {
   std::uint32_t frame = 1;
   int threads = 0;  // 0 = all cores
   bool motion_blur = true;  // sample times across the shutter
+  scene::RenderDesc::Filter filter = scene::RenderDesc::Filter::Box;  // render/pixel_filter.h
   // Set (by a signal handler) to abandon the frame: remaining tiles are
   // skipped and the caller must not use the image.
   const std::atomic<bool>* cancel = nullptr;

@@ -119,6 +119,7 @@ IntegratorSettings Renderer::integrator_settings(int frame, const std::atomic<bo
   st.frame = static_cast<std::uint32_t>(frame);
   st.threads = scene_.render.threads;
   st.motion_blur = time_steps_ > 1;
+  st.filter = scene_.render.filter;
   st.cancel = cancel;
   return st;
 }

@@ -45,7 +45,7 @@ template <bool kAvx>
     float tf[4];
     for (int l = 0; l < 4; ++l) {
       const int k = std::min(i + l, count - 1);  // lanes past the end repeat the last pixel
-      const glm::vec2 j = samplers[k].get2(s, dim2::kPixel);
+      const glm::vec2 j = filter_sample(st.filter, samplers[k].get2(s, dim2::kPixel));
       tf[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
       px[l] = double(x + k) + j.x;
       py[l] = double(y) + j.y;

@@ -12,6 +12,7 @@
 #include "render/environment.h"
 #include "render/ground_texture.h"
 #include "render/integrator.h"
+#include "render/pixel_filter.h"
 #include "render/sampler.h"
 #include "render/world.h"
 
@@ -25,13 +26,14 @@ struct Lane {
   glm::vec3 position{0};
 };
 
-// Sample `s` of pixel (x, y): jittered inside the pixel and, with motion
+// Sample `s` of pixel (x, y): placed by the pixel filter's distribution
+// around the pixel (pixel_filter.h; the box: jittered inside it) and, with motion
 // blur, at its own time inside the shutter. In double, as the camera is: a
 // ray grazing the ground plane turns a last-bit change of its direction into
 // another checker square at the horizon.
 inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
                        const PixelSampler& sampler, int x, int y, std::uint32_t s) {
-  const glm::vec2 j = sampler.get2(s, dim2::kPixel);
+  const glm::vec2 j = filter_sample(st.filter, sampler.get2(s, dim2::kPixel));
   const float time = st.motion_blur ? sampler.get1(s, dim1::kShutter) : 0.5f;
   Ray r = cams.moving ? Camera::ray_between(cams.open, cams.close, time, double(x) + j.x,
                                             double(y) + j.y, st.width, st.height)
@@ -52,8 +54,8 @@ void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
 // whichever is nearer. False where it sees the sky. The ground's checker is
 // filtered over `fp` (ground_texture.h); the default is a point sample.
-inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit,
-                            Lane& l, const PixelFootprint& fp = {}) {
+inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit, Lane& l,
+                            const PixelFootprint& fp = {}) {
   l = Lane{};
   const float tg = env.intersect_ground(prim.org, prim.dir);
   const bool scene = hit.kind != SurfaceHit::Kind::None;

@@ -9,10 +9,17 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 11> kRenderKeys = {
-    "resolution",          "spp",          "shutter", "seed",    "time_steps", "draw_route",
-    "draw_control_points", "route_radius", "isa",     "threads", "route_color"};
+constexpr std::array<std::string_view, 12> kRenderKeys = {
+    "resolution",          "spp",          "shutter", "seed",    "time_steps",  "draw_route",
+    "draw_control_points", "route_radius", "isa",     "threads", "route_color", "filter"};
 constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
+
+using Filter = RenderDesc::Filter;
+constexpr std::array<std::pair<std::string_view, Filter>, 3> kFilters = {
+    {{"box", Filter::Box},
+     {"gaussian", Filter::Gaussian},
+     {"blackman-harris", Filter::BlackmanHarris}}};
+constexpr std::array<std::string_view, 3> kFilterNames = {"box", "gaussian", "blackman-harris"};
 
 // Embree's `isa=` device option names (empty: let Embree choose).
 constexpr std::array<std::string_view, 5> kIsas = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
@@ -92,6 +99,13 @@ void parse_render(const std::string& file, const toml::node* node, RenderDesc& r
     render.isa = *isa;
   }
   render.threads = static_cast<int>(t.integer("threads", 0, 1024).value_or(render.threads));
+  if (const auto filter = t.string("filter")) {
+    bool known = false;
+    for (const auto& [name, kind] : kFilters) {
+      if (name == *filter) render.filter = kind, known = true;
+    }
+    if (!known) t.fail("filter", unknown_name_message("pixel filter", *filter, kFilterNames));
+  }
 }
 
 void parse_output(const std::string& file, const toml::node* node, const std::string& clip_name,

@@ -93,6 +93,8 @@ struct GroundDesc {
 };
 
 struct RenderDesc {
+  // The pixel filter (render/pixel_filter.h), each of radius 1.5 px but the box.
+  enum class Filter { Box, Gaussian, BlackmanHarris };
   int width = 960;
   int height = 540;
   int spp = 16;
@@ -105,6 +107,7 @@ struct RenderDesc {
   glm::dvec3 route_color{1.0, 0.35, 0.1};  // linear RGB of the drawn route
   std::string isa;                         // Embree ISA pin ("" = Embree's choice)
   int threads = 0;                         // 0 = all cores
+  Filter filter = Filter::BlackmanHarris;
 
   SourcePos resolution_pos;
 };
