@@ -257,3 +257,65 @@ TEST(Quality, GroundBelowTheHorizonAt16SppIsWithin0_004Of1024Spp) {
   EXPECT_GT(e.ground_pixels, size_t(kBand * a.width / 3));  // the band is mostly ground
   EXPECT_LT(e.ground, 0.004);
 }
+
+namespace {
+
+double rms(const image::FrameImage& a, const image::FrameImage& ref) {
+  double se = 0;
+  for (size_t i = 0; i < a.pixel_count(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double d = double(a.rgba[4 * i + c]) - ref.rgba[4 * i + c];
+      se += d * d;
+    }
+  return std::sqrt(se / double(3 * a.pixel_count()));
+}
+
+scene::SceneDesc adaptive_scene(int spp, double threshold) {
+  scene::SceneDesc sc = horizon_scene(spp);
+  sc.render.width = 160;
+  sc.render.height = 90;
+  sc.render.noise_threshold = threshold;
+  sc.render.min_spp = 16;
+  return sc;
+}
+
+}  // namespace
+
+// Adaptive sampling reaches the error of 64 fixed samples per pixel, against
+// a 1024-spp render, with fewer camera samples (counted, not timed).
+TEST(Adaptive, ReachesTheFixedSppErrorWithFewerSamples) {
+  render::FrameTiming t;
+  const image::FrameImage ref = render::Renderer(adaptive_scene(1024, 0)).render_frame(kFrame, t);
+  const image::FrameImage fixed = render::Renderer(adaptive_scene(64, 0)).render_frame(kFrame, t);
+  const double fixed_samples = t.integrate.samples, fixed_rms = rms(fixed, ref);
+  EXPECT_EQ(fixed_samples, 64.0 * 160 * 90);
+  // Threshold 0.0125, 16 to 256 spp: RMS 0.00160 with 662,848 samples
+  // against 0.00172 with 921,600 (72 %); 0.04 stops too early (0.00329).
+  const image::FrameImage a = render::Renderer(adaptive_scene(256, 0.0125)).render_frame(kFrame, t);
+  const double samples = t.integrate.samples, error = rms(a, ref);
+  std::printf("adaptive: RMS %.5f with %.0f samples; fixed 64 spp: RMS %.5f with %.0f\n", error,
+              samples, fixed_rms, fixed_samples);
+  EXPECT_LE(error, fixed_rms);
+  EXPECT_LT(samples, 0.8 * fixed_samples);
+  EXPECT_GE(samples, 16.0 * 160 * 90);  // every pixel took its first batch
+  // The AOVs are still there: the bird's ID as in the fixed render.
+  size_t bird = 0, bird_fixed = 0;
+  for (size_t i = 0; i < a.pixel_count(); ++i) bird += a.id[i] > 0, bird_fixed += fixed.id[i] > 0;
+  EXPECT_GT(bird, 0u);
+  EXPECT_NEAR(double(bird), double(bird_fixed), 0.05 * double(bird_fixed));
+}
+
+// Each pixel's stopping depends on its own samples only: 1 and 2 threads
+// give the same bytes.
+TEST(Adaptive, ThreadCountDoesNotChangeABit) {
+  scene::SceneDesc sc = adaptive_scene(64, 0.02);
+  sc.render.threads = 1;
+  render::Renderer one(sc);
+  sc.render.threads = 2;
+  render::Renderer two(sc);
+  render::FrameTiming t;
+  const image::FrameImage a = one.render_frame(kFrame, t), b = two.render_frame(kFrame, t);
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.depth, b.depth);
+}

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <vector>
 
+#include "render/adaptive.h"
 #include "render/part_ids.h"
 #include "render/sample_rays.h"
 #include "render/sampler.h"
@@ -93,12 +94,17 @@ void shade4(const Environment& env, const Lane* const* lane, const glm::vec3* wo
   }
 }
 
+inline float luminance(const glm::vec3& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;  // Rec. 709
+}
+
 struct Pixel {
   glm::vec3 rgb{0};
   float alpha = 0;
   float depth = kInf;
   glm::vec3 normal{0};
   float id = 0;
+  SampleMoments moments;  // of the samples' luminance, for adaptive sampling
 };
 
 // One tile row's samples, traced kind by kind as a small wavefront: every
@@ -119,9 +125,15 @@ struct RowWork {
   std::vector<unsigned char> sun_blocked, sky_blocked;
 };
 
-// The row being rendered: pixels [x0, x_end) of row y, spp samples each.
+// The row being rendered: pixels [x0, x_end) of row y, spp samples each,
+// numbered from first_sample. With `xs` (adaptive sampling) the pixels are
+// xs[0 … x_end − 1] instead, x0 = 0. Each sample adds `weight` to its pixel.
 struct RowSpan {
   int y, x0, x_end, spp;
+  const int* xs = nullptr;
+  std::uint32_t first_sample = 0;
+  float weight = 1.0f / static_cast<float>(spp);
+  int x_of(int x) const { return xs ? xs[x] : x; }  // x from x0 to x_end − 1: the pixel's own
   size_t items() const { return static_cast<size_t>(x_end - x0) * spp; }
   // Item index of (pixel i of the run starting at x, sample s).
   size_t item(int x, int count, int s, int i) const {
@@ -134,7 +146,7 @@ void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
   const size_t items = row.items();
   w.samplers.clear();
   for (int x = row.x0; x < row.x_end; ++x)
-    w.samplers.emplace_back(st.seed, st.frame, static_cast<std::uint32_t>(x),
+    w.samplers.emplace_back(st.seed, st.frame, static_cast<std::uint32_t>(row.x_of(x)),
                             static_cast<std::uint32_t>(row.y));
   w.prim.resize(items);
   w.hits.resize(items);
@@ -153,8 +165,9 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
     const int count = std::min(kLanes, row.x_end - x);
     for (int s = 0; s < row.spp; ++s) {
       const size_t first = row.item(x, count, s, 0);
-      primary_rays(cams, st, &w.samplers[x - row.x0], x, row.y, static_cast<std::uint32_t>(s),
-                   count, &w.prim[first]);
+      primary_rays(cams, st, &w.samplers[x - row.x0], x, row.y,
+                   row.first_sample + static_cast<std::uint32_t>(s), count, &w.prim[first],
+                   row.xs ? row.xs + x : nullptr);
       world.intersect8(&w.prim[first], count, &w.hits[first]);
     }
   }
@@ -189,7 +202,7 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
         w.lit[shadows] = static_cast<int>(k);
         batch_lane[batched] = &w.lanes[k];
         batch_sampler[batched] = &w.samplers[x - row.x0 + i];
-        batch_s[batched] = static_cast<std::uint32_t>(s);
+        batch_s[batched] = row.first_sample + static_cast<std::uint32_t>(s);
         batch_time[batched] = w.prim[k].time;
         ++batched;
         ++shadows;
@@ -227,8 +240,9 @@ void shade(const Environment& env, size_t shadows, RowWork& w) {
 }
 
 // The samples into the row's pixels: colour, alpha and the nearest surface's AOVs.
-void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pixel* out) {
-  const float inv_spp = 1.0f / static_cast<float>(row.spp);
+void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pixel* out,
+                bool moments) {
+  const float inv_spp = row.weight;
   for (int x = row.x0; x < row.x_end; x += kLanes) {
     const int count = std::min(kLanes, row.x_end - x);
     for (int i = 0; i < count; ++i) {
@@ -238,14 +252,21 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
         const Ray& prim = w.prim[k];
         const Lane& l = w.lanes[k];
         if (w.shadow[k] < 0) {
-          px.rgb += env.sky_radiance(prim.dir) * inv_spp;
+          const glm::vec3 sky = env.sky_radiance(prim.dir);
+          if (moments) px.moments.add(luminance(sky));
+          px.rgb += sky * inv_spp;
           px.alpha += (env.sky ? 1.0f : 0.0f) * inv_spp;
           continue;
         }
         const size_t r = static_cast<size_t>(w.shadow[k]);
         const glm::vec3& c = w.color[r];
         // A NaN never reaches the film: a degenerate normal drops one sample.
-        if (std::isfinite(c.r + c.g + c.b)) px.rgb += c * inv_spp;
+        if (std::isfinite(c.r + c.g + c.b)) {
+          px.rgb += c * inv_spp;
+          if (moments) px.moments.add(luminance(c));
+        } else if (moments) {
+          px.moments.add(0);
+        }
         px.alpha += inv_spp;
         // AOVs keep the nearest surface any sample saw.
         if (l.surface.t < px.depth) {
@@ -272,7 +293,50 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
   trace_shadows(world, row.items(), shadows, w);
   rays += static_cast<double>(row.items() + 2 * shadows);
   shade(env, shadows, w);
-  accumulate(env, row, w, out);
+  accumulate(env, row, w, out, false);
+}
+
+// One tile row with adaptive sampling: every pixel takes a first batch,
+// then batch after batch only the pixels whose relative error is still
+// above the threshold, until spp. Each pass is a row of the active pixels
+// alone, so converged pixels trace nothing more; a pixel's samples, and so
+// its decisions, are the same whatever else is in its row or thread.
+void render_row_adaptive(const World& world, const ShutterCameras& cams, const Environment& env,
+                         const PixelFootprint& fp, const IntegratorSettings& st, int y, int x0,
+                         int x_end, RowWork& w, Pixel* out, double& rays, double& samples) {
+  const int batch = adaptive_batch(st.min_spp, st.spp);
+  int xs[kTile], active = x_end - x0;
+  for (int i = 0; i < active; ++i) xs[i] = x0 + i;
+  Pixel pass[kTile];
+  for (int done = 0; active > 0 && done < st.spp;) {
+    const int n = std::min(batch, st.spp - done);
+    RowSpan row{y, 0, active, n, xs, static_cast<std::uint32_t>(done), 1.0f};
+    for (int i = 0; i < active; ++i) pass[i] = Pixel{};
+    prepare_row(st, row, w);
+    trace_primaries(world, cams, st, row, w);
+    const size_t shadows = batch_lit_samples(env, fp, row, w);
+    trace_shadows(world, row.items(), shadows, w);
+    rays += static_cast<double>(row.items() + 2 * shadows);
+    samples += static_cast<double>(row.items());
+    shade(env, shadows, w);
+    accumulate(env, row, w, pass, true);
+    done += n;
+    int still = 0;
+    for (int i = 0; i < active; ++i) {
+      Pixel& px = out[xs[i] - x0];
+      const Pixel& p = pass[i];
+      px.rgb += p.rgb, px.alpha += p.alpha;
+      px.moments.merge(p.moments);
+      if (p.depth < px.depth) px.depth = p.depth, px.normal = p.normal, px.id = p.id;
+      if (relative_error(px.moments) >= st.noise_threshold) xs[still++] = xs[i];
+    }
+    active = still;
+  }
+  for (int i = 0; i < x_end - x0; ++i) {
+    Pixel& px = out[i];
+    const float inv = 1.0f / static_cast<float>(std::max(px.moments.n, 1));
+    px.rgb *= inv, px.alpha *= inv;
+  }
 }
 
 }  // namespace
@@ -291,7 +355,7 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
   img.id.assign(n, 0.0f);
   const int tiles_x = (st.width + kTile - 1) / kTile, tiles_y = (st.height + kTile - 1) / kTile;
   const PixelFootprint fp = pixel_footprint(camera.open, st.width, st.height);
-  std::atomic<double> total_rays{0};
+  std::atomic<double> total_rays{0}, total_samples{0};
   const int threads = st.threads > 0 ? st.threads : tbb::task_arena::automatic;
   tbb::task_arena arena(threads);
   tbb::enumerable_thread_specific<RowWork> work;
@@ -302,7 +366,7 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
       // Denormals are slow and never matter for a picture.
       _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
       _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-      double rays = 0;
+      double rays = 0, samples = 0;
       RowWork& w = work.local();
       Pixel row[kTile];
       for (int t = range.begin(); t != range.end(); ++t) {
@@ -311,7 +375,12 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
         const int x0 = tx * kTile, x_end = std::min(st.width, (tx + 1) * kTile);
         for (int y = ty * kTile; y < std::min(st.height, (ty + 1) * kTile); ++y) {
           for (Pixel& p : row) p = Pixel{};
-          render_row(world, camera, env, fp, st, y, x0, x_end, w, row, rays);
+          if (st.noise_threshold > 0) {
+            render_row_adaptive(world, camera, env, fp, st, y, x0, x_end, w, row, rays, samples);
+          } else {
+            render_row(world, camera, env, fp, st, y, x0, x_end, w, row, rays);
+            samples += double(x_end - x0) * st.spp;
+          }
           for (int i = 0; i < x_end - x0; ++i) {
             const size_t idx = static_cast<size_t>(y) * st.width + x0 + i;
             img.rgba[4 * idx + 0] = row[i].rgb.r;
@@ -331,9 +400,13 @@ image::FrameImage integrate(const World& world, const ShutterCameras& camera,
       double cur = total_rays.load();
       while (!total_rays.compare_exchange_weak(cur, cur + rays)) {
       }
+      cur = total_samples.load();
+      while (!total_samples.compare_exchange_weak(cur, cur + samples)) {
+      }
     });
   });
   stats.rays = total_rays.load();
+  stats.samples = total_samples.load();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return img;
 }

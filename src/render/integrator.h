@@ -26,6 +26,9 @@ struct IntegratorSettings {
   int threads = 0;  // 0 = all cores
   bool motion_blur = true;  // sample times across the shutter
   scene::RenderDesc::Filter filter = scene::RenderDesc::Filter::Box;  // render/pixel_filter.h
+  // Adaptive sampling (render/adaptive.h): 0 = off, every pixel takes spp.
+  double noise_threshold = 0;
+  int min_spp = 0;  // the first batch and the step between checks; 0 = 16
   // Set (by a signal handler) to abandon the frame: remaining tiles are
   // skipped and the caller must not use the image.
   const std::atomic<bool>* cancel = nullptr;
@@ -34,6 +37,7 @@ struct IntegratorSettings {
 
 struct RenderStats {
   double rays = 0;     // every ray traced: primary, sun and sky
+  double samples = 0;  // camera samples taken, over all pixels
   double seconds = 0;  // integration only
 };
 

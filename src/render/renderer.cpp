@@ -120,6 +120,8 @@ IntegratorSettings Renderer::integrator_settings(int frame, const std::atomic<bo
   st.threads = scene_.render.threads;
   st.motion_blur = time_steps_ > 1;
   st.filter = scene_.render.filter;
+  st.noise_threshold = scene_.render.noise_threshold;
+  st.min_spp = scene_.render.min_spp;
   st.cancel = cancel;
   return st;
 }

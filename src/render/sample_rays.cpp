@@ -34,7 +34,7 @@ template <bool kAvx>
 
 template <bool kAvx>
 [[gnu::always_inline]] inline void rays4(const ShutterCameras& cams, const IntegratorSettings& st,
-                                         const PixelSampler* samplers, int x, int y,
+                                         const PixelSampler* samplers, int x, const int* xs, int y,
                                          std::uint32_t s, int count, Ray* out) {
   const Camera& ca = cams.open;
   const Camera& cb = cams.close;
@@ -47,7 +47,7 @@ template <bool kAvx>
       const int k = std::min(i + l, count - 1);  // lanes past the end repeat the last pixel
       const glm::vec2 j = filter_sample(st.filter, samplers[k].get2(s, dim2::kPixel));
       tf[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
-      px[l] = double(x + k) + j.x;
+      px[l] = double(xs ? xs[k] : x + k) + j.x;
       py[l] = double(y) + j.y;
       t[l] = double(tf[l]);
     }
@@ -91,26 +91,27 @@ template <bool kAvx>
 // AVX, not FMA: a fused multiply-add would round differently from
 // primary_ray's separate multiply and add.
 [[gnu::target("avx")]] void rays_avx(const ShutterCameras& cams, const IntegratorSettings& st,
-                                     const PixelSampler* samplers, int x, int y, std::uint32_t s,
-                                     int count, Ray* out) {
-  rays4<true>(cams, st, samplers, x, y, s, count, out);
+                                     const PixelSampler* samplers, int x, const int* xs, int y,
+                                     std::uint32_t s, int count, Ray* out) {
+  rays4<true>(cams, st, samplers, x, xs, y, s, count, out);
 }
 
 void rays_sse2(const ShutterCameras& cams, const IntegratorSettings& st,
-               const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out) {
-  rays4<false>(cams, st, samplers, x, y, s, count, out);
+               const PixelSampler* samplers, int x, const int* xs, int y, std::uint32_t s,
+               int count, Ray* out) {
+  rays4<false>(cams, st, samplers, x, xs, y, s, count, out);
 }
 
 }  // namespace
 
 void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
-                  const PixelSampler* samplers, int x, int y, std::uint32_t s, int count,
-                  Ray* out) {
+                  const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out,
+                  const int* xs) {
   static const bool avx = [] {
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx") != 0;
   }();
-  (avx ? rays_avx : rays_sse2)(cams, st, samplers, x, y, s, count, out);
+  (avx ? rays_avx : rays_sse2)(cams, st, samplers, x, xs, y, s, count, out);
 }
 
 namespace {

@@ -48,8 +48,11 @@ inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
 // in packed doubles (AVX where the CPU has it, else pairs of SSE2). A moving
 // camera's ray costs three square roots and five divisions in a dependent
 // chain, which scalar code pays one pixel after the other.
+// With `xs`, pixel i is (xs[i], y) instead (adaptive sampling's active
+// pixels) and x is not read.
 void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
-                  const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out);
+                  const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out,
+                  const int* xs = nullptr);
 
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
 // whichever is nearer. False where it sees the sky. The ground's checker is

@@ -9,9 +9,10 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 12> kRenderKeys = {
+constexpr std::array<std::string_view, 14> kRenderKeys = {
     "resolution",          "spp",          "shutter", "seed",    "time_steps",  "draw_route",
-    "draw_control_points", "route_radius", "isa",     "threads", "route_color", "filter"};
+    "draw_control_points", "route_radius", "isa",     "threads", "route_color", "filter",
+    "noise_threshold",     "min_spp"};
 constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
 
 using Filter = RenderDesc::Filter;
@@ -99,6 +100,9 @@ void parse_render(const std::string& file, const toml::node* node, RenderDesc& r
     render.isa = *isa;
   }
   render.threads = static_cast<int>(t.integer("threads", 0, 1024).value_or(render.threads));
+  render.noise_threshold =
+      t.number("noise_threshold", Range::closed(0, 1)).value_or(render.noise_threshold);
+  render.min_spp = static_cast<int>(t.integer("min_spp", 1, 65536).value_or(render.min_spp));
   if (const auto filter = t.string("filter")) {
     bool known = false;
     for (const auto& [name, kind] : kFilters) {

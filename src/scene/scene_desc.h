@@ -108,6 +108,8 @@ struct RenderDesc {
   std::string isa;                         // Embree ISA pin ("" = Embree's choice)
   int threads = 0;                         // 0 = all cores
   Filter filter = Filter::BlackmanHarris;
+  double noise_threshold = 0;  // adaptive sampling (render/adaptive.h); 0 = off
+  int min_spp = 0;             // 0 = 16
 
   SourcePos resolution_pos;
 };
