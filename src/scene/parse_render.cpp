@@ -9,14 +9,33 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 13> kRenderKeys = {
-    "resolution",          "spp",          "shutter", "seed",    "time_steps",  "draw_route",
-    "draw_control_points", "route_radius", "isa",     "threads", "route_color", "passes",
-    "cryptomatte_levels"};
+constexpr std::array<std::string_view, 16> kRenderKeys = {"resolution",
+                                                          "spp",
+                                                          "shutter",
+                                                          "seed",
+                                                          "time_steps",
+                                                          "draw_route",
+                                                          "draw_control_points",
+                                                          "route_radius",
+                                                          "isa",
+                                                          "threads",
+                                                          "route_color",
+                                                          "passes",
+                                                          "cryptomatte_levels",
+                                                          "filter",
+                                                          "noise_threshold",
+                                                          "min_spp"};
 
 constexpr std::array<std::string_view, 6> kPasses = {"beauty",      "depth",  "normal",
                                                      "cryptomatte", "vector", "id"};
 constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
+
+using Filter = RenderDesc::Filter;
+constexpr std::array<std::pair<std::string_view, Filter>, 3> kFilters = {
+    {{"box", Filter::Box},
+     {"gaussian", Filter::Gaussian},
+     {"blackman-harris", Filter::BlackmanHarris}}};
+constexpr std::array<std::string_view, 3> kFilterNames = {"box", "gaussian", "blackman-harris"};
 
 // Embree's `isa=` device option names (empty: let Embree choose).
 constexpr std::array<std::string_view, 5> kIsas = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
@@ -129,6 +148,16 @@ void parse_render(const std::string& file, const toml::node* node, RenderDesc& r
   render.cryptomatte_levels =
       static_cast<int>(t.integer("cryptomatte_levels", 1, kMaxCryptomatteLevels)
                            .value_or(render.cryptomatte_levels));
+  render.noise_threshold =
+      t.number("noise_threshold", Range::closed(0, 1)).value_or(render.noise_threshold);
+  render.min_spp = static_cast<int>(t.integer("min_spp", 1, 65536).value_or(render.min_spp));
+  if (const auto filter = t.string("filter")) {
+    bool known = false;
+    for (const auto& [name, kind] : kFilters) {
+      if (name == *filter) render.filter = kind, known = true;
+    }
+    if (!known) t.fail("filter", unknown_name_message("pixel filter", *filter, kFilterNames));
+  }
 }
 
 void parse_output(const std::string& file, const toml::node* node, const std::string& clip_name,

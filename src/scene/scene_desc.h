@@ -104,6 +104,8 @@ struct PassSet {
 };
 
 struct RenderDesc {
+  // The pixel filter (render/pixel_filter.h), each of radius 1.5 px but the box.
+  enum class Filter { Box, Gaussian, BlackmanHarris };
   int width = 960;
   int height = 540;
   int spp = 16;
@@ -118,6 +120,9 @@ struct RenderDesc {
   int threads = 0;                         // 0 = all cores
   PassSet passes;
   int cryptomatte_levels = 6;  // ranks per Cryptomatte layer (two per EXR layer)
+  Filter filter = Filter::BlackmanHarris;
+  double noise_threshold = 0;  // adaptive sampling (render/adaptive.h); 0 = off
+  int min_spp = 0;             // 0 = 16
 
   SourcePos resolution_pos;
 };
