@@ -96,4 +96,68 @@ TEST(Simulate, AVOfGullsTurningKeepsItsSpacingAndItsSpeed) {
   for (double v : r.speed_mps) EXPECT_NEAR(v, 12, 0.12);
 }
 
+// 200 gulls of ±5 % speed in a cloud around a route that runs straight
+// and then turns 90° left: the faster ones work their way forward through
+// the flock, the turn reaches the front first.
+FlockRoutes cloud_of_gulls(double alignment) {
+  const auto base = wingbeat::motion::Route::through_waypoints(
+      {{0, 10, 0}, {25, 10, 0}, {40, 10, 0}, {51, 10, 0}, {60, 10, 9}, {60, 10, 25}, {60, 10, 45}});
+  FlockParams params;
+  params.duration_s = 6;
+  params.alignment = alignment;
+  std::vector<FlockBird> birds(200);
+  std::vector<double> spacing(birds.size(), kept_spacing(params, 1.4, 1.4));
+  std::vector<glm::dvec3> offsets;
+  EXPECT_FALSE(place_in_spread(
+                   spacing, {12, 2, 8},
+                   [](std::uint64_t b, std::uint64_t c) { return hash01(b, c + 100); }, offsets)
+                   .has_value());
+  for (std::size_t i = 0; i < birds.size(); ++i) {
+    birds[i].span_m = 1.4;
+    birds[i].speed_mps = 12 * (1 + 0.05 * (2 * hash01(i, 7) - 1));
+    birds[i].max_turn_rad_s = 9.81 * std::tan(50 * 3.14159265358979 / 180) / birds[i].speed_mps;
+    // The spread is in the route's frame at its start (+X): left is −Z.
+    birds[i].place = {-offsets[i].z, offsets[i].y, offsets[i].x};
+  }
+  return simulate(base, birds, params);
+}
+
+// How much a bird's heading differs from its 7 nearest flock-mates' mean
+// heading: the RMS angle over birds and route nodes (headings from the
+// route's tangents, which the natural model flies).
+double local_disorder(const FlockRoutes& r) {
+  const std::size_t n = r.control_points.size(), nodes = (r.control_points[0].size() - 1) / 3;
+  double sum = 0;
+  int count = 0;
+  for (std::size_t k = 0; k < nodes; ++k) {
+    std::vector<glm::dvec3> p(n), h(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      p[i] = r.control_points[i][3 * k];
+      h[i] = glm::normalize(r.control_points[i][3 * k + 1] - p[i]);
+    }
+    const NeighbourGrid grid(p, 4.0);
+    std::vector<Neighbour> nb;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      grid.k_nearest(i, 7, nb);
+      glm::dvec3 mean(0);
+      for (const Neighbour& m : nb) mean += h[m.index];
+      const double c = std::clamp(glm::dot(h[i], glm::normalize(mean)), -1.0, 1.0);
+      sum += std::acos(c) * std::acos(c);
+      ++count;
+    }
+  }
+  return std::sqrt(sum / count) * 180 / 3.14159265358979;
+}
+
+TEST(Simulate, AlignmentMakesNeighboursFlyTheSameWay) {
+  const double with = local_disorder(cloud_of_gulls(3.0));
+  const double without = local_disorder(cloud_of_gulls(0.0));
+  std::printf("heading off the 7 nearest mates' mean: %.2f° with alignment, %.2f° without\n", with,
+              without);
+  // Alignment is what keeps mates within 3° of each other here: without it
+  // the same flock is at 4.2° (measured), so this check fails with it off.
+  EXPECT_LT(with, 3.0);
+  EXPECT_GT(without, 3.0);
+}
+
 }  // namespace

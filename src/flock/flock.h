@@ -31,6 +31,7 @@ struct FlockParams {
   double min_spacing = 1.0;    // bodies at least this many mean spans apart
   double duration_s = 4;       // simulated time; the routes reach at least this far
   double route_step_s = 0.25;  // time between the route's nodes
+  double alignment = 3.0;      // the alignment rule's weight (0: off, for the tests)
 };
 
 struct FlockRoutes {
@@ -40,7 +41,7 @@ struct FlockRoutes {
   // Per bird: the speed at which flying its route at constant speed takes
   // the simulated time from node to node (route length / duration).
   std::vector<double> speed_mps;
-  double duration_s = 0;        // time of the last node
+  double duration_s = 0;  // time of the last node
 };
 
 // The spacing the simulation keeps between birds i and j, metres: a margin

@@ -1,98 +1,148 @@
 #include "flock/neighbour_grid.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
+#include <glm/common.hpp>
 
 namespace wingbeat::flock {
 namespace {
 
-// 21 bits a coordinate, offset so that negative cells pack too: ±10⁶ cells,
-// far more than the scene's ±10⁶ m at any cell edge of a metre or more.
-constexpr std::int64_t kBias = 1 << 20;
-
-std::uint64_t hash_key(std::uint64_t k) {
-  k ^= k >> 33;
-  k *= 0xff51afd7ed558ccdULL;
-  return k ^ (k >> 33);
-}
+// Cells a bird at most (plus a few for tiny flocks): a flock with a far
+// outlier gets wider cells instead of a mostly empty grid.
+constexpr double kCellsPerBird = 8, kMinCells = 64;
 
 }  // namespace
 
-std::uint64_t NeighbourGrid::pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  const auto c = [](std::int64_t v) {
-    return static_cast<std::uint64_t>(std::clamp<std::int64_t>(v + kBias, 0, 2 * kBias - 1));
-  };
-  return c(x) << 42 | c(y) << 21 | c(z);
-}
-
-NeighbourGrid::Key NeighbourGrid::key_of(const glm::dvec3& p) const {
-  return {static_cast<std::int64_t>(std::floor(p.x * inverse_cell_)),
-          static_cast<std::int64_t>(std::floor(p.y * inverse_cell_)),
-          static_cast<std::int64_t>(std::floor(p.z * inverse_cell_))};
-}
-
-NeighbourGrid::NeighbourGrid(std::span<const glm::dvec3> positions, double cell)
-    : positions_(positions), inverse_cell_(1 / cell) {
+NeighbourGrid::NeighbourGrid(std::span<const glm::dvec3> positions, double cell) {
   const auto n = static_cast<std::uint32_t>(positions.size());
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const Key k = key_of(positions[i]);
-    keyed[i] = {pack(k.x, k.y, k.z), i};
+  glm::dvec3 lo(0), hi(0);
+  if (n > 0) lo = hi = positions[0];
+  for (const glm::dvec3& p : positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  origin_ = lo;
+  const glm::dvec3 extent = hi - lo;
+  cell_ = cell;
+  for (;;) {
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) cells *= std::floor(extent[a] / cell_) + 1;
+    const double most = kCellsPerBird * n + kMinCells;
+    if (cells <= most) break;
+    cell_ *= std::max(1.01, std::cbrt(cells / most));
   }
-  std::sort(keyed.begin(), keyed.end());
-  order_.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) order_[i] = keyed[i].second;
+  inverse_cell_ = 1 / cell_;
+  for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(extent[a] / cell_)) + 1;
 
-  slots_.assign(std::bit_ceil(std::max<std::size_t>(2 * n, 16)), Slot{});
-  mask_ = slots_.size() - 1;
-  for (std::uint32_t b = 0; b < n;) {
-    std::uint32_t e = b;
-    while (e < n && keyed[e].first == keyed[b].first) ++e;
-    std::uint64_t s = hash_key(keyed[b].first) & mask_;
-    while (slots_[s].key != kEmpty) s = (s + 1) & mask_;
-    slots_[s] = {keyed[b].first, b, e};
-    b = e;
+  // Counting sort by cell; birds of one cell stay in index order.
+  const auto cells = static_cast<std::size_t>(dims_[0]) * static_cast<std::size_t>(dims_[1]) *
+                     static_cast<std::size_t>(dims_[2]);
+  std::vector<std::uint32_t> cell_of_bird(n);
+  start_.assign(cells + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Cell c = cell_of(positions[i]);
+    cell_of_bird[i] = static_cast<std::uint32_t>(
+        (static_cast<std::size_t>(c[0]) * static_cast<std::size_t>(dims_[1]) +
+         static_cast<std::size_t>(c[1])) *
+            static_cast<std::size_t>(dims_[2]) +
+        static_cast<std::size_t>(c[2]));
+    ++start_[cell_of_bird[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  order_.resize(n);
+  sorted_.resize(n);
+  slot_.resize(n);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t s = fill[cell_of_bird[i]]++;
+    order_[s] = i;
+    sorted_[s] = positions[i];
+    slot_[i] = s;
   }
 }
 
-std::span<const std::uint32_t> NeighbourGrid::cell_birds(std::uint64_t key) const {
-  for (std::uint64_t s = hash_key(key) & mask_;; s = (s + 1) & mask_) {
-    const Slot& slot = slots_[s];
-    if (slot.key == key) return {order_.data() + slot.begin, slot.end - slot.begin};
-    if (slot.key == kEmpty) return {};
+NeighbourGrid::Cell NeighbourGrid::cell_of(const glm::dvec3& p) const {
+  Cell c;
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::floor((p[a] - origin_[a]) * inverse_cell_);
+    c[a] = static_cast<int>(std::clamp(x, 0.0, static_cast<double>(dims_[a] - 1)));
   }
+  return c;
+}
+
+template <class F>
+bool NeighbourGrid::shell(const Cell& c, int r, F&& f) const {
+  const auto lo = [&](int a) { return std::max(0, c[a] - r); };
+  const auto hi = [&](int a) { return std::min(dims_[a] - 1, c[a] + r); };
+  bool inside = false;
+  const auto row = [&](int x, int y, int z0, int z1) {
+    const std::size_t base = (static_cast<std::size_t>(x) * static_cast<std::size_t>(dims_[1]) +
+                              static_cast<std::size_t>(y)) *
+                             static_cast<std::size_t>(dims_[2]);
+    f(x, y, z0, z1, start_[base + static_cast<std::size_t>(z0)],
+      start_[base + static_cast<std::size_t>(z1) + 1]);
+    inside = true;
+  };
+  for (int x = lo(0); x <= hi(0); ++x)
+    for (int y = lo(1); y <= hi(1); ++y) {
+      if (std::abs(x - c[0]) == r || std::abs(y - c[1]) == r) {
+        row(x, y, lo(2), hi(2));  // on a face of the shell: the whole row of cells
+      } else {
+        if (c[2] - r >= 0) row(x, y, c[2] - r, c[2] - r);  // only the row's two ends
+        if (r > 0 && c[2] + r < dims_[2]) row(x, y, c[2] + r, c[2] + r);
+      }
+    }
+  // No cell of the shell in the grid: every cell lies nearer, all are seen.
+  return inside;
 }
 
 void NeighbourGrid::k_nearest(std::uint32_t i, int k, std::vector<Neighbour>& out) const {
-  out.clear();
-  if (k <= 0) return;
-  const glm::dvec3& p = positions_[i];
-  const Key c = key_of(p);
-  const auto size = static_cast<std::size_t>(k);
-  const auto before = [](const Neighbour& a, const Neighbour& b) {
-    return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
+  std::vector<Neighbour> none;
+  k_nearest_and_close(i, k, 0, out, none);
+}
+
+void NeighbourGrid::k_nearest_and_close(std::uint32_t i, int k, double radius,
+                                        std::vector<Neighbour>& nearest,
+                                        std::vector<Neighbour>& close) const {
+  nearest.clear();
+  close.clear();
+  const auto size = static_cast<std::size_t>(std::max(k, 0));
+  const glm::dvec3 p = sorted_[slot_[i]];
+  const Cell c = cell_of(p);
+  const double radius2 = radius * radius;
+  // The squared distance from p to the box of cells x, y, z0..z1.
+  const auto box_distance2 = [&](int x, int y, int z0, int z1) {
+    const auto gap = [&](int a, int lo, int hi) {
+      const double below = origin_[a] + lo * cell_ - p[a],
+                   above = p[a] - origin_[a] - (hi + 1) * cell_;
+      const double g = std::max({below, above, 0.0});
+      return g * g;
+    };
+    return gap(0, x, x) + gap(1, y, y) + gap(2, z0, z1);
   };
-  const double cell = 1 / inverse_cell_;
   for (int r = 0; r <= kMaxRings; ++r) {
-    // The cells at Chebyshev distance r from bird i's cell: a shell.
-    for (int dx = -r; dx <= r; ++dx)
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dz = -r; dz <= r; ++dz) {
-          if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;
-          for (std::uint32_t j : cell_birds(pack(c.x + dx, c.y + dy, c.z + dz))) {
+    const bool more =
+        shell(c, r, [&](int x, int y, int z0, int z1, std::uint32_t begin, std::uint32_t end) {
+          // Cells beyond both the close radius and the k-th so far hold no answer.
+          const double bound2 = std::max(
+              radius2, size > 0 && nearest.size() == size ? nearest.back().distance2 : 1e300);
+          if (begin == end || box_distance2(x, y, z0, z1) > bound2) return;
+          for (std::uint32_t s = begin; s < end; ++s) {
+            const std::uint32_t j = order_[s];
             if (j == i) continue;
-            const glm::dvec3 d = positions_[j] - p;
+            const glm::dvec3 d = sorted_[s] - p;
             const Neighbour nb{d.x * d.x + d.y * d.y + d.z * d.z, j};
-            if (out.size() == size && !before(nb, out.back())) continue;
+            if (nb.distance2 < radius2) close.push_back(nb);
+            if (size == 0 || (nearest.size() == size && !nearer(nb, nearest.back()))) continue;
             // Insertion into the short sorted list (k is about 7).
-            if (out.size() == size) out.pop_back();
-            out.insert(std::upper_bound(out.begin(), out.end(), nb, before), nb);
+            if (nearest.size() == size) nearest.pop_back();
+            nearest.insert(std::upper_bound(nearest.begin(), nearest.end(), nb, nearer), nb);
           }
-        }
-    // Every bird of shell r + 1 is at least r cells from bird i.
-    const double reach = r * cell;
-    if (out.size() == size && out.back().distance2 <= reach * reach) return;
+        });
+    if (!more) return;
+    // Every bird of shell r + 1 is at least r cells from bird i: done when
+    // the k-th and the close radius lie within that.
+    const double reach = r * cell_;
+    if (radius <= reach && nearest.size() == size &&
+        (size == 0 || nearest.back().distance2 <= reach * reach))
+      return;
   }
 }
 

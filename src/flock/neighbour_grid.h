@@ -1,9 +1,12 @@
-// A uniform grid over bird positions for the flock's neighbour queries: built
-// in O(n log n) (one sort of cell keys), each query visits a few cells. The
-// answers depend on positions and bird indices only, never on the order
-// threads ask in, so a step is the same with any thread count.
+// A dense uniform grid over bird positions for the flock's neighbour queries:
+// built in O(n) (a counting sort of the birds by cell, their positions copied
+// in that order so that a query reads contiguous memory), each query visits a
+// few cells. The answers depend on positions and bird indices only, never on
+// the cell size or the order threads ask in, so a step is the same with any
+// thread count.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <span>
@@ -16,55 +19,49 @@ struct Neighbour {
   std::uint32_t index;
 };
 
+// Nearest first, ties by index: the one order every query answers in.
+inline bool nearer(const Neighbour& a, const Neighbour& b) {
+  return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
+}
+
 class NeighbourGrid {
  public:
-  // `cell`: the edge of a grid cell, metres; within() answers radii up to it.
+  // `cell`: the wanted edge of a grid cell, metres; the grid widens it when
+  // the flock's box would need more than about 8 cells a bird.
   NeighbourGrid(std::span<const glm::dvec3> positions, double cell);
 
   // The k birds nearest bird i (not i itself), nearest first, ties by index;
   // fewer when fewer lie within kMaxRings cells of it. `out` is reused.
   void k_nearest(std::uint32_t i, int k, std::vector<Neighbour>& out) const;
 
-  // Calls f(j, distance²) for every bird j ≠ i closer than radius ≤ cell.
-  template <class F>
-  void within(std::uint32_t i, double radius, F&& f) const {
-    const glm::dvec3& p = positions_[i];
-    const Key c = key_of(p);
-    const double r2 = radius * radius;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          for (std::uint32_t j : cell_birds(pack(c.x + dx, c.y + dy, c.z + dz))) {
-            if (j == i) continue;
-            const glm::dvec3 d = positions_[j] - p;
-            const double d2 = d.x * d.x + d.y * d.y + d.z * d.z;
-            if (d2 < r2) f(j, d2);
-          }
-        }
-  }
+  // k_nearest, and in the same sweep every bird j ≠ i closer than `radius`
+  // (up to kMaxRings cells) into `close`, in the order the cells hold them.
+  void k_nearest_and_close(std::uint32_t i, int k, double radius, std::vector<Neighbour>& nearest,
+                           std::vector<Neighbour>& close) const;
 
-  // Far enough for any sensible flock: beyond it a bird has fewer neighbours.
-  static constexpr int kMaxRings = 6;
+  double cell() const { return cell_; }
+  // The birds in cell order: asking in this order keeps queries local.
+  std::span<const std::uint32_t> order() const { return order_; }
+
+  // Far enough for any sensible flock (the simulation's cells are about half
+  // the flock's mean k-th distance): beyond it a bird has fewer neighbours.
+  static constexpr int kMaxRings = 12;
 
  private:
-  struct Key {
-    std::int64_t x, y, z;
-  };
-  Key key_of(const glm::dvec3& p) const;
-  static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z);
-  std::span<const std::uint32_t> cell_birds(std::uint64_t key) const;
+  using Cell = std::array<int, 3>;
+  Cell cell_of(const glm::dvec3& p) const;
+  // Visits the shell of cells at Chebyshev distance r around c; false when
+  // the shell lies wholly outside the grid.
+  template <class F>
+  bool shell(const Cell& c, int r, F&& f) const;
 
-  std::span<const glm::dvec3> positions_;
-  double inverse_cell_;
-  std::vector<std::uint32_t> order_;  // bird indices sorted by (cell key, index)
-  // Open-addressing table: cell key → [begin, end) in order_.
-  struct Slot {
-    std::uint64_t key = kEmpty;
-    std::uint32_t begin = 0, end = 0;
-  };
-  static constexpr std::uint64_t kEmpty = ~0ULL;
-  std::vector<Slot> slots_;
-  std::uint64_t mask_ = 0;
+  double cell_ = 1, inverse_cell_ = 1;
+  glm::dvec3 origin_{0};
+  Cell dims_{1, 1, 1};
+  std::vector<std::uint32_t> start_;  // per cell: its first slot in order_; one more at the end
+  std::vector<std::uint32_t> order_;  // bird indices sorted by (cell, index)
+  std::vector<glm::dvec3> sorted_;    // positions in order_'s order
+  std::vector<std::uint32_t> slot_;   // bird → its slot in order_
 };
 
 }  // namespace wingbeat::flock

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "flock/base_path.h"
@@ -26,9 +27,9 @@ constexpr double kKeptMargin = 1.25;
 constexpr double kSeparationRange = 1.15;
 // How far ahead along the path a bird aims at its place, seconds.
 constexpr double kLookAhead = 1.0;
-// Steering weights (Reynolds 1987's three rules plus the pull to the place).
+// Steering weights (Reynolds 1987's three rules plus the pull to the place;
+// alignment's is FlockParams::alignment).
 constexpr double kSeparationWeight = 3.0;
-constexpr double kAlignmentWeight = 3.0;
 constexpr double kCohesionWeight = 0.15;
 constexpr double kPlaceWeight = 1.0;
 // Jacobi passes that push birds apart which steering let come too close.
@@ -69,10 +70,291 @@ double bezier_length(const glm::dvec3* b) {
   return sum;
 }
 
+// The neighbours are found again every this many steps (0.05 s, below a
+// starling's 0.08 s reaction time: Pomeroy and Heppner 1992); in between a
+// bird steers by the same k birds at their new places.
+constexpr int kNeighbourSteps = 2;
+// The spacing passes look at no more than this many close birds per bird,
+// the nearest ones: more could not all be at the kept spacing anyway.
+constexpr std::size_t kMaxClose = 32;
+// The grid's cells: this share of the farthest a search must reach (the
+// flock's mean distance to the k-th neighbour, or the close radius), so that
+// most searches end after two rings, 5³ cells of (0.55·reach)³: 21 reach³
+// of birds read, against 59 reach³ for 3³ cells of 1.3 reach.
+constexpr double kCellOverReach = 0.55;
+
 struct State {
   std::vector<glm::dvec3> position, direction;
   std::vector<double> along;  // arc length of the nearest path point
 };
+
+// The Catmull–Rom curve through a bird's nodes (tangents from the
+// neighbouring nodes, one-sided at the ends) as Bézier control points: the
+// tangents average out the step-to-step pushes of the spacing passes.
+std::vector<glm::dvec3> bezier_through(const std::vector<glm::dvec3>& w) {
+  const std::size_t m = w.size();
+  std::vector<glm::dvec3> c;
+  c.reserve(3 * (m - 1) + 1);
+  const auto tangent = [&](std::size_t k) {  // metres per node step
+    if (k == 0) return w[1] - w[0];
+    if (k + 1 == m) return w[m - 1] - w[m - 2];
+    return 0.5 * (w[k + 1] - w[k - 1]);
+  };
+  c.push_back(w[0]);
+  for (std::size_t k = 0; k + 1 < m; ++k) {
+    c.push_back(w[k] + tangent(k) / 3.0);
+    c.push_back(w[k + 1] - tangent(k + 1) / 3.0);
+    c.push_back(w[k + 1]);
+  }
+  return c;
+}
+
+template <class F>
+void for_each_bird(std::size_t n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) f(i);
+  });
+}
+
+class Simulation {
+ public:
+  Simulation(const motion::Route& base, std::span<const FlockBird> birds,
+             const FlockParams& params);
+  FlockRoutes run(const std::function<void(int, int)>& progress);
+
+ private:
+  void find_neighbours(const State& s);
+  void store_neighbours(std::size_t i, const std::vector<Neighbour>& nearest,
+                        std::vector<Neighbour>& close);
+  void steer(std::size_t i);
+  void keep_apart(State& s, const State* before);
+  glm::dvec3 push_of(const State& s, std::size_t i) const;
+  void add_node(const State& s);
+  FlockRoutes routes() const;
+
+  const BasePath path_;
+  std::span<const FlockBird> birds_;
+  const FlockParams& params_;
+  std::size_t n_, k_;
+  int steps_per_node_ = 1, nodes_ = 1;
+  double flock_speed_ = 0;
+  double margin_ = 0;        // how much closer two birds can come until the next search
+  double close_radius_ = 0;  // farther than this no pair comes within its spacing by then
+  double mean_kth_ = 0;      // the flock's mean distance to the k-th neighbour
+  State now_, next_;
+  std::vector<Neighbour> nearest_;  // k per bird, nearest first
+  std::vector<std::uint32_t> nearest_count_;
+  std::vector<std::uint32_t> close_;  // kMaxClose per bird, by index
+  std::vector<std::uint32_t> close_count_;
+  std::vector<double> kth_;
+  std::vector<glm::dvec3> push_;
+  std::vector<std::vector<glm::dvec3>> node_positions_;
+};
+
+Simulation::Simulation(const motion::Route& base, std::span<const FlockBird> birds,
+                       const FlockParams& params)
+    : path_(base),
+      birds_(birds),
+      params_(params),
+      n_(birds.size()),
+      k_(static_cast<std::size_t>(std::max(params.neighbours, 0))) {
+  steps_per_node_ = std::max(1, static_cast<int>(std::lround(params.route_step_s / kStep)));
+  const double node_step = steps_per_node_ * kStep;
+  nodes_ = std::max(1, static_cast<int>(std::ceil(params.duration_s / node_step - 1e-9)));
+  double largest_span = 0, fastest = 0;
+  for (const auto& b : birds) {
+    largest_span = std::max(largest_span, b.span_m);
+    fastest = std::max(fastest, b.speed_mps);
+    flock_speed_ += b.speed_mps / static_cast<double>(n_);
+  }
+  // Two birds close in by at most 2·v·Δt a step (pushes aside), for as
+  // many steps as the close lists serve.
+  const double keep = kept_spacing(params, largest_span, largest_span);
+  margin_ = 2 * fastest * kStep * kNeighbourSteps;
+  close_radius_ = std::max(kSeparationRange * keep, keep + margin_);
+  for (State* s : {&now_, &next_}) {
+    s->position.resize(n_);
+    s->direction.resize(n_);
+    s->along.resize(n_);
+  }
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const PathFrame f = path_.at(birds[i].place.z);
+    now_.position[i] = f.position + f.normal * birds[i].place.x + f.up * birds[i].place.y;
+    now_.direction[i] = f.tangent;
+    now_.along[i] = birds[i].place.z;
+    lo = glm::min(lo, now_.position[i]), hi = glm::max(hi, now_.position[i]);
+  }
+  // The first grid's cells from the flock's density: the radius of a ball
+  // holding k birds. Later steps measure it.
+  const glm::dvec3 box = hi - lo + close_radius_;
+  mean_kth_ = std::cbrt(3.0 * static_cast<double>(k_ + 1) * box.x * box.y * box.z /
+                        (4 * 3.14159265358979 * static_cast<double>(std::max<std::size_t>(n_, 1))));
+  next_ = now_;
+  nearest_.resize(n_ * k_);
+  nearest_count_.resize(n_);
+  close_.resize(n_ * kMaxClose);
+  close_count_.resize(n_);
+  kth_.resize(n_);
+  push_.resize(n_);
+  node_positions_.resize(n_);
+  for (auto& v : node_positions_) v.reserve(static_cast<std::size_t>(nodes_) + 1);
+}
+
+FlockRoutes Simulation::run(const std::function<void(int, int)>& progress) {
+  find_neighbours(now_);
+  keep_apart(now_, nullptr);
+  add_node(now_);
+  const int steps = nodes_ * steps_per_node_;
+  for (int step = 1; step <= steps; ++step) {
+    if ((step - 1) % kNeighbourSteps == 0) find_neighbours(now_);
+    for_each_bird(n_, [&](std::size_t i) { steer(i); });
+    keep_apart(next_, &now_);
+    std::swap(now_, next_);
+    if (step % steps_per_node_ == 0) add_node(now_);
+    if (progress) progress(step, steps);
+  }
+  return routes();
+}
+
+// Every bird's k nearest and its close birds, from one grid of `s`. The
+// answers do not depend on the cell size, which only makes them cheap.
+void Simulation::find_neighbours(const State& s) {
+  const NeighbourGrid grid(s.position, kCellOverReach * std::max(close_radius_, mean_kth_));
+  const auto order = grid.order();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256), [&](const auto& r) {
+    std::vector<Neighbour> nearest, close;
+    nearest.reserve(k_ + 1);
+    for (std::size_t slot = r.begin(); slot < r.end(); ++slot) {
+      const std::uint32_t i = order[slot];
+      grid.k_nearest_and_close(i, params_.neighbours, close_radius_, nearest, close);
+      store_neighbours(i, nearest, close);
+    }
+  });
+  double sum = 0;  // in bird order: the same sum with any thread count
+  for (std::size_t i = 0; i < n_; ++i) sum += kth_[i];
+  if (n_ > 0 && sum > 0) mean_kth_ = sum / static_cast<double>(n_);
+}
+
+void Simulation::store_neighbours(std::size_t i, const std::vector<Neighbour>& nearest,
+                                  std::vector<Neighbour>& close) {
+  std::copy(nearest.begin(), nearest.end(), nearest_.begin() + static_cast<std::ptrdiff_t>(i * k_));
+  nearest_count_[i] = static_cast<std::uint32_t>(nearest.size());
+  kth_[i] = nearest.empty() ? 0 : std::sqrt(nearest.back().distance2);
+  // Only the pairs that can come within their own spacing before the next
+  // search (close_radius_ is that for the largest birds).
+  std::erase_if(close, [&](const Neighbour& nb) {
+    const double reach = kept_spacing(params_, birds_[i].span_m, birds_[nb.index].span_m) + margin_;
+    return nb.distance2 >= reach * reach;
+  });
+  if (close.size() > kMaxClose) {
+    std::nth_element(close.begin(), close.begin() + kMaxClose, close.end(), nearer);
+    close.resize(kMaxClose);
+  }
+  // By index, so that the pushes add up in one order whatever the grid.
+  std::sort(close.begin(), close.end(),
+            [](const Neighbour& a, const Neighbour& b) { return a.index < b.index; });
+  for (std::size_t m = 0; m < close.size(); ++m) close_[i * kMaxClose + m] = close[m].index;
+  close_count_[i] = static_cast<std::uint32_t>(close.size());
+}
+
+// One bird's step from now_ into next_ (Reynolds 1987's rules and the
+// pull to its place), turning at most its species' rate.
+void Simulation::steer(std::size_t i) {
+  const FlockBird& b = birds_[i];
+  const glm::dvec3 p = now_.position[i], dir = now_.direction[i];
+  glm::dvec3 separation(0), heading(0), centre(0);
+  const std::size_t count = nearest_count_[i];
+  for (std::size_t m = 0; m < count; ++m) {
+    const Neighbour& nb = nearest_[i * k_ + m];
+    const glm::dvec3 q = now_.position[nb.index];
+    const double dist = glm::length(p - q);
+    const double keep = kept_spacing(params_, b.span_m, birds_[nb.index].span_m);
+    const double reach = kSeparationRange * keep;
+    if (dist < reach && dist > 1e-9) {
+      // 0 at the reach, 1 at the kept spacing, growing inside it.
+      separation += (p - q) / dist * ((reach - dist) / (reach - keep));
+    }
+    heading += now_.direction[nb.index];
+    centre += q;
+  }
+  glm::dvec3 want(0);
+  if (count > 0) {
+    want += kSeparationWeight * separation;
+    want += params_.alignment * safe_normalize(heading, dir);
+    // Cohesion saturates at a span away, so it never outweighs the rest.
+    const glm::dvec3 to_centre = centre / static_cast<double>(count) - p;
+    want += kCohesionWeight * to_centre / std::max(glm::length(to_centre), b.span_m);
+  }
+  // The place: the bird's own offset across the path, at the path point
+  // ahead of where it is now. Along the path no place is kept: a bird's
+  // constant speed decides whether it drifts forward or back.
+  const PathFrame ahead = path_.at(now_.along[i] + flock_speed_ * kLookAhead);
+  const glm::dvec3 place = ahead.position + ahead.normal * b.place.x + ahead.up * b.place.y;
+  want += kPlaceWeight * safe_normalize(place - p, dir);
+
+  const glm::dvec3 d = turn_towards(dir, safe_normalize(want, dir), b.max_turn_rad_s * kStep);
+  next_.direction[i] = d;
+  next_.position[i] = p + d * (b.speed_mps * kStep);
+  next_.along[i] = path_.project(next_.position[i],
+                                 now_.along[i] + glm::dot(d, ahead.tangent) * b.speed_mps * kStep);
+}
+
+// How far bird i moves away from the close birds nearer than they keep
+// (half the overlap each; Jacobi: all read the same positions).
+glm::dvec3 Simulation::push_of(const State& s, std::size_t i) const {
+  glm::dvec3 d(0);
+  const glm::dvec3 p = s.position[i];
+  for (std::size_t m = 0; m < close_count_[i]; ++m) {
+    const std::uint32_t j = close_[i * kMaxClose + m];
+    const glm::dvec3 v = p - s.position[j];
+    const double d2 = v.x * v.x + v.y * v.y + v.z * v.z;
+    const double keep = kept_spacing(params_, birds_[i].span_m, birds_[j].span_m);
+    if (d2 >= keep * keep) continue;
+    const double dist = std::sqrt(d2);
+    const glm::dvec3 away =
+        dist > 1e-9 ? v / dist : glm::dvec3(i < j ? -1 : 1, 0, 0);  // coincident: split by index
+    d += 0.5 * (keep - dist) * away;
+  }
+  return d;
+}
+
+// Pushes birds apart that are closer than they keep (Jacobi passes).
+void Simulation::keep_apart(State& s, const State* before) {
+  for (int pass = 0; pass < kSpacingPasses; ++pass) {
+    for_each_bird(n_, [&](std::size_t i) { push_[i] = push_of(s, i); });
+    for_each_bird(n_, [&](std::size_t i) {
+      s.position[i] += push_[i];
+      if (!before) return;
+      // A push must not change the bird's speed, or its route's constant
+      // speed timing would no longer meet the simulated times: keep the
+      // step's length, take the push's change of direction. The heading
+      // the bird steers by stays its own: pushes are not turns.
+      const glm::dvec3 p0 = before->position[i];
+      const glm::dvec3 dir = safe_normalize(s.position[i] - p0, s.direction[i]);
+      s.position[i] = p0 + dir * (birds_[i].speed_mps * kStep);
+    });
+  }
+}
+
+void Simulation::add_node(const State& s) {
+  for (std::size_t i = 0; i < n_; ++i) node_positions_[i].push_back(s.position[i]);
+}
+
+FlockRoutes Simulation::routes() const {
+  FlockRoutes out;
+  out.duration_s = nodes_ * steps_per_node_ * kStep;
+  out.control_points.resize(n_);
+  out.speed_mps.resize(n_);
+  for_each_bird(n_, [&](std::size_t i) {
+    out.control_points[i] = bezier_through(node_positions_[i]);
+    const auto& c = out.control_points[i];
+    double length = 0;
+    for (std::size_t k = 0; k + 3 < c.size(); k += 3) length += bezier_length(&c[k]);
+    out.speed_mps[i] = length / out.duration_s;
+  });
+  return out;
+}
 
 }  // namespace
 
@@ -82,166 +364,8 @@ double kept_spacing(const FlockParams& params, double span_a, double span_b) {
 
 FlockRoutes simulate(const motion::Route& base, std::span<const FlockBird> birds,
                      const FlockParams& params, const std::function<void(int, int)>& progress) {
-  const BasePath path(base);
-  const std::size_t n = birds.size();
-  const auto steps_per_node =
-      std::max(1, static_cast<int>(std::lround(params.route_step_s / kStep)));
-  const double node_step = steps_per_node * kStep;
-  const int nodes = std::max(1, static_cast<int>(std::ceil(params.duration_s / node_step - 1e-9)));
-  const int steps = nodes * steps_per_node;
-
-  double largest_span = 0, flock_speed = 0;
-  for (const auto& b : birds) {
-    largest_span = std::max(largest_span, b.span_m);
-    flock_speed += b.speed_mps / static_cast<double>(n);
-  }
-  // Grid cells as large as the farthest separation reach, so that every
-  // pair that separation or the spacing pass looks at is in 27 cells.
-  const double cell =
-      std::max(0.5, kSeparationRange * kept_spacing(params, largest_span, largest_span));
-
-  State now, next;
-  now.position.resize(n);
-  now.direction.resize(n);
-  now.along.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const PathFrame f = path.at(birds[i].place.z);
-    now.position[i] = f.position + f.normal * birds[i].place.x + f.up * birds[i].place.y;
-    now.direction[i] = f.tangent;
-    now.along[i] = birds[i].place.z;
-  }
-  next = now;
-
-  FlockRoutes out;
-  out.control_points.assign(n, {});
-  out.speed_mps.assign(n, 0);
-  out.duration_s = nodes * node_step;
-  // The route's nodes, one every node_step; made into Béziers at the end.
-  std::vector<std::vector<glm::dvec3>> node_positions(n);
-  for (auto& v : node_positions) v.reserve(static_cast<std::size_t>(nodes) + 1);
-  const auto add_node = [&](const State& s) {
-    for (std::size_t i = 0; i < n; ++i) node_positions[i].push_back(s.position[i]);
-  };
-
-  // Pushes birds apart that are closer than they keep (Jacobi passes).
-  std::vector<glm::dvec3> push(n);
-  const auto keep_apart = [&](State& s, const State* before, const NeighbourGrid& grid) {
-    for (int pass = 0; pass < kSpacingPasses; ++pass) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          glm::dvec3 d(0);
-          const auto ii = static_cast<std::uint32_t>(i);
-          grid.within(ii, cell, [&](std::uint32_t j, double d2) {
-            const double keep = kept_spacing(params, birds[i].span_m, birds[j].span_m);
-            if (d2 >= keep * keep) return;
-            const double dist = std::sqrt(d2);
-            const glm::dvec3 away =
-                dist > 1e-9 ? (s.position[i] - s.position[j]) / dist
-                            : glm::dvec3(i < j ? -1 : 1, 0, 0);  // coincident: split by index
-            d += 0.5 * (keep - dist) * away;
-          });
-          push[i] = d;
-        }
-      });
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          s.position[i] += push[i];
-          if (!before) continue;
-          // A push must not change the bird's speed, or its route's constant
-          // speed timing would no longer meet the simulated times: keep the
-          // step's length, take the push's change of direction. The heading
-          // the bird steers by stays its own: pushes are not turns.
-          const glm::dvec3 p0 = before->position[i];
-          const glm::dvec3 dir = safe_normalize(s.position[i] - p0, s.direction[i]);
-          s.position[i] = p0 + dir * (birds[i].speed_mps * kStep);
-        }
-      });
-    }
-  };
-
-  {
-    const NeighbourGrid grid(now.position, cell);
-    keep_apart(now, nullptr, grid);
-  }
-  add_node(now);
-
-  for (int step = 1; step <= steps; ++step) {
-    const NeighbourGrid grid(now.position, cell);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
-      std::vector<Neighbour> nb;
-      nb.reserve(static_cast<std::size_t>(params.neighbours) + 1);
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const FlockBird& b = birds[i];
-        const glm::dvec3 p = now.position[i], dir = now.direction[i];
-        grid.k_nearest(static_cast<std::uint32_t>(i), params.neighbours, nb);
-        glm::dvec3 separation(0), heading(0), centre(0);
-        for (const Neighbour& m : nb) {
-          const glm::dvec3 q = now.position[m.index];
-          const double dist = std::sqrt(m.distance2);
-          const double keep = kept_spacing(params, b.span_m, birds[m.index].span_m);
-          const double reach = kSeparationRange * keep;
-          if (dist < reach && dist > 1e-9) {
-            // 0 at the reach, 1 at the kept spacing, growing inside it.
-            separation += (p - q) / dist * ((reach - dist) / (reach - keep));
-          }
-          heading += now.direction[m.index];
-          centre += q;
-        }
-        glm::dvec3 steer(0);
-        if (!nb.empty()) {
-          const double count = static_cast<double>(nb.size());
-          steer += kSeparationWeight * separation;
-          steer += kAlignmentWeight * safe_normalize(heading, dir);
-          // Cohesion saturates at a span away, so it never outweighs the rest.
-          const glm::dvec3 to_centre = centre / count - p;
-          steer += kCohesionWeight * to_centre / std::max(glm::length(to_centre), b.span_m);
-        }
-        // The place: the bird's own offset across the path, at the path
-        // point ahead of where it is now. Along the path no place is kept:
-        // a bird's constant speed decides whether it drifts forward or back.
-        const PathFrame ahead = path.at(now.along[i] + flock_speed * kLookAhead);
-        const glm::dvec3 place = ahead.position + ahead.normal * b.place.x + ahead.up * b.place.y;
-        steer += kPlaceWeight * safe_normalize(place - p, dir);
-
-        const glm::dvec3 want = safe_normalize(steer, dir);
-        const glm::dvec3 d = turn_towards(dir, want, b.max_turn_rad_s * kStep);
-        next.direction[i] = d;
-        next.position[i] = p + d * (b.speed_mps * kStep);
-        next.along[i] = path.project(
-            next.position[i], now.along[i] + glm::dot(d, ahead.tangent) * b.speed_mps * kStep);
-      }
-    });
-    const NeighbourGrid moved(next.position, cell);
-    keep_apart(next, &now, moved);
-    std::swap(now, next);
-    if (step % steps_per_node == 0) add_node(now);
-    if (progress) progress(step, steps);
-  }
-
-  for (std::size_t i = 0; i < n; ++i) {
-    // Catmull–Rom through the nodes (tangents from the neighbouring nodes,
-    // one-sided at the ends), as Bézier segments: the tangents average out
-    // the step-to-step pushes of the spacing passes.
-    const auto& w = node_positions[i];
-    auto& c = out.control_points[i];
-    const std::size_t m = w.size();
-    c.reserve(3 * (m - 1) + 1);
-    const auto tangent = [&](std::size_t k) {  // metres per node step
-      if (k == 0) return w[1] - w[0];
-      if (k + 1 == m) return w[m - 1] - w[m - 2];
-      return 0.5 * (w[k + 1] - w[k - 1]);
-    };
-    c.push_back(w[0]);
-    for (std::size_t k = 0; k + 1 < m; ++k) {
-      c.push_back(w[k] + tangent(k) / 3.0);
-      c.push_back(w[k + 1] - tangent(k + 1) / 3.0);
-      c.push_back(w[k + 1]);
-    }
-    double length = 0;
-    for (std::size_t k = 0; k + 3 < c.size(); k += 3) length += bezier_length(&c[k]);
-    out.speed_mps[i] = length / out.duration_s;
-  }
-  return out;
+  Simulation sim(base, birds, params);
+  return sim.run(progress);
 }
 
 }  // namespace wingbeat::flock
