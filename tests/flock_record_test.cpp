@@ -142,6 +142,40 @@ TEST(FlockRecord, ATurnReachesTheBackOfTheFlockLaterThanTheFront) {
   EXPECT_LT(back - front, 3.0);
 }
 
+// Edge birds lag in a turn (Hemelrijk and Hildenbrandt 2011): all fly one
+// speed, so those on the outside of the bend, with the longer way round,
+// fall back against the flock and the inner ones move up.
+TEST(FlockRecord, OuterBirdsFallBackInATurn) {
+  const Record rec = record_of("tests/flock_scenes/turn200.toml");
+  const auto& first = rec.frames.begin()->second;
+  const auto& last = rec.frames.rbegin()->second;
+  ASSERT_EQ(first.size(), last.size());
+  // The route runs along +X, then turns towards +Z: +Z is the inside.
+  double mean_x = 0, mean_z = 0;
+  for (std::size_t i = 0; i < first.size(); ++i) mean_x += first[i]->x, mean_z += last[i]->z;
+  mean_x /= static_cast<double>(first.size());
+  mean_z /= static_cast<double>(first.size());
+  struct Bird {
+    double side, lag;  // side: where across the flock it starts; lag: metres lost
+  };
+  std::vector<Bird> birds;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    ASSERT_EQ(first[i]->bird, last[i]->bird);
+    birds.push_back({first[i]->z, (first[i]->x - mean_x) - (last[i]->z - mean_z)});
+  }
+  std::sort(birds.begin(), birds.end(),
+            [](const Bird& a, const Bird& b) { return a.side < b.side; });
+  const std::size_t fifth = birds.size() / 5;
+  double outer = 0, inner = 0;
+  for (std::size_t i = 0; i < fifth; ++i) {
+    outer += birds[i].lag / static_cast<double>(fifth);
+    inner += birds[birds.size() - 1 - i].lag / static_cast<double>(fifth);
+  }
+  std::printf("through the turn: the outer fifth falls back %.2f m, the inner fifth %.2f m\n",
+              outer, inner);
+  EXPECT_GT(outer - inner, 3.0);
+}
+
 TEST(FlockRecord, HeadingsStayAlignedInStraightFlight) {
   const Record rec = record_of("tests/flock_scenes/straight200.toml");
   double worst = 0;
