@@ -5,6 +5,7 @@
 #include <functional>
 #include <iterator>
 #include <numbers>
+#include <optional>
 #include <unordered_map>
 
 #include "motion/species.h"
@@ -89,13 +90,23 @@ double given_seconds(const ClipInput& clip) {
 // A species flies a flock's speed only between these fractions of its cruise.
 constexpr double kSlowest = 0.5, kFastest = 1.5;
 
-}  // namespace
+// The [flock] keys, read and checked before any bird is made.
+struct FlockKeys {
+  std::int64_t count = 0;
+  std::vector<WeightedSpecies> mix;
+  motion::Model model = motion::Model::Natural;
+  Behaviour behaviour = Behaviour::Flock;
+  FlockBehaviourInput flocking;
+  RouteInput route;
+  glm::dvec3 spread{2, 1, 2};
+  std::uint64_t seed = 1;
+  std::optional<double> speed, frequency;
+  double speed_jitter = 0.1, frequency_jitter = 0.1;
+  std::string prefix;
+  UserMesh mesh;
+};
 
-void parse_flock(const std::string& file, const toml::node& node, SceneDesc& scene,
-                 std::vector<BirdTiming>& timing, const ClipInput& clip,
-                 const std::function<void(int, int)>& progress) {
-  const TableReader t(file, expect_table(file, node, "flock"), "flock", kFlockKeys);
-
+std::int64_t read_count(const TableReader& t, const SceneDesc& scene) {
   const auto count_max = static_cast<std::int64_t>(kMaxBirds);
   if (!t.has("count")) t.fail_table("needs 'count', the number of birds");
   const std::int64_t count = *t.integer("count", 1, count_max);
@@ -104,8 +115,11 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     t.fail("count", "the scene would have " + std::to_string(total) + " birds, more than " +
                         std::to_string(kMaxBirds));
   }
-  const auto mix = read_species_mix(t);
-  const motion::Model model = read_model(t);
+  return count;
+}
+
+// behaviour, and with "flock" its own keys (neighbours, min_spacing, formation).
+Behaviour read_behaviour(const TableReader& t, motion::Model model, FlockBehaviourInput& flocking) {
   static constexpr std::array<std::pair<std::string_view, Behaviour>, 2> kBehaviours = {
       {{"offset", Behaviour::Offset}, {"flock", Behaviour::Flock}}};
   // A paper bird's timing is uniform over the clip, not the flock's times:
@@ -118,7 +132,6 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
            "model \"paper\" flies its route in uniform t over the clip and cannot keep a "
            "flock's times; use behaviour = \"offset\" or model = \"natural\"");
   }
-  FlockBehaviourInput flocking;
   if (behaviour == Behaviour::Offset) {
     for (const auto key : {"neighbours", "min_spacing", "formation"})
       t.reject(key, "only for behaviour = \"flock\"");
@@ -131,76 +144,115 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     if (flocking.formation == Formation::V)
       t.reject("spread", "a V formation places its birds itself (docs/flocks.md)");
   }
-  const RouteInput route = read_route(t);
-  if (count * static_cast<std::int64_t>(route.points.size()) > kMaxFlockPoints) {
-    t.fail("count", std::to_string(count) + " birds of " + std::to_string(route.points.size()) +
+  return behaviour;
+}
+
+FlockKeys read_flock_keys(const TableReader& t, const SceneDesc& scene) {
+  FlockKeys k;
+  k.count = read_count(t, scene);
+  k.mix = read_species_mix(t);
+  k.model = read_model(t);
+  k.behaviour = read_behaviour(t, k.model, k.flocking);
+  k.route = read_route(t);
+  if (k.count * static_cast<std::int64_t>(k.route.points.size()) > kMaxFlockPoints) {
+    t.fail("count", std::to_string(k.count) + " birds of " + std::to_string(k.route.points.size()) +
                         " route points each are more than " + std::to_string(kMaxFlockPoints) +
                         " points in all");
   }
-  const glm::dvec3 spread = t.vec3("spread", Range::closed(0, 1e4)).value_or(glm::dvec3(2, 1, 2));
-  const auto seed = static_cast<std::uint64_t>(t.integer("seed", 0, 0xffffffffLL).value_or(1));
-  if (model == motion::Model::Paper) {
+  k.spread = t.vec3("spread", Range::closed(0, 1e4)).value_or(glm::dvec3(2, 1, 2));
+  k.seed = static_cast<std::uint64_t>(t.integer("seed", 0, 0xffffffffLL).value_or(1));
+  if (k.model == motion::Model::Paper) {
     for (const auto key : {"speed", "speed_jitter"}) {
       t.reject(key, "not used by model \"paper\" (its timing is uniform over the clip)");
     }
   }
-  const auto speed = t.number("speed", Range::above_to(0, 1000));
-  const auto frequency = t.number("frequency", Range::above_to(0, 1000));
+  k.speed = t.number("speed", Range::above_to(0, 1000));
+  k.frequency = t.number("frequency", Range::above_to(0, 1000));
   // Below 1, so that no bird's speed or frequency reaches 0.
-  const double speed_jitter = t.number("speed_jitter", Range{0, 1, false, true}).value_or(0.1);
-  const double frequency_jitter =
-      t.number("frequency_jitter", Range{0, 1, false, true}).value_or(0.1);
+  k.speed_jitter = t.number("speed_jitter", Range{0, 1, false, true}).value_or(0.1);
+  k.frequency_jitter = t.number("frequency_jitter", Range{0, 1, false, true}).value_or(0.1);
   t.reject("phase",
            "flock phases are random in [0, 360); give birds their own [[bird]] tables "
            "for chosen phases");
-  std::string prefix = read_name(t, "name", 48);
-  if (prefix.empty()) prefix = "flock";
+  k.prefix = read_name(t, "name", 48);
+  if (k.prefix.empty()) k.prefix = "flock";
+  k.mesh = read_mesh(t);
+  return k;
+}
 
-  const UserMesh mesh = read_mesh(t);
-  const double length = route_length(file, route);
+// Flock bird `item`: its species, offset route, phase, speed and frequency,
+// each from its own channel of the seeded hash.
+motion::FlightDesc flock_bird(const TableReader& t, const FlockKeys& k, std::uint64_t item) {
+  const auto u = [&](Channel c) { return unit_random(k.seed, item, c); };
+  motion::FlightDesc bird;
+  bird.species = pick(k.mix, u(kSpecies));
+  bird.model = k.model;
+  bird.route_kind = k.route.kind;
+  const glm::dvec3 offset{k.spread.x * (2 * u(kOffsetX) - 1), k.spread.y * (2 * u(kOffsetY) - 1),
+                          k.spread.z * (2 * u(kOffsetZ) - 1)};
+  bird.route_points = k.route.points;
+  for (auto& p : bird.route_points) p += offset;
+  bird.phase_offset_rad = u(kPhase) * 2 * std::numbers::pi;
+  if (k.model != motion::Model::Paper) {
+    // A flock flies together, at one speed for all species; offset copies
+    // each fly their own species' cruise.
+    const bool flock = k.behaviour == Behaviour::Flock;
+    const double base = k.speed.value_or(flock ? mean_cruise(k.mix) : bird.species.cruise_mps);
+    bird.speed_mps = jittered(base, k.speed_jitter, u(kSpeed));
+    const double cruise = bird.species.cruise_mps;
+    if (flock && (bird.speed_mps < kSlowest * cruise || bird.speed_mps > kFastest * cruise)) {
+      t.fail(k.speed ? "speed" : "species",
+             "a " + bird.species.name + " flies " + format_number(kSlowest * cruise) + " to " +
+                 format_number(kFastest * cruise) + " m/s (0.5 to 1.5 times its cruise), not " +
+                 "the flock's " + format_number(std::round(bird.speed_mps * 100) / 100) +
+                 " m/s; set flock.speed or change the mix");
+    }
+  }
+  if (k.frequency || k.frequency_jitter > 0) {
+    bird.frequency_hz =
+        jittered(k.frequency.value_or(bird.species.wingbeat_hz), k.frequency_jitter, u(kFrequency));
+  }
+  return bird;
+}
+
+// behaviour = "flock": the last `count` birds of the scene fly the
+// simulation's routes, for the clip's time (or the longest bird's).
+void fly_flock_birds(const TableReader& t, FlockKeys& k, SceneDesc& scene,
+                     const std::vector<BirdTiming>& timing, const ClipInput& clip,
+                     const std::function<void(int, int)>& progress) {
+  double seconds = given_seconds(clip);
+  if (seconds == 0)
+    for (const BirdTiming& b : timing) seconds = std::max(seconds, b.seconds);
+  k.flocking.spread = k.spread;
+  k.flocking.seed = k.seed;
+  k.flocking.duration_s = seconds + kFlockTail;
+  const auto first = scene.birds.end() - static_cast<std::ptrdiff_t>(k.count);
+  std::vector<motion::FlightDesc> flock(std::make_move_iterator(first),
+                                        std::make_move_iterator(scene.birds.end()));
+  fly_as_flock(t, k.route, k.flocking, flock, progress);
+  std::move(flock.begin(), flock.end(), first);
+}
+
+}  // namespace
+
+void parse_flock(const std::string& file, const toml::node& node, SceneDesc& scene,
+                 std::vector<BirdTiming>& timing, const ClipInput& clip,
+                 const std::function<void(int, int)>& progress) {
+  const TableReader t(file, expect_table(file, node, "flock"), "flock", kFlockKeys);
+  FlockKeys k = read_flock_keys(t, scene);
+  const double length = route_length(file, k.route);
   std::unordered_map<std::string, std::size_t> taken;
   for (std::size_t i = 0; i < scene.bird_names.size(); ++i) taken.emplace(scene.bird_names[i], i);
 
   // Natural birds fly their route once, so the slowest decides.
-  BirdTiming longest{model == motion::Model::Paper ? kPaperSeconds : 0.0, route.pos, route.path,
-                     model != motion::Model::Paper};
-  scene.birds.reserve(scene.birds.size() + static_cast<std::size_t>(count));
-  for (std::int64_t k = 0; k < count; ++k) {
-    const auto item = static_cast<std::uint64_t>(k);
-    const auto u = [&](Channel c) { return unit_random(seed, item, c); };
-
-    motion::FlightDesc bird;
-    bird.species = pick(mix, u(kSpecies));
-    bird.model = model;
-    bird.route_kind = route.kind;
-    const glm::dvec3 offset{spread.x * (2 * u(kOffsetX) - 1), spread.y * (2 * u(kOffsetY) - 1),
-                            spread.z * (2 * u(kOffsetZ) - 1)};
-    bird.route_points = route.points;
-    for (auto& p : bird.route_points) p += offset;
-    bird.phase_offset_rad = u(kPhase) * 2 * std::numbers::pi;
-    if (model != motion::Model::Paper) {
-      // A flock flies together, at one speed for all species; offset copies
-      // each fly their own species' cruise.
-      const double base = speed.value_or(behaviour == Behaviour::Flock ? mean_cruise(mix)
-                                                                       : bird.species.cruise_mps);
-      bird.speed_mps = jittered(base, speed_jitter, u(kSpeed));
+  BirdTiming longest{k.model == motion::Model::Paper ? kPaperSeconds : 0.0, k.route.pos,
+                     k.route.path, k.model != motion::Model::Paper};
+  scene.birds.reserve(scene.birds.size() + static_cast<std::size_t>(k.count));
+  for (std::int64_t i = 0; i < k.count; ++i) {
+    motion::FlightDesc bird = flock_bird(t, k, static_cast<std::uint64_t>(i));
+    if (k.model != motion::Model::Paper)
       longest.seconds = std::max(longest.seconds, length / bird.speed_mps);
-      const double cruise = bird.species.cruise_mps;
-      if (behaviour == Behaviour::Flock &&
-          (bird.speed_mps < kSlowest * cruise || bird.speed_mps > kFastest * cruise)) {
-        t.fail(speed ? "speed" : "species",
-               "a " + bird.species.name + " flies " + format_number(kSlowest * cruise) + " to " +
-                   format_number(kFastest * cruise) + " m/s (0.5 to 1.5 times its cruise), not " +
-                   "the flock's " + format_number(std::round(bird.speed_mps * 100) / 100) +
-                   " m/s; set flock.speed or change the mix");
-      }
-    }
-    if (frequency || frequency_jitter > 0) {
-      bird.frequency_hz =
-          jittered(frequency.value_or(bird.species.wingbeat_hz), frequency_jitter, u(kFrequency));
-    }
-
-    std::string name = prefix + std::to_string(k);
+    std::string name = k.prefix + std::to_string(i);
     if (const auto it = taken.find(name); it != taken.end()) {
       t.fail("name", "flock bird \"" + printable(name) + "\" would have the name of " +
                          index_path("bird", it->second) + "; set flock.name to another prefix");
@@ -208,25 +260,13 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     scene.birds.push_back(std::move(bird));
     scene.bird_names.push_back(std::move(name));
     scene.bird_pos.push_back(t.pos());
-    if (!mesh.path.empty()) {
+    if (!k.mesh.path.empty()) {
       scene.bird_meshes.resize(scene.birds.size() - 1);
-      scene.bird_meshes.push_back(mesh);
+      scene.bird_meshes.push_back(k.mesh);
     }
   }
   timing.push_back(longest);
-  if (behaviour == Behaviour::Flock) {
-    double seconds = given_seconds(clip);
-    if (seconds == 0)
-      for (const BirdTiming& b : timing) seconds = std::max(seconds, b.seconds);
-    flocking.spread = spread;
-    flocking.seed = seed;
-    flocking.duration_s = seconds + kFlockTail;
-    std::vector<motion::FlightDesc> flock(
-        std::make_move_iterator(scene.birds.end() - static_cast<std::ptrdiff_t>(count)),
-        std::make_move_iterator(scene.birds.end()));
-    fly_as_flock(t, route, flocking, flock, progress);
-    std::move(flock.begin(), flock.end(), scene.birds.end() - static_cast<std::ptrdiff_t>(count));
-  }
+  if (k.behaviour == Behaviour::Flock) fly_flock_birds(t, k, scene, timing, clip, progress);
 }
 
 }  // namespace wingbeat::scene::detail
