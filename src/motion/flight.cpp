@@ -124,7 +124,7 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
                                 {desc.position, desc.position + heading_step(desc.heading_rad, 1),
                                  desc.position + heading_step(desc.heading_rad, 2),
                                  desc.position + heading_step(desc.heading_rad, 3)})
-                          : Route::make(desc.route_kind, desc.route_points);
+                          : Route::make(desc.route_kind, desc.route_points, desc.route_tables);
   const double frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   // The arm1 joint's fixed dihedral offset (natural: the species' stroke
   // offset, else none), the same at every instant.

@@ -32,6 +32,7 @@ struct FlightSetup {
   Species species;
   RouteKind route_kind = RouteKind::Bezier;
   std::vector<glm::dvec3> route_points;  // metres, world space
+  RouteTables route_tables;              // coarser for a flock's simulated routes
   double speed_mps = 0;                  // natural/keyframe timing; 0 = species cruise
   double phase_offset_rad = 0;
   std::optional<double> frequency_hz;  // overrides the species' wing-beat frequency

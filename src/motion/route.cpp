@@ -7,10 +7,6 @@
 namespace wingbeat::motion {
 namespace {
 
-constexpr int kArcSamplesPerSegment = 256;
-// Cells of the inverse table per segment: fine enough that the quintic's
-// error (~h⁶) stays near the searched inverse's own (1e-12 of the route).
-constexpr int kInverseCellsPerSegment = 128;
 // Points per cell where build_inverse checks the interpolant (interior ones).
 constexpr int kInverseChecks = 8;
 
@@ -20,10 +16,13 @@ bool finite(const glm::dvec3& p) {
 
 }  // namespace
 
-Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
+// RouteTables' defaults: inverse cells fine enough that the quintic's error
+// (~h⁶) stays near the searched inverse's own (1e-12 of the route).
+Route::Route(std::vector<glm::dvec3> points, const RouteTables& tables)
+    : points_(std::move(points)) {
   // Arc length by 3-point Gauss–Legendre on each table interval: exact to
   // well below the 0.5 % frame-distance tolerance of natural timing.
-  const int n = segment_count() * kArcSamplesPerSegment;
+  const int n = segment_count() * std::max(1, tables.arc_samples);
   arc_.assign(n + 1, 0.0);
   const double h = 1.0 / n;
   const double g = std::sqrt(0.6) / 2;
@@ -38,11 +37,11 @@ Route::Route(std::vector<glm::dvec3> points) : points_(std::move(points)) {
     arc_[i + 1] = arc_[i] + len;
   }
   length_ = arc_.back();
-  build_inverse();
+  build_inverse(std::max(1, tables.inverse_cells));
 }
 
-void Route::build_inverse() {
-  const int n = segment_count() * kInverseCellsPerSegment;
+void Route::build_inverse(int cells_per_segment) {
+  const int n = segment_count() * cells_per_segment;
   const double total = length();
   inverse_step_ = total > 0 ? total / n : 1;
   inverse_scale_ = 1 / inverse_step_;
@@ -87,7 +86,7 @@ void Route::build_inverse() {
   }
 }
 
-Route Route::from_control_points(std::vector<glm::dvec3> points) {
+Route Route::from_control_points(std::vector<glm::dvec3> points, const RouteTables& tables) {
   const size_t n = points.size();
   if (n < 4 || (n - 1) % 3 != 0)
     throw RouteError("needs 4 or 3n+1 points, got " + std::to_string(n));
@@ -96,7 +95,7 @@ Route Route::from_control_points(std::vector<glm::dvec3> points) {
   if (std::all_of(points.begin(), points.end(),
                   [&](const glm::dvec3& p) { return p == points[0]; }))
     throw RouteError("all points are equal: the route has no length");
-  return Route(std::move(points));
+  return Route(std::move(points), tables);
 }
 
 Route Route::through_waypoints(const std::vector<glm::dvec3>& w) {
@@ -116,8 +115,8 @@ Route Route::through_waypoints(const std::vector<glm::dvec3>& w) {
   return from_control_points(std::move(b));
 }
 
-Route Route::make(RouteKind kind, std::vector<glm::dvec3> points) {
-  return kind == RouteKind::Bezier ? from_control_points(std::move(points))
+Route Route::make(RouteKind kind, std::vector<glm::dvec3> points, const RouteTables& tables) {
+  return kind == RouteKind::Bezier ? from_control_points(std::move(points), tables)
                                    : through_waypoints(points);
 }
 

@@ -18,13 +18,23 @@ struct RouteError : std::runtime_error {
 
 enum class RouteKind { Bezier, Waypoints };
 
+// How finely a route's arc length is tabulated, per segment: samples of the
+// arc-length table and cells of its inverse. The defaults suit a long
+// authored segment; a flock's simulated routes (segments of a fraction of a
+// second of nearly straight flight, 100 000 birds of them) need far fewer,
+// and the inverse's check against the search keeps them as exact.
+struct RouteTables {
+  int arc_samples = 256;
+  int inverse_cells = 128;
+};
+
 class Route {
  public:
   // 4 control points (the paper's one cubic) or a chain of 3n+1 sharing ends.
-  static Route from_control_points(std::vector<glm::dvec3> points);
+  static Route from_control_points(std::vector<glm::dvec3> points, const RouteTables& tables = {});
   // A smooth curve through >= 2 waypoints (Catmull–Rom, as Bézier segments).
   static Route through_waypoints(const std::vector<glm::dvec3>& waypoints);
-  static Route make(RouteKind kind, std::vector<glm::dvec3> points);
+  static Route make(RouteKind kind, std::vector<glm::dvec3> points, const RouteTables& tables = {});
 
   int segment_count() const { return static_cast<int>((points_.size() - 1) / 3); }
   const std::vector<glm::dvec3>& control_points() const { return points_; }
@@ -70,7 +80,7 @@ class Route {
   }
 
  private:
-  explicit Route(std::vector<glm::dvec3> points);
+  Route(std::vector<glm::dvec3> points, const RouteTables& tables);
   void locate(double u, int& segment, double& t) const {
     const int n = segment_count();
     const double x = std::clamp(u, 0.0, 1.0) * n;
@@ -80,7 +90,7 @@ class Route {
   // u_at_distance by search and one Newton step on the arc table; what the
   // inverse table below is built from and falls back on.
   double u_at_distance_searched(double s) const;
-  void build_inverse();
+  void build_inverse(int cells_per_segment);
   // Members in the order a pose reads them (points, inverse table, its
   // scale, the length), then the rest.
   std::vector<glm::dvec3> points_;

@@ -20,6 +20,11 @@ constexpr double kMaxBirdSteps = 5e7;
 constexpr double kStepsPerSecond = 40;  // flock::simulate's fixed step
 // Placement channels start here, above those of the offset expansion.
 constexpr std::uint64_t kPlacementChannel = 1000;
+// A simulated route's segment is 0.25–0.5 s of nearly straight flight, a few
+// metres: 16 arc-length samples (3-point Gauss–Legendre each) and 8 inverse
+// cells hold its length to far below a millimetre, against 256 and 128 for
+// an authored segment; the tables are 16 times smaller and quicker to build.
+constexpr motion::RouteTables kSimulatedRouteTables{16, 8};
 
 std::string metres(double v) {
   return format_number(std::round(v * 100) / 100) + " m";
@@ -105,6 +110,7 @@ void fly_as_flock(const TableReader& t, const RouteInput& route, const FlockBeha
   for (std::size_t i = 0; i < n; ++i) {
     birds[i].route_kind = motion::RouteKind::Bezier;
     birds[i].route_points = std::move(routes.control_points[i]);
+    birds[i].route_tables = kSimulatedRouteTables;
     birds[i].speed_mps = routes.speed_mps[i];
   }
 }
