@@ -1,5 +1,8 @@
 #include "app/scene_warnings.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -94,17 +97,33 @@ std::vector<std::string> flock_lines(const scene::SceneDesc& sc, std::size_t fir
   motion::BankShortfall b_max;
   motion::BelowGround g_max;
   int b_segments = 1, g_segments = 1;
+  // Each bird checked on its own (in parallel: a flock has up to 100 000),
+  // then counted in bird order.
+  struct Checks {
+    std::optional<motion::RouteOverrun> overrun;
+    std::optional<motion::BankShortfall> bank;
+    std::optional<motion::BelowGround> ground;
+    int segments = 1;
+  };
+  std::vector<Checks> checks(end - first);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, end), [&](const auto& r) {
+    for (std::size_t b = r.begin(); b < r.end(); ++b) {
+      const motion::Flight f = motion::plan(sc.birds[b], sc.clip);
+      Checks& c = checks[b - first];
+      c.overrun = motion::route_overrun(f);
+      c.bank = motion::bank_shortfall(f);
+      if (has_ground) c.ground = motion::below_ground(f, sc.ground.height);
+      c.segments = f.route.segment_count();
+    }
+  });
   for (std::size_t b = first; b < end; ++b) {
-    const motion::Flight f = motion::plan(sc.birds[b], sc.clip);
-    if (const auto o = motion::route_overrun(f);
-        o && ++overruns && o->metres_past > o_max.metres_past)
+    const Checks& c = checks[b - first];
+    if (const auto& o = c.overrun; o && ++overruns && o->metres_past > o_max.metres_past)
       o_max = *o, worst_overrun = b;
-    if (const auto s = motion::bank_shortfall(f); s && ++banks && s->needed_rad > b_max.needed_rad)
-      b_max = *s, worst_bank = b, b_segments = f.route.segment_count();
-    if (!has_ground) continue;
-    if (const auto g = motion::below_ground(f, sc.ground.height);
-        g && ++grounds && g->depth_m > g_max.depth_m)
-      g_max = *g, worst_ground = b, g_segments = f.route.segment_count();
+    if (const auto& s = c.bank; s && ++banks && s->needed_rad > b_max.needed_rad)
+      b_max = *s, worst_bank = b, b_segments = c.segments;
+    if (const auto& g = c.ground; g && ++grounds && g->depth_m > g_max.depth_m)
+      g_max = *g, worst_ground = b, g_segments = c.segments;
   }
   const std::string of = " of the flock's " + std::to_string(end - first) + " birds ";
   const auto head = [&](std::size_t b) {

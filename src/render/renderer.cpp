@@ -20,11 +20,16 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
     }
   }
   WorldDesc wd;
-  for (const motion::FlightDesc& d : scene_.birds) {
-    flights_.push_back(motion::plan(d, scene_.clip));
+  // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
+  flights_.resize(scene_.birds.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights_.size()), [&](const auto& r) {
+    for (size_t b = r.begin(); b < r.end(); ++b)
+      flights_[b] = motion::plan(scene_.birds[b], scene_.clip);
+  });
+  for (size_t b = 0; b < scene_.birds.size(); ++b) {
+    const motion::FlightDesc& d = scene_.birds[b];
     // Species meshes are shared prototypes: one model per distinct shape (a
     // user's model is shared by every bird that names its file).
-    const size_t b = flights_.size() - 1;
     if (b < user_models_.size() && user_models_[b]) {
       wd.birds.push_back(user_models_[b].get());
     } else {
@@ -35,7 +40,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
     }
     if (scene_.render.draw_route) {
       RouteCurve rc;
-      for (const glm::dvec3& p : flights_.back().route.control_points())
+      for (const glm::dvec3& p : flights_[b].route.control_points())
         rc.control_points.emplace_back(p);
       rc.radius = static_cast<float>(scene_.render.route_radius);
       rc.control_polygon = scene_.render.draw_control_points;
