@@ -43,7 +43,8 @@ std::string tiny_bench(const std::string& json_path, const std::string& extra) {
   return "bench " + source_path("scenes/fig5_1_natural.toml") +
          " --resolution 64x36 --spp 1 --flock " + source_path("scenes/flock.toml") +
          " --flock-sizes 1,10 --repeat 1 --method-seconds 0.01 --motion-seconds 0.05 --quiet" +
-         " --json " + json_path + " " + extra;
+         " --scale-flock " + source_path("scenes/flock.toml") + " --scale-sizes 1,10" + " --json " +
+         json_path + " " + extra;
 }
 
 }  // namespace
@@ -68,6 +69,16 @@ TEST(Bench, RunsOnATinyCaseWithFinitePositiveNumbers) {
   for (const char* key : {"scene", "frame_share", "1", "10"}) {
     const double v = json_number(update, key);
     EXPECT_TRUE(std::isfinite(v) && v > 0) << "update_ms." << key << " = " << v;
+  }
+  // The large flock's planning, setup per bird and updates (issues 15, 18).
+  for (const char* key : {"flock_plan_s", "flock_setup_us_per_bird", "flock_update_growth"}) {
+    const double v = json_number(json, key);
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " = " << v << " in\n" << json;
+  }
+  const std::string scale = json_object(json, "flock_update_ms");
+  for (const char* key : {"1", "10"}) {
+    const double v = json_number(scale, key);
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << "flock_update_ms." << key << " = " << v;
   }
   // Each way of calling Embree was timed, for each kind of ray.
   for (const char* method : {"rtcIntersect1", "rtcIntersect8", "rtcIntersect16", "rtcIntersect1M",

@@ -32,6 +32,7 @@ struct BenchArgs {
   QualityFlags quality;
   std::string flock = "scenes/flock_1000.toml";
   std::string flock_sizes = "1,100,1000";
+  std::string scale_flock = "scenes/murmuration.toml", scale_sizes = "1,100,1000,10000,100000";
   std::optional<std::string> json;
   bool no_rss = false;
   std::string rss_resolution = "1920x1080";
@@ -123,6 +124,8 @@ struct BenchPlan {
   scene::SceneDesc scene, flock;
   int frame = 1;
   std::vector<int> sizes;
+  scene::SceneDesc scale_scene;
+  std::optional<FlockScale> scale;  // the large flock, planned (app/bench_flock.h)
 };
 
 BenchPlan check_bench(const BenchArgs& args) {
@@ -161,6 +164,8 @@ BenchPlan check_bench(const BenchArgs& args) {
     if (std::filesystem::exists(parent, ec) && !std::filesystem::is_directory(parent, ec))
       throw UsageError("--json: " + parent.string() + " is not a folder");
   }
+  if (!args.scale_flock.empty())
+    p.scale = load_flock_scale(args.scale_flock, args.scale_sizes, machine_flags, p.scale_scene);
 
   return p;
 }
@@ -256,6 +261,11 @@ int run_bench(const BenchArgs& args) {
   stage("motion alone, one core");
   r.motion_poses_per_second = motion_poses_per_second(
       p.flock, *std::max_element(p.sizes.begin(), p.sizes.end()), args.motion_seconds);
+  if (p.scale) {
+    stage("large flock: setup and updates");
+    r.flock_scale = p.scale;
+    measure_flock_scale(p.scale_scene, *r.flock_scale);
+  }
   if (!args.no_rss) measure_rss(args, p, stage, scratch, r);
   r.machine.load_after = load_average();
   print_bench_table(r, stdout);
@@ -277,6 +287,11 @@ std::function<int()> add_bench_command(CLI::App& app) {
   cmd->add_option("--flock", args->flock, "flock scene for the update, motion and memory measures")
       ->capture_default_str();
   cmd->add_option("--flock-sizes", args->flock_sizes, "bird counts whose per-frame update is timed")
+      ->capture_default_str();
+  cmd->add_option("--scale-flock", args->scale_flock,
+                  "large flock: planning, setup, updates ('' skips)")
+      ->capture_default_str();
+  cmd->add_option("--scale-sizes", args->scale_sizes, "bird counts of the large flock's update")
       ->capture_default_str();
   cmd->add_option("--json", args->json, "also write the results as one JSON object to FILE");
   cmd->add_flag("--no-rss", args->no_rss, "skip the peak-memory child render of the flock");

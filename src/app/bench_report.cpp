@@ -111,6 +111,7 @@ void print_bench_table(const BenchResult& r, std::FILE* out) {
         verdict(*r.peak_rss_mb < kRssTargetMb));
   else
     row(out, "peak RSS", "not measured (--no-rss)");
+  if (r.flock_scale) print_flock_scale(*r.flock_scale, out);
 }
 
 std::string bench_json(const BenchResult& r) {
@@ -160,6 +161,7 @@ std::string bench_json(const BenchResult& r) {
                                       ", \"resolution\": " + quoted(r.rss_resolution) +
                                       ", \"command\": " + quoted(r.rss_command) + "}"
                                 : "null");
+  if (r.flock_scale) j += flock_scale_json(*r.flock_scale);
   const std::optional<double> big = flock_update_ms(r, kFlockTargetBirds);
   std::string targets =
       "{\"render_efficiency\": " +

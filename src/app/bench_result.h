@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/bench_flock.h"
 #include "render/bench_rays.h"
 
 namespace wingbeat::app {
@@ -38,6 +39,7 @@ struct BenchResult {
   std::optional<double> peak_rss_mb;   // the flock rendered by a child process
   std::string rss_command, rss_resolution;
   int rss_birds = 0;
+  std::optional<FlockScale> flock_scale;  // --scale-flock
 
   double render_mrays() const { return frame_seconds > 0 ? render_rays / frame_seconds * 1e-6 : 0; }
   double efficiency() const { return limit.mrays > 0 ? render_mrays() / limit.mrays : 0; }
