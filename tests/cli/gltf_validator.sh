@@ -14,6 +14,9 @@ validator=$src/tools/node/validate-gltf.mjs
 files=()
 for scene in "$src"/scenes/*.toml; do
   name=$(basename "$scene" .toml)
+  # 100 000 birds: the bench's scale case (issue 15), minutes of planning and
+  # gigabytes of animation, not an export case.
+  [[ $name == murmuration ]] && continue
   "$bin" export "$scene" -o "$scratch/$name.glb" || fail "export of $name failed"
   files+=("$scratch/$name.glb")
 done
