@@ -16,10 +16,11 @@ cmake --build build-asan -j "$jobs"
 # tests/lsan.supp: leaks inside libraries (each with its reason), not ours.
 # Tests labelled real_tool drive outside programs (Blender, Slurm, the glTF
 # validator, Chromium): they check wingbeat's files, not its memory, and run
-# once, under the Release build above.
+# once, under the Release build above; so do `large` ones (the 100 000-bird
+# murmuration), which would take the sanitizers far too long.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
-  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE real_tool
+  ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE 'real_tool|large'
 
 if [ -f tests/fuzz/run.sh ]; then
   bash tests/fuzz/run.sh "${WINGBEAT_FUZZ_SECONDS:-60}"

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/bench_flock.h"
 #include "render/bench_rays.h"
 
 namespace wingbeat::app {
@@ -38,6 +39,7 @@ struct BenchResult {
   std::optional<double> peak_rss_mb;   // the flock rendered by a child process
   std::string rss_command, rss_resolution;
   int rss_birds = 0;
+  std::optional<FlockScale> flock_scale;  // --scale-flock
 
   // Issue 15 (app/bench_perf.h): the efficiency with Embree pinned to AVX2
   // (nullopt on a CPU without it), and the clip written while it renders.

@@ -28,6 +28,8 @@ artifacts=$build/artifacts
 rm -rf "$seeds" "$artifacts"
 mkdir -p "$seeds" "$corpus" "$artifacts" tests/fuzz/crashes
 cp scenes/*.toml tests/bad_scenes/* "$seeds"/
+# The murmuration's 100 000 birds make every run of it slow, not new paths.
+rm -f "$seeds/murmuration.toml"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 

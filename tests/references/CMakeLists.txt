@@ -15,6 +15,11 @@ foreach(scene ${scenes})
   get_filename_component(name ${scene} NAME_WE)
   add_test(NAME reference.scene.${name} COMMAND bash ${check} ${common} scene ${name})
 endforeach()
+# The 100 000-bird murmuration plans for minutes even in a Release build: it
+# runs there, not under the sanitizers (tools/test.sh leaves out `large`).
+if(TEST reference.scene.murmuration)
+  set_tests_properties(reference.scene.murmuration PROPERTIES LABELS large)
+endif()
 
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${CMAKE_CURRENT_SOURCE_DIR}/stills.txt)
