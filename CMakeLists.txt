@@ -126,6 +126,18 @@ wingbeat_module(app MODULES render scene regress figure frames gltf LIBS CLI11::
 add_executable(wingbeat src/main.cpp)
 target_link_libraries(wingbeat PRIVATE wingbeat_app)
 
+# The scenes' glTF props are made by scripts in the repository, not committed
+# as binaries: scenes/props/tower.glb (scenes/pigeon_tower.toml) from
+# tools/props/make_tower.py, on every build where the script changed.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(WINGBEAT_TOWER ${CMAKE_SOURCE_DIR}/scenes/props/tower.glb)
+add_custom_command(OUTPUT ${WINGBEAT_TOWER}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_SOURCE_DIR}/scenes/props
+  COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/props/make_tower.py ${WINGBEAT_TOWER}
+  DEPENDS ${CMAKE_SOURCE_DIR}/tools/props/make_tower.py
+  COMMENT "Making scenes/props/tower.glb (tools/props/make_tower.py)")
+add_custom_target(scene_props ALL DEPENDS ${WINGBEAT_TOWER})
+
 if(WINGBEAT_FUZZ)
   add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
   target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)

@@ -8,12 +8,14 @@
 #include "app/cli_error.h"
 #include "app/scene_options.h"
 #include "app/user_birds.h"
+#include "app/user_props.h"
 #include "geometry/bird_mesh.h"
 #include "gltf/export_scene.h"
 #include "gltf/web_page.h"
 #include "frames/atomic_file.h"
 #include "frames/write_error.h"
 #include "render/camera.h"
+#include "scene/prop_transform.h"
 
 namespace wingbeat::app {
 namespace {
@@ -76,6 +78,15 @@ void write_text(const std::string& path, const std::string& text) {
       path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
+// Each [[prop]] as a node at its scene placement; one mesh per file.
+void add_props(const scene::SceneDesc& sc, const UserProps& models, gltf::ExportDesc& desc) {
+  for (size_t i = 0; i < sc.props.size(); ++i) {
+    const scene::PropDesc& p = sc.props[i];
+    desc.props.push_back(
+        {p.name, models[i].get(), p.mesh.path, p.position, scene::prop_rotation(p), p.scale});
+  }
+}
+
 int run_export(const ExportArgs& args) {
   if (args.out.empty() && args.html.empty())
     throw UsageError("export: give -o FILE.glb|FILE.gltf, --html FILE.html, or both");
@@ -89,6 +100,7 @@ int run_export(const ExportArgs& args) {
                      ", got " + std::to_string(args.samples_per_frame));
   scene::SceneDesc sc = load_scene_or_throw(args.scene);
   const UserModels user_models = load_user_birds(sc);
+  const UserProps props = load_user_props(sc);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const std::vector<size_t> chosen = chosen_birds(sc, args.birds);
 
@@ -115,6 +127,7 @@ int run_export(const ExportArgs& args) {
     if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(sp));
     desc.birds.push_back({sc.bird_names[b], &flights[b], model.get(), key});
   }
+  add_props(sc, props, desc);
   if (!args.no_camera) {
     const double aspect = double(sc.render.width) / sc.render.height;
     const render::Bounds bounds = render::flight_bounds(flights);

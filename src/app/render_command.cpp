@@ -13,6 +13,7 @@
 #include "app/signals.h"
 #include "app/stale_temps.h"
 #include "app/user_birds.h"
+#include "app/user_props.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
 #include "frames/preview.h"
@@ -44,6 +45,7 @@ struct RenderPlan {
   std::string hash;                // pixel_hash(scene)
   std::unique_ptr<image::Preview> preview;
   UserModels user_models;  // the birds' own mesh files, read once
+  UserProps props;         // the props' files, read once
 };
 
 // What the run did, for its last lines.
@@ -86,6 +88,7 @@ RenderPlan plan_render(const RenderArgs& args) {
   scene::SceneDesc& sc = plan.scene;
   args.quality.apply(sc);
   plan.user_models = load_user_birds(sc);
+  plan.props = load_user_props(sc);
   if (args.out) {
     if (!image::output_format(*args.out))
       throw UsageError("--out: unknown image format '" + *args.out +
@@ -173,7 +176,7 @@ int interrupted_exit(image::Progress& progress, const std::string& what, int wri
 // Returns kOk, or kInterrupted when a signal stopped it.
 int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
                   RenderCounts& counts) {
-  render::Renderer renderer(plan.scene, {}, plan.user_models);
+  render::Renderer renderer(plan.scene, {}, plan.user_models, plan.props);
   image::WriteOptions options;
   options.alpha = plan.scene.output.alpha;
   for (std::size_t i = 0; i < plan.frames.size(); ++i) {

@@ -11,6 +11,7 @@
 #include "app/preflight.h"
 #include "app/scene_options.h"
 #include "app/user_birds.h"
+#include "app/user_props.h"
 #include "figure/panel_grid.h"
 #include "figure/text.h"
 #include "frames/frame_pattern.h"
@@ -237,6 +238,7 @@ StillPlan plan_still(StillArgs& a) {
     a.quality.apply(scenes.back());
     scene::SceneDesc checked = scenes.back();
     (void)load_user_birds(checked);  // a bad mesh file fails now, not after other panels
+    (void)load_user_props(checked);
   }
   // Grid panels are half the scene's resolution unless --resolution says.
   if (a.layout != Layout::Strobe && !a.quality.resolution) {
@@ -273,9 +275,10 @@ image::FrameImage render_job(const PanelJob& job, EmbreeBuild& build) {
   scene::SceneDesc sc = job.scene;
   UserModels user_models = load_user_birds(sc);  // a user's bird brings its own rig
   render::Renderer r(sc,
-                     job.strobe_count > 0 ? render::RenderVariant{strobe_times(sc, job.strobe_count)}
-                                          : render::RenderVariant{},
-                     std::move(user_models));
+                     job.strobe_count > 0
+                         ? render::RenderVariant{strobe_times(sc, job.strobe_count)}
+                         : render::RenderVariant{},
+                     std::move(user_models), load_user_props(sc));
   build = {r.embree_version(), r.isa()};
   render::FrameTiming timing;
   return r.render_frame(job.frame, timing);

@@ -1,11 +1,9 @@
 #include "app/user_birds.h"
 
-#include <cstdio>
 #include <map>
 
-#include "app/cli_error.h"
+#include "app/mesh_messages.h"
 #include "gltf/import_bird.h"
-#include "scene/scene_error.h"
 
 namespace wingbeat::app {
 
@@ -24,17 +22,10 @@ UserModels load_user_birds(scene::SceneDesc& sc) {
       try {
         bird = std::make_shared<gltf::ImportedBird>(gltf::import_bird(mesh.path));
       } catch (const gltf::ImportError& e) {
-        throw UsageError(
-            scene::format_error(sc.path, mesh.pos, mesh.key, mesh.as_written + ": " + e.what()));
+        throw mesh_error(sc.path, mesh, e.what());
       }
       if (span > 0) gltf::rescale(*bird, span);
-      for (const std::string& w : bird->warnings) {
-        std::string line =
-            scene::format_error(sc.path, mesh.pos, mesh.key, mesh.as_written + ": " + w);
-        if (const auto at = line.find(": error: "); at != std::string::npos)
-          line.replace(at, 9, ": warning: ");
-        std::fprintf(stderr, "%s\n", line.c_str());
-      }
+      for (const std::string& w : bird->warnings) print_mesh_warning(sc.path, mesh, w);
     }
     species.rig = bird->rig;
     species.span_m = bird->span_m;

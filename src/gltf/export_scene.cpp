@@ -71,6 +71,31 @@ int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& nam
   return static_cast<int>(m.meshes.size() - 1);
 }
 
+// One mesh for a prop file: a primitive per piece, each with its material
+// (vertex colours over a white base, as for the birds).
+int add_prop_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
+                  const geometry::PropModel& model) {
+  tinygltf::Mesh gm;
+  gm.name = name;
+  for (size_t i = 0; i < model.pieces.size(); ++i) {
+    const geometry::PropPiece& piece = model.pieces[i];
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] =
+        buf.add_vec3(piece.mesh.positions, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    prim.attributes["NORMAL"] =
+        buf.add_vec3(piece.mesh.normals, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    prim.attributes["COLOR_0"] =
+        buf.add_vec3(piece.mesh.colors, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    prim.indices = buf.add_triangles(piece.mesh.triangles);
+    prim.material =
+        add_material(m, name + "." + std::to_string(i), glm::vec3(1), piece.material.roughness);
+    gm.primitives.push_back(std::move(prim));
+  }
+  m.meshes.push_back(std::move(gm));
+  return static_cast<int>(m.meshes.size() - 1);
+}
+
 bool mesh_is_usable(const geometry::Mesh& mesh) {
   return !mesh.positions.empty() && !mesh.triangles.empty();
 }
@@ -192,152 +217,208 @@ glm::dquat camera_rotation(const glm::dvec3& forward, const glm::dvec3& up) {
   return glm::normalize(glm::quat_cast(glm::dmat3(right, glm::cross(right, forward), -forward)));
 }
 
-std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container) {
-  if (desc.times.empty()) throw std::invalid_argument("export_gltf: no sample times");
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.asset.generator = std::string("wingbeat ") + WINGBEAT_VERSION;
-  BufferBuilder buf(m);
-  tinygltf::Scene scene;
-  scene.name = desc.clip_name;
+namespace {
 
-  std::vector<float> times(desc.times.begin(), desc.times.end());
-  const int input = buf.add_floats(times, TINYGLTF_TYPE_SCALAR, 0, true);
-  tinygltf::Animation anim;
-  anim.name = desc.clip_name;
+using PartMeshes = std::array<int, motion::kPartCount>;
 
+size_t at(Part part) {
+  return static_cast<size_t>(motion::index(part));
+}
+
+// One glTF model being filled: the scene's root nodes, the one animation
+// and its shared time accessor, the meshes already written per model key.
+class Exporter {
+ public:
+  explicit Exporter(const ExportDesc& desc) : desc_(desc), buf_(m_) {
+    m_.asset.version = "2.0";
+    m_.asset.generator = std::string("wingbeat ") + WINGBEAT_VERSION;
+    scene_.name = desc.clip_name;
+    anim_.name = desc.clip_name;
+    std::vector<float> times(desc.times.begin(), desc.times.end());
+    input_ = buf_.add_floats(times, TINYGLTF_TYPE_SCALAR, 0, true);
+  }
+
+  void add_bird(const ExportBird& bird);
+  void add_prop(const ExportProp& prop);
+  void add_camera(const CameraTrack& camera);
+  void add_sun(const scene::SunDesc& sun);
+  std::vector<unsigned char> finish(Container container);
+
+ private:
+  const PartMeshes& part_meshes(const ExportBird& bird);
+  std::array<int, motion::kPartCount> add_rig_nodes(const ExportBird& bird, const PartMeshes& mesh);
+  void animate_rig(const ExportBird& bird, const std::array<int, motion::kPartCount>& node);
+  void add_route(const ExportBird& bird);
+
+  const ExportDesc& desc_;
+  tinygltf::Model m_;
+  BufferBuilder buf_;
+  tinygltf::Scene scene_;
+  tinygltf::Animation anim_;
+  int input_ = -1;
+  int route_material_ = -1;
   // Species meshes: one glTF mesh per part per distinct model, shared by
   // every bird that flies it (a flock of one species stores seven meshes).
-  std::map<std::string, std::array<int, motion::kPartCount>> meshes;
-  int route_material = -1;
-  for (const ExportBird& bird : desc.birds) {
-    auto [it, fresh] = meshes.try_emplace(bird.model_key);
-    if (fresh)
-      for (Part part : motion::kParts) {
-        const geometry::Mesh& mesh = bird.model->parts[static_cast<size_t>(motion::index(part))];
-        it->second[static_cast<size_t>(motion::index(part))] =
-            mesh_is_usable(mesh)
-                ? add_part_mesh(
-                      m, buf,
-                      bird.flight->desc.species.name + "." + std::string(motion::part_name(part)),
-                      mesh, bird.model->materials[static_cast<size_t>(motion::index(part))])
-                : -1;
+  std::map<std::string, PartMeshes> bird_meshes_;
+  std::map<std::string, int> prop_meshes_;
+};
+
+const PartMeshes& Exporter::part_meshes(const ExportBird& bird) {
+  auto [it, fresh] = bird_meshes_.try_emplace(bird.model_key);
+  if (fresh)
+    for (Part part : motion::kParts) {
+      const geometry::Mesh& mesh = bird.model->parts[at(part)];
+      it->second[at(part)] = mesh_is_usable(mesh)
+                                 ? add_part_mesh(m_, buf_,
+                                                 bird.flight->desc.species.name + "." +
+                                                     std::string(motion::part_name(part)),
+                                                 mesh, bird.model->materials[at(part)])
+                                 : -1;
+    }
+  return it->second;
+}
+
+// `<bird>` at the root, `<bird>.<Part>` under it parented as the rig.
+std::array<int, motion::kPartCount> Exporter::add_rig_nodes(const ExportBird& bird,
+                                                            const PartMeshes& mesh) {
+  const int root = add_node(m_, bird.name);
+  scene_.nodes.push_back(root);
+  std::array<int, motion::kPartCount> node{};
+  for (Part part : motion::kParts) {
+    node[at(part)] = add_node(m_, bird.name + "." + std::string(motion::part_name(part)));
+    m_.nodes[static_cast<size_t>(node[at(part)])].mesh = mesh[at(part)];
+  }
+  for (Part part : motion::kParts) {
+    const int parent = part == Part::Body ? root : node[at(motion::part_parent(part))];
+    m_.nodes[static_cast<size_t>(parent)].children.push_back(node[at(part)]);
+  }
+  return node;
+}
+
+void Exporter::animate_rig(const ExportBird& bird,
+                           const std::array<int, motion::kPartCount>& node) {
+  std::array<Track, motion::kPartCount> tracks;
+  for (Part part : motion::kParts) {
+    Track& tr = tracks[at(part)];
+    tr.node = node[at(part)];
+    tr.translation.reserve(desc_.times.size());
+    tr.rotation.reserve(desc_.times.size());
+  }
+  for (double t : desc_.times) {
+    const motion::Pose p = motion::pose(*bird.flight, t);
+    for (Part part : motion::kParts) {
+      const motion::RigidTransform& world = p.part_to_world[at(part)];
+      motion::RigidTransform local = world;
+      if (part != Part::Body) {
+        // A child's glTF transform is relative to its parent node (§3.5.3):
+        // local = parent⁻¹ · world.
+        const motion::RigidTransform& pw = p.part_to_world[at(motion::part_parent(part))];
+        const glm::dquat inv = glm::conjugate(pw.rotation);
+        local.rotation = inv * world.rotation;
+        local.translation = inv * (world.translation - pw.translation);
       }
-    const auto& part_mesh = it->second;
-
-    const int root = add_node(m, bird.name);
-    scene.nodes.push_back(root);
-    std::array<int, motion::kPartCount> node{};
-    for (Part part : motion::kParts) {
-      const int i = motion::index(part);
-      node[static_cast<size_t>(i)] =
-          add_node(m, bird.name + "." + std::string(motion::part_name(part)));
-      m.nodes[static_cast<size_t>(node[static_cast<size_t>(i)])].mesh =
-          part_mesh[static_cast<size_t>(i)];
-    }
-    for (Part part : motion::kParts) {
-      const int parent = part == Part::Body
-                             ? root
-                             : node[static_cast<size_t>(motion::index(motion::part_parent(part)))];
-      m.nodes[static_cast<size_t>(parent)].children.push_back(
-          node[static_cast<size_t>(motion::index(part))]);
-    }
-
-    std::array<Track, motion::kPartCount> tracks;
-    for (Part part : motion::kParts) {
-      Track& tr = tracks[static_cast<size_t>(motion::index(part))];
-      tr.node = node[static_cast<size_t>(motion::index(part))];
-      tr.translation.reserve(desc.times.size());
-      tr.rotation.reserve(desc.times.size());
-    }
-    for (double t : desc.times) {
-      const motion::Pose p = motion::pose(*bird.flight, t);
-      for (Part part : motion::kParts) {
-        const motion::RigidTransform& world =
-            p.part_to_world[static_cast<size_t>(motion::index(part))];
-        motion::RigidTransform local = world;
-        if (part != Part::Body) {
-          // A child's glTF transform is relative to its parent node (§3.5.3):
-          // local = parent⁻¹ · world.
-          const motion::RigidTransform& pw =
-              p.part_to_world[static_cast<size_t>(motion::index(motion::part_parent(part)))];
-          const glm::dquat inv = glm::conjugate(pw.rotation);
-          local.rotation = inv * world.rotation;
-          local.translation = inv * (world.translation - pw.translation);
-        }
-        Track& tr = tracks[static_cast<size_t>(motion::index(part))];
-        tr.translation.push_back(local.translation);
-        tr.rotation.push_back(glm::normalize(local.rotation));
-      }
-    }
-    // Rest transforms are the spec's zero pose (wings spread along ±X, every
-    // part unrotated at its pivot), Body where the first key has it: what an
-    // importer takes for the rig (docs/gltf.md), so the file reads back in.
-    for (Part part : motion::kParts) {
-      const size_t i = static_cast<size_t>(motion::index(part));
-      motion::RigidTransform rest;
-      rest.translation = part == Part::Body ? tracks[i].translation.front()
-                                            : bird.flight->desc.species.rig.pivot[i];
-      finish_track(m, anim, buf, input, tracks[i], rest);
-    }
-
-    if (desc.routes) {
-      if (route_material < 0) route_material = add_material(m, "route", desc.route_color, 1.0);
-      const int rn = add_node(m, bird.name + ".route");
-      m.nodes[static_cast<size_t>(rn)].mesh =
-          add_route_mesh(m, buf, bird.name + ".route", bird.flight->route, route_material);
-      scene.nodes.push_back(rn);
+      tracks[at(part)].translation.push_back(local.translation);
+      tracks[at(part)].rotation.push_back(glm::normalize(local.rotation));
     }
   }
-
-  if (desc.camera) {
-    tinygltf::Camera cam;
-    cam.name = "camera";
-    cam.type = "perspective";
-    cam.perspective.yfov = desc.camera->yfov_rad;
-    cam.perspective.aspectRatio = desc.camera->aspect;
-    // tinygltf always writes zfar, and glTF needs it > 0: 5 km is past any
-    // scene's birds while a 24-bit depth buffer still separates wings at 50 m.
-    cam.perspective.znear = 0.05;
-    cam.perspective.zfar = 5000;
-    m.cameras.push_back(std::move(cam));
-    Track tr;
-    tr.node = add_node(m, "camera");
-    m.nodes[static_cast<size_t>(tr.node)].camera = 0;
-    for (const CameraKey& k : desc.camera->keys) {
-      tr.translation.push_back(k.position);
-      tr.rotation.push_back(k.rotation);
-    }
-    finish_track(m, anim, buf, input, tr, {tr.rotation.front(), tr.translation.front()});
-    scene.nodes.push_back(tr.node);
+  // Rest transforms are the spec's zero pose (wings spread along ±X, every
+  // part unrotated at its pivot), Body where the first key has it: what an
+  // importer takes for the rig (docs/gltf.md), so the file reads back in.
+  for (Part part : motion::kParts) {
+    motion::RigidTransform rest;
+    rest.translation = part == Part::Body ? tracks[at(part)].translation.front()
+                                          : bird.flight->desc.species.rig.pivot[at(part)];
+    finish_track(m_, anim_, buf_, input_, tracks[at(part)], rest);
   }
+}
 
-  if (desc.sun) {
-    tinygltf::Light light;
-    light.name = "sun";
-    light.type = "directional";
-    light.color = {desc.sun->color.r, desc.sun->color.g, desc.sun->color.b};
-    light.intensity = desc.sun->intensity;
-    m.lights.push_back(std::move(light));
-    const int sn = add_node(m, "sun");
-    m.nodes[static_cast<size_t>(sn)].rotation = vec(sun_rotation(desc.sun->direction()));
-    m.nodes[static_cast<size_t>(sn)].extensions["KHR_lights_punctual"] = light_ref(0);
-    scene.nodes.push_back(sn);
+void Exporter::add_route(const ExportBird& bird) {
+  if (route_material_ < 0) route_material_ = add_material(m_, "route", desc_.route_color, 1.0);
+  const int rn = add_node(m_, bird.name + ".route");
+  m_.nodes[static_cast<size_t>(rn)].mesh =
+      add_route_mesh(m_, buf_, bird.name + ".route", bird.flight->route, route_material_);
+  scene_.nodes.push_back(rn);
+}
+
+void Exporter::add_bird(const ExportBird& bird) {
+  const PartMeshes& mesh = part_meshes(bird);
+  animate_rig(bird, add_rig_nodes(bird, mesh));
+  if (desc_.routes) add_route(bird);
+}
+
+void Exporter::add_prop(const ExportProp& prop) {
+  auto [it, fresh] = prop_meshes_.try_emplace(prop.model_key, -1);
+  if (fresh) it->second = add_prop_mesh(m_, buf_, prop.name, *prop.model);
+  const int n = add_node(m_, prop.name);
+  tinygltf::Node& node = m_.nodes[static_cast<size_t>(n)];
+  node.mesh = it->second;
+  node.translation = vec(prop.translation);
+  if (glm::dot(prop.rotation, glm::dquat(1, 0, 0, 0)) < 1 - 1e-15)
+    node.rotation = vec(glm::normalize(prop.rotation));
+  if (prop.scale != glm::dvec3(1)) node.scale = vec(prop.scale);
+  scene_.nodes.push_back(n);
+}
+
+void Exporter::add_camera(const CameraTrack& camera) {
+  tinygltf::Camera cam;
+  cam.name = "camera";
+  cam.type = "perspective";
+  cam.perspective.yfov = camera.yfov_rad;
+  cam.perspective.aspectRatio = camera.aspect;
+  // tinygltf always writes zfar, and glTF needs it > 0: 5 km is past any
+  // scene's birds while a 24-bit depth buffer still separates wings at 50 m.
+  cam.perspective.znear = 0.05;
+  cam.perspective.zfar = 5000;
+  m_.cameras.push_back(std::move(cam));
+  Track tr;
+  tr.node = add_node(m_, "camera");
+  m_.nodes[static_cast<size_t>(tr.node)].camera = 0;
+  for (const CameraKey& k : camera.keys) {
+    tr.translation.push_back(k.position);
+    tr.rotation.push_back(k.rotation);
   }
+  finish_track(m_, anim_, buf_, input_, tr, {tr.rotation.front(), tr.translation.front()});
+  scene_.nodes.push_back(tr.node);
+}
 
+void Exporter::add_sun(const scene::SunDesc& sun) {
+  tinygltf::Light light;
+  light.name = "sun";
+  light.type = "directional";
+  light.color = {sun.color.r, sun.color.g, sun.color.b};
+  light.intensity = sun.intensity;
+  m_.lights.push_back(std::move(light));
+  const int sn = add_node(m_, "sun");
+  m_.nodes[static_cast<size_t>(sn)].rotation = vec(sun_rotation(sun.direction()));
+  m_.nodes[static_cast<size_t>(sn)].extensions["KHR_lights_punctual"] = light_ref(0);
+  scene_.nodes.push_back(sn);
+}
+
+std::vector<unsigned char> Exporter::finish(Container container) {
   // The shared time accessor is unused when nothing moves; glTF then gets
   // no animation (one without channels is invalid, §3.11).
-  if (!anim.channels.empty()) m.animations.push_back(std::move(anim));
-  m.scenes.push_back(std::move(scene));
-  m.defaultScene = 0;
-  m.buffers[0].data.resize((m.buffers[0].data.size() + 3) / 4 * 4, 0);
-
+  if (!anim_.channels.empty()) m_.animations.push_back(std::move(anim_));
+  m_.scenes.push_back(std::move(scene_));
+  m_.defaultScene = 0;
+  m_.buffers[0].data.resize((m_.buffers[0].data.size() + 3) / 4 * 4, 0);
   std::ostringstream out;
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&m, out, false, container == Container::Glb))
+  if (!writer.WriteGltfSceneToStream(&m_, out, false, container == Container::Glb))
     throw std::runtime_error("glTF serialisation failed");
   const std::string bytes = out.str();
   return {bytes.begin(), bytes.end()};
+}
+
+}  // namespace
+
+std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container) {
+  if (desc.times.empty()) throw std::invalid_argument("export_gltf: no sample times");
+  Exporter exporter(desc);
+  for (const ExportBird& bird : desc.birds) exporter.add_bird(bird);
+  for (const ExportProp& prop : desc.props) exporter.add_prop(prop);
+  if (desc.camera) exporter.add_camera(*desc.camera);
+  if (desc.sun) exporter.add_sun(*desc.sun);
+  return exporter.finish(container);
 }
 
 }  // namespace wingbeat::gltf

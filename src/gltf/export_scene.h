@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry/bird_mesh.h"
+#include "geometry/prop_model.h"
 #include "motion/flight.h"
 #include "scene/scene_desc.h"
 
@@ -36,9 +37,20 @@ struct ExportBird {
   std::string model_key;  // birds with one key share their meshes
 };
 
+// Static scenery: one node with the scene's placement, the file's meshes on it.
+struct ExportProp {
+  std::string name;
+  const geometry::PropModel* model = nullptr;
+  std::string model_key;  // props with one key share their mesh
+  glm::dvec3 translation{0};
+  glm::dquat rotation{1, 0, 0, 0};
+  glm::dvec3 scale{1};
+};
+
 struct ExportDesc {
   std::string clip_name;
   std::vector<ExportBird> birds;
+  std::vector<ExportProp> props;
   std::vector<double> times;  // seconds, strictly increasing
   bool routes = true;
   glm::vec3 route_color{1.0f, 0.35f, 0.1f};

@@ -6,26 +6,18 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "geometry/bird_mesh.h"
+#include "gltf/gltf_file.h"
 #include "motion/rig.h"
 
 namespace wingbeat::gltf {
 
-// Larger files are refused before parsing (a bird of a million triangles is
-// ~50 MB); it bounds what a hostile file can make the reader allocate.
-inline constexpr std::size_t kMaxBirdFileBytes = 64u << 20;
 // Coordinates beyond this (metres, after the file's own transforms) are
 // refused: no bird is that large, and such numbers break the ray tracer.
 inline constexpr double kMaxBirdCoordinate = 1000;
-
-// What is wrong with the file, one line, without the file's name.
-struct ImportError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct ImportedBird {
   geometry::BirdModel model;          // each part's mesh in its part's frame

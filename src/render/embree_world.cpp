@@ -146,7 +146,9 @@ void World::Impl::resolve(unsigned geom, unsigned inst, unsigned prim, float u, 
                           glm::vec3 ng, const Ray& ray, float t, SurfaceHit& hit) const {
   hit.t = t;
   glm::vec3 ns = ng;
-  if (inst != kInvalid) {
+  if (inst != kInvalid && geom != parts_id) {
+    resolve_prop(geom, prim, u, v, ns, hit);  // the props' instance (embree_props.cpp)
+  } else if (inst != kInvalid) {
     const Instance& in = instances[inst];
     const Prototype& p = prototypes[in.prototype];
     const glm::uvec3 tri = p.mesh->triangles[prim];
@@ -230,6 +232,7 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
     w.add_route(r, route_id);
     route_id += 3;
   }
+  w.add_props(desc.props, route_id);
   check(w.device, "creating the scene");
 }
 

@@ -96,7 +96,21 @@ struct World::Impl {
   };
   std::map<unsigned, Curve> curves;  // geometry ID → route drawing
 
+  // Static scenery (embree_props.cpp): world-space triangles in a scene of
+  // their own, built once at high quality, one instance in the top level.
+  // Geometry IDs in that scene start past parts_id, so a hit's geomID tells
+  // a prop (instID = the instance) from a bird part (instID = the part).
+  struct PropGeometry {
+    const geometry::PropPiece* piece = nullptr;
+    int prop = 0;
+    glm::mat3 normal_matrix{1};  // inverse transpose of the placement
+  };
+  std::vector<PropGeometry> prop_geometry;  // index = geometry ID − prop_first_id
+  RTCScene props = nullptr;
+  unsigned prop_first_id = 0;
+
   ~Impl() {
+    if (props) rtcReleaseScene(props);
     if (parts) rtcReleaseGeometry(parts);
     for (Prototype& p : prototypes) rtcReleaseScene(p.scene);
     if (top) rtcReleaseScene(top);
@@ -146,6 +160,12 @@ struct World::Impl {
   Prototype build_prototype(const geometry::Mesh& mesh, const geometry::Material& material);
 
   void add_route(const RouteCurve& r, unsigned id);
+
+  // The props' scene and its instance, attached to the top level as `id`.
+  void add_props(const std::vector<PropPlacement>& placements, unsigned id);
+  // A hit on a prop: shading normal (world), albedo and material.
+  void resolve_prop(unsigned geom, unsigned prim, float u, float v, glm::vec3& ns,
+                    SurfaceHit& hit) const;
 
   void resolve(unsigned geom, unsigned inst, unsigned prim, float u, float v, glm::vec3 ng,
                const Ray& ray, float t, SurfaceHit& hit) const;

@@ -6,11 +6,17 @@
 
 #include <chrono>
 
+#include "scene/prop_transform.h"
+
 namespace wingbeat::render {
 
 Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
-                   std::vector<std::shared_ptr<const geometry::BirdModel>> user_models)
-    : scene_(scene), user_models_(std::move(user_models)), variant_(std::move(variant)) {
+                   std::vector<std::shared_ptr<const geometry::BirdModel>> user_models,
+                   std::vector<std::shared_ptr<const geometry::PropModel>> prop_models)
+    : scene_(scene),
+      user_models_(std::move(user_models)),
+      prop_models_(std::move(prop_models)),
+      variant_(std::move(variant)) {
   const bool strobe = !variant_.strobe_times.empty();
   if (strobe) {
     scene_.render.shutter = 0;  // each exposure of a strobe is sharp
@@ -47,6 +53,9 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
     for (size_t k = 1; k < variant_.strobe_times.size(); ++k)
       wd.birds.insert(wd.birds.end(), once.begin(), once.end());
   }
+  for (size_t i = 0; i < scene_.props.size() && i < prop_models_.size(); ++i)
+    if (prop_models_[i])
+      wd.props.push_back({prop_models_[i].get(), scene::prop_to_world(scene_.props[i])});
   time_steps_ = scene_.render.shutter > 0 ? std::max(2, scene_.render.time_steps) : 1;
   wd.time_steps = time_steps_;
   wd.isa = scene_.render.isa;

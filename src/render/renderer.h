@@ -34,9 +34,12 @@ struct RenderVariant {
 class Renderer {
  public:
   // `user_models[b]`, where given and not null, is bird b's own mesh (an
-  // imported glTF bird) instead of its species' procedural one.
+  // imported glTF bird) instead of its species' procedural one;
+  // `prop_models[i]` is the model of scene.props[i] (a prop without one is
+  // left out).
   explicit Renderer(const scene::SceneDesc& scene, RenderVariant variant = {},
-                    std::vector<std::shared_ptr<const geometry::BirdModel>> user_models = {});
+                    std::vector<std::shared_ptr<const geometry::BirdModel>> user_models = {},
+                    std::vector<std::shared_ptr<const geometry::PropModel>> prop_models = {});
 
   // `tile_done`, when given, hears of every finished tile (progress).
   image::FrameImage render_frame(int frame, FrameTiming& timing,
@@ -66,6 +69,7 @@ class Renderer {
   std::vector<motion::Flight> flights_;
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models_;
   std::vector<std::shared_ptr<const geometry::BirdModel>> user_models_;
+  std::vector<std::shared_ptr<const geometry::PropModel>> prop_models_;
   std::unique_ptr<World> world_;
   Environment env_;
   Bounds bounds_;

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <array>
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "geometry/bird_mesh.h"
+#include "geometry/prop_model.h"
 #include "motion/rig.h"
 
 namespace wingbeat::render {
@@ -25,7 +27,7 @@ struct Ray {
 struct RawTrace;  // render/raw_trace.h
 
 struct SurfaceHit {
-  enum class Kind { None, Bird, Route, ControlPoint };
+  enum class Kind { None, Bird, Route, ControlPoint, Prop };
   Kind kind = Kind::None;
   float t = 0;
   glm::vec3 normal{0, 1, 0};  // world space, unit, facing the ray
@@ -34,6 +36,7 @@ struct SurfaceHit {
   float roughness = 0.5f;
   int bird = -1;
   int part = -1;
+  int prop = -1;  // index into WorldDesc::props for Kind::Prop
 };
 
 // A route drawn as in the paper's Fig. 4.3.
@@ -47,9 +50,16 @@ struct RouteCurve {
 // One part's transform at each motion-blur time step.
 using PartSteps = std::vector<motion::RigidTransform>;
 
+// Static scenery (a [[prop]]): a model placed once, for the whole clip.
+struct PropPlacement {
+  const geometry::PropModel* model = nullptr;  // models may be shared
+  glm::dmat4 to_world{1};                      // the model's frame into the world
+};
+
 struct WorldDesc {
   std::vector<const geometry::BirdModel*> birds;  // one per bird; models may be shared
   std::vector<RouteCurve> routes;
+  std::vector<PropPlacement> props;
   int time_steps = 1;  // instance transforms per shutter (1 = no motion blur)
   std::string isa;     // Embree ISA pin, "" = Embree's choice
   int threads = 0;     // Embree's own build threads, 0 = all

@@ -57,6 +57,8 @@ std::string read_name(const TableReader& table, std::string_view key, std::size_
 
 void parse_birds(const std::string& file, const toml::node& node, SceneDesc& scene,
                  std::vector<BirdTiming>& timing);
+// [[prop]] tables (static glTF scenery); the files are read later, by the app.
+void parse_props(const std::string& file, const toml::node& node, SceneDesc& scene);
 struct ClipInput;
 // `clip` says how long a flock's simulated routes must reach; `progress` is
 // told each step of the simulation.

@@ -24,8 +24,8 @@ const toml::table& expect_table(const std::string& file, const toml::node& node,
 
 namespace {
 
-constexpr std::array<std::string_view, 9> kTables = {"clip", "bird",   "flock",  "camera", "sun",
-                                                     "sky",  "ground", "render", "output"};
+constexpr std::array<std::string_view, 10> kTables = {"clip", "bird", "flock",  "prop",   "camera",
+                                                      "sun",  "sky",  "ground", "render", "output"};
 
 // A syntax error's description is the parser's; keep it on one line.
 std::string one_line(std::string_view text) {
@@ -73,6 +73,7 @@ SceneDesc parse_scene(std::string_view text, const std::string& file, const Load
     throw scene_error(file, {1, 1}, "bird",
                       "the scene has no birds; add a [[bird]] table or a [flock]");
   }
+  if (const auto* props = top.find("prop")) parse_props(file, *props, scene);
   finish_clip(file, clip, timing, scene);
   parse_camera(file, top.find("camera"), scene);
   parse_sun(file, top.find("sun"), scene.sun);

@@ -129,6 +129,17 @@ struct UserMesh {
   bool span_given = false;  // `span = ...` rescales the file's own size
 };
 
+// Static scenery from glTF (`[[prop]]`, docs/gltf.md): a tower to circle, a
+// post to land on; loaded after the scene, like a user's bird.
+struct PropDesc {
+  std::string name;            // "prop0" unless given; unique among props
+  UserMesh mesh;               // key "prop[0].mesh"
+  glm::dvec3 position{0};      // metres
+  glm::dvec3 rotation_rad{0};  // Euler angles about x, y, z, x turned first (Blender's XYZ)
+  glm::dvec3 scale{1};         // per axis, > 0
+  SourcePos pos;               // the [[prop]] table
+};
+
 struct SceneDesc {
   std::string path;  // the scene file, as given
   // scene::content_hash of the parsed file (0 for a scene built in code).
@@ -148,6 +159,7 @@ struct SceneDesc {
   // Parallel to birds where given; a bird past its end, or with an empty
   // path, is the species' procedural model.
   std::vector<UserMesh> bird_meshes;
+  std::vector<PropDesc> props;  // [[prop]] tables, in file order
 
   CameraDesc camera;
   SunDesc sun;

@@ -68,9 +68,9 @@ if ((rc != 0 || ${#found[@]})); then
   exit 1
 fi
 
-# The glTF bird reader (tests/fuzz/fuzz_gltf.cpp), for as long again, seeded
-# with exported birds (one bird, one frame: what a user file looks like) when
-# the Release build is there, else from nothing. Crashes are kept as
+# The glTF readers, bird and prop (tests/fuzz/fuzz_gltf.cpp), for as long
+# again, seeded with the tower prop and exported birds (one bird, one frame:
+# what a user file looks like) when the Release build is there. Crashes are kept as
 # tests/fuzz/crashes/gltf-<kind>-<sha1>, replayed first like the scene's.
 gseeds=$build/gltf_seeds
 gcorpus=$build/gltf_corpus
@@ -85,6 +85,8 @@ if [ -x build/wingbeat ]; then
       -o "$gseeds/bird$species.gltf"
   done
 fi
+# A prop as the build makes it: the tower (binary glTF with an embedded PNG).
+python3 tools/props/make_tower.py "$gseeds/tower.glb"
 gregressions=(tests/fuzz/crashes/gltf-*)
 if ((${#gregressions[@]})); then
   "$build/fuzz_gltf" "${gregressions[@]}" >"$build/gltf_replay.log" 2>&1 || {

@@ -1,0 +1,132 @@
+#include "gltf/gltf_file.h"
+
+#include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace wingbeat::gltf {
+
+namespace {
+
+// --- tinygltf's file access, narrowed -------------------------------------
+struct FileAccess {
+  std::string base_dir;  // "" = no external files at all
+};
+
+std::string keep_path(const std::string& path, void*) {
+  return path;
+}
+
+bool inside(const FileAccess& access, const std::string& path) {
+  if (access.base_dir.empty()) return false;
+  std::error_code ec;
+  const auto base = std::filesystem::weakly_canonical(access.base_dir, ec);
+  const auto file = std::filesystem::weakly_canonical(path, ec);
+  if (ec) return false;
+  const auto rel = file.lexically_relative(base);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+bool file_exists(const std::string& path, void* user) {
+  const auto& access = *static_cast<const FileAccess*>(user);
+  std::error_code ec;
+  return inside(access, path) && std::filesystem::is_regular_file(path, ec);
+}
+
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void* user) {
+  const auto& access = *static_cast<const FileAccess*>(user);
+  if (!inside(access, path)) {
+    if (err) *err += "refused to read " + path + " (outside the model's folder)";
+    return false;
+  }
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxBirdFileBytes) {
+    if (err) *err += ec ? "cannot read " + path : path + " is over the size limit";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->resize(static_cast<std::size_t>(size));
+  if (!in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size))) {
+    if (err) *err += "cannot read " + path;
+    return false;
+  }
+  return true;
+}
+
+bool write_nothing(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+  return false;
+}
+
+// The encoded bytes as they are: the app decodes them with OpenImageIO
+// (this module has none), and only for the images a material uses.
+bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                        const unsigned char* bytes, int size, void*) {
+  if (size < 0) return false;
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+// tinygltf's messages can span lines; ours is one.
+std::string first_line(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  if (const auto nl = text.find('\n'); nl != std::string::npos) text = text.substr(0, nl);
+  return text.empty() ? "unreadable glTF" : text;
+}
+
+std::string too_big(std::size_t size) {
+  return "the file is " + std::to_string(size) + " bytes, over the limit of " +
+         std::to_string(kMaxBirdFileBytes);
+}
+
+}  // namespace
+
+std::vector<unsigned char> read_model_bytes(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw ImportError("no such file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw ImportError("cannot read the file");
+  if (size > kMaxBirdFileBytes) throw ImportError(too_big(static_cast<std::size_t>(size)));
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+    throw ImportError("cannot read the file");
+  return bytes;
+}
+
+std::string model_folder(const std::string& path) {
+  std::error_code ec;
+  const std::string dir = std::filesystem::absolute(path, ec).parent_path().string();
+  return dir.empty() ? "." : dir;
+}
+
+tinygltf::Model parse_model(const unsigned char* data, std::size_t size,
+                            const std::string& base_dir) {
+  if (size > kMaxBirdFileBytes) throw ImportError(too_big(size));
+  FileAccess access{base_dir};
+  tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({&file_exists, &keep_path, &read_whole_file, &write_nothing, &access});
+  loader.SetImageLoader(&keep_encoded_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  bool ok = false;
+  if (size >= 4 && std::memcmp(data, "glTF", 4) == 0) {
+    if (size < 20) throw ImportError("truncated GLB: " + std::to_string(size) + " bytes");
+    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(size),
+                                     base_dir);
+  } else {
+    std::size_t i = 0;
+    while (i < size && std::isspace(data[i])) ++i;
+    if (i == size || data[i] != '{')
+      throw ImportError("not a glTF file (neither binary glTF nor JSON)");
+    ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data),
+                                    static_cast<unsigned>(size), base_dir);
+  }
+  if (!ok) throw ImportError(first_line(err.empty() ? warn : err));
+  return model;
+}
+
+}  // namespace wingbeat::gltf

@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# `[[prop]] mesh = "tower.glb"`: static glTF scenery. The tower of
+# scenes/pigeon_tower.toml (tools/props/make_tower.py) rendered beside a bird
+# covers its share of the frame; `export` writes it back out as a node at the
+# scene's placement with the file's triangles; bad prop files exit 2 with one
+# line naming scene:line:col, the key and the file, and write nothing.
+# Arguments: the wingbeat binary, the source dir, a scratch dir.
+set -uo pipefail
+bin=$1 src=$2 scratch=$3
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" out
+cd "$scratch" || exit 1
+python3 "$src/tools/props/make_tower.py" tower.glb || fail "make_tower.py failed"
+
+cat >bare.toml <<'TOML'
+[clip]
+fps = 24
+frames = 4
+[[bird]]
+name = "pigeon"
+species = "pigeon"
+speed = 7
+route = [[-6, 9, 6], [-2, 10, 6], [2, 10, 6], [6, 9, 6]]
+[camera]
+mode = "fixed"
+position = [0, 7, 22]
+look_at = [0, 7, 0]
+fov = 45
+[sun]
+elevation = 35
+azimuth = 60
+[render]
+resolution = [192, 108]
+spp = 4
+isa = "avx2"
+TOML
+{
+  cat bare.toml
+  printf '[[prop]]\nname = "tower"\nmesh = "tower.glb"\nposition = [1, 0, -2]\nrotation = [0, 30, 0]\nscale = [1, 0.75, 1]\n'
+} >prop.toml
+"$bin" render bare.toml --frames 2 --out "$scratch/out/bare.####.png" --quiet 2>bare.err ||
+  fail "render without the prop failed: $(cat bare.err)"
+"$bin" render prop.toml --frames 2 --out "$scratch/out/prop.####.png" --quiet 2>prop.err ||
+  fail "render with the prop failed: $(cat prop.err)"
+# The tower (4 m wide, 9 m of shaft at 24 m) covers about 6% of the frame;
+# its shadow falls on the ground beside it. A pixel changes by over 0.1.
+"$bin" compare out/bare.0002.png out/prop.0002.png --fail 0.1 --failpercent 5 >changed.txt
+(($? == 2)) || fail "the tower changes under 5% of the frame: $(cat changed.txt)"
+changed=$(grep -E 'over 0.1 \(--fail\)' changed.txt | sed 's/^ *//')
+"$bin" render prop.toml --frames 2 --threads 1 --out "$scratch/out/one.####.png" --quiet 2>/dev/null ||
+  fail "one-thread render failed"
+cmp -s out/prop.0002.png out/one.0002.png || fail "the prop render differs with 1 and 2 threads"
+
+"$bin" export prop.toml -o flight.glb 2>export.err || fail "export failed: $(cat export.err)"
+python3 - "$scratch/tower.glb" "$scratch/flight.glb" <<'PY' || fail "the exported prop is wrong"
+import json, math, struct, sys
+def doc(path):
+    b = open(path, "rb").read()
+    n = struct.unpack_from("<I", b, 12)[0]
+    return json.loads(b[20:20 + n])
+tower, flight = doc(sys.argv[1]), doc(sys.argv[2])
+def triangles(d, mesh):
+    return sum(d["accessors"][p["indices"]]["count"] // 3 for p in d["meshes"][mesh]["primitives"])
+node = [n for n in flight["nodes"] if n.get("name") == "tower"]
+assert len(node) == 1, "no node named tower"
+node = node[0]
+assert node["translation"] == [1, 0, -2], node
+h = math.radians(30) / 2
+assert all(abs(a - b) < 1e-12 for a, b in zip(node["rotation"], [0, math.sin(h), 0, math.cos(h)])), node
+assert node["scale"] == [1, 0.75, 1], node
+want, got = triangles(tower, 0), triangles(flight, node["mesh"])
+assert want == got, f"{got} triangles exported, the file has {want}"
+assert node in [flight["nodes"][i] for i in flight["scenes"][0]["nodes"]], "tower not in the scene"
+print(f"exported prop: {got} triangles, placement kept")
+PY
+
+# Bad prop files.
+printf 'solid tower\nendsolid\n' >notgltf.glb
+head -c 3000 tower.glb >truncated.glb
+truncate -s 70M big.glb
+python3 - <<'PY'
+import json, struct
+b = open("tower.glb", "rb").read()
+n = struct.unpack_from("<I", b, 12)[0]
+d = json.loads(b[20:20 + n])
+d["meshes"][0]["primitives"][1]["mode"] = 1
+d["buffers"][0]["uri"] = "tower.bin"
+open("tower.bin", "wb").write(b[20 + n + 8:])
+json.dump(d, open("lines.gltf", "w"))
+PY
+expect_bad() {  # file, expected text
+  local file=$1 expect=$2
+  sed "s/^mesh = \"tower.glb\"/mesh = \"$file\"/" prop.toml >bad.toml
+  rm -rf out && mkdir out
+  for command in render export; do
+    if [[ $command == render ]]; then
+      args=(render bad.toml --frames 1 --out "$scratch/out/f.####.png" --quiet)
+    else
+      args=(export bad.toml -o "$scratch/out/f.glb")
+    fi
+    timeout 60 "$bin" "${args[@]}" >stdout 2>stderr
+    local rc=$? err
+    err=$(<stderr)
+    [[ $rc == 2 ]] || fail "$command $file: exit $rc, expected 2; stderr: $err"
+    [[ "$err" == "bad.toml:23:8: error: prop[0].mesh: $file: "*"$expect"* ]] ||
+      fail "$command $file: expected 'bad.toml:23:8: error: prop[0].mesh: $file: ...$expect...', got: $err"
+    [[ $(wc -l <stderr) -le 1 ]] || fail "$command $file: more than one line: $err"
+    [[ -z $(find out -mindepth 1) ]] || fail "$command $file: wrote $(find out -mindepth 1)"
+  done
+}
+expect_bad notgltf.glb "not a glTF file"
+expect_bad truncated.glb ""
+expect_bad big.glb "over the limit of 67108864"
+expect_bad lines.gltf "mesh 'tower' primitive 1: primitive mode 1; only triangles (mode 4) are read"
+expect_bad nothere.glb "no such file"
+
+finish gltf_props "$changed"

@@ -1,0 +1,98 @@
+// Static props in the Embree world (embree_props.cpp): a placed piece is hit
+// where its placement puts it, with its own colour and a world-space normal,
+// it casts shadows, and it never hides a bird part's identity (a prop's
+// geometry IDs must not be read as bird parts, nor the reverse).
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "geometry/bird_mesh.h"
+#include "geometry/prop_model.h"
+#include "motion/species.h"
+#include "render/world.h"
+
+using namespace wingbeat;
+
+namespace {
+
+// A unit square in the file's x-y plane facing +Z, coloured `c`.
+geometry::PropModel square(const glm::vec3& c) {
+  geometry::PropPiece piece;
+  piece.mesh.positions = {{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}};
+  piece.mesh.normals.assign(4, glm::vec3(0, 0, 1));
+  piece.mesh.colors.assign(4, c);
+  piece.mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  piece.material.roughness = 0.25f;
+  return {{piece}};
+}
+
+render::Ray ray(glm::vec3 org, glm::vec3 dir) {
+  render::Ray r;
+  r.org = org;
+  r.dir = glm::normalize(dir);
+  return r;
+}
+
+}  // namespace
+
+TEST(WorldProps, PlacedPieceIsHitWhereItsPlacementPutsIt) {
+  const geometry::PropModel red = square({0.8f, 0.1f, 0.1f});
+  render::WorldDesc desc;
+  // Turned 90° about +Y (its face now looks down +X), scaled 4x, 10 m up.
+  const glm::dmat4 place = glm::translate(glm::dmat4(1), glm::dvec3(5, 10, 0)) *
+                           glm::rotate(glm::dmat4(1), glm::radians(90.0), glm::dvec3(0, 1, 0)) *
+                           glm::scale(glm::dmat4(1), glm::dvec3(4));
+  desc.props = {{&red, place}};
+  desc.threads = 1;
+  render::World world(desc);
+  world.update({});
+
+  render::SurfaceHit hit;
+  ASSERT_TRUE(world.intersect(ray({20, 11.5f, 1.5f}, {-1, 0, 0}), hit));
+  EXPECT_EQ(hit.kind, render::SurfaceHit::Kind::Prop);
+  EXPECT_EQ(hit.prop, 0);
+  EXPECT_NEAR(hit.t, 15.0f, 1e-4f);
+  EXPECT_NEAR(hit.normal.x, 1.0f, 1e-5f);  // the file's +Z turned to +X
+  EXPECT_NEAR(hit.albedo.r, 0.8f, 1e-6f);
+  EXPECT_NEAR(hit.roughness, 0.25f, 1e-6f);
+  // 4 m wide: 2.1 m off centre misses, 1.9 m hits.
+  EXPECT_FALSE(world.intersect(ray({20, 10, 2.1f}, {-1, 0, 0}), hit));
+  EXPECT_TRUE(world.intersect(ray({20, 10, 1.9f}, {-1, 0, 0}), hit));
+  // A shadow ray through it is blocked; one beside it is not.
+  render::Ray shadow = ray({0, 10, 0}, {1, 0, 0});
+  EXPECT_TRUE(world.occluded(shadow));
+  shadow.org.y = 12.5f;
+  EXPECT_FALSE(world.occluded(shadow));
+}
+
+TEST(WorldProps, PropsAndBirdPartsKeepTheirIdentities) {
+  const geometry::BirdModel gull = geometry::build_bird(*motion::find_species("gull"));
+  const geometry::PropModel a = square({0.1f, 0.8f, 0.1f}), b = square({0.1f, 0.1f, 0.8f});
+  render::WorldDesc desc;
+  desc.birds = {&gull, &gull};
+  desc.props = {{&a, glm::translate(glm::dmat4(1), glm::dvec3(0, 0, -20))},
+                {&b, glm::translate(glm::dmat4(1), glm::dvec3(3, 0, -20))}};
+  desc.threads = 1;
+  render::World world(desc);
+  std::vector<std::array<render::PartSteps, motion::kPartCount>> poses(2);
+  for (size_t bird = 0; bird < 2; ++bird)
+    for (auto& steps : poses[bird]) {
+      motion::RigidTransform at;
+      at.translation = glm::dvec3(bird == 0 ? -3 : 6, 0, -5);
+      steps = {at};
+    }
+  world.update(poses);
+
+  render::SurfaceHit hit;
+  ASSERT_TRUE(world.intersect(ray({3, 0, 0}, {0, 0, -1}), hit));
+  EXPECT_EQ(hit.kind, render::SurfaceHit::Kind::Prop);
+  EXPECT_EQ(hit.prop, 1);
+  EXPECT_NEAR(hit.albedo.b, 0.8f, 1e-6f);
+  ASSERT_TRUE(world.intersect(ray({0, 0, 0}, {0, 0, -1}), hit));
+  EXPECT_EQ(hit.prop, 0);
+  EXPECT_NEAR(hit.albedo.g, 0.8f, 1e-6f);
+  // The gull's body sits at (6, 0, -5), in front of nothing but sky.
+  ASSERT_TRUE(world.intersect(ray({6, 0, 0}, {0, 0, -1}), hit));
+  EXPECT_EQ(hit.kind, render::SurfaceHit::Kind::Bird);
+  EXPECT_EQ(hit.bird, 1);
+}
