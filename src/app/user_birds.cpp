@@ -3,6 +3,7 @@
 #include <map>
 
 #include "app/mesh_messages.h"
+#include "app/texture_decoder.h"
 #include "gltf/import_bird.h"
 
 namespace wingbeat::app {
@@ -20,7 +21,8 @@ UserModels load_user_birds(scene::SceneDesc& sc) {
     auto& bird = loaded[{mesh.path, span}];
     if (!bird) {
       try {
-        bird = std::make_shared<gltf::ImportedBird>(gltf::import_bird(mesh.path));
+        bird =
+            std::make_shared<gltf::ImportedBird>(gltf::import_bird(mesh.path, texture_decoder()));
       } catch (const gltf::ImportError& e) {
         throw mesh_error(sc.path, mesh, e.what());
       }

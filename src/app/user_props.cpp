@@ -3,6 +3,7 @@
 #include <map>
 
 #include "app/mesh_messages.h"
+#include "app/texture_decoder.h"
 #include "gltf/import_prop.h"
 
 namespace wingbeat::app {
@@ -16,7 +17,7 @@ UserProps load_user_props(const scene::SceneDesc& sc) {
     if (!model) {
       gltf::ImportedProp prop;
       try {
-        prop = gltf::import_prop(mesh.path);
+        prop = gltf::import_prop(mesh.path, texture_decoder());
       } catch (const gltf::ImportError& e) {
         throw mesh_error(sc.path, mesh, e.what());
       }

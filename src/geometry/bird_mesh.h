@@ -4,9 +4,12 @@
 #pragma once
 
 #include <array>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <memory>
 #include <vector>
 
+#include "geometry/texture.h"
 #include "motion/rig.h"
 #include "motion/species.h"
 
@@ -17,6 +20,10 @@ struct Mesh {
   std::vector<glm::vec3> positions, normals;  // smooth shading normals, unit length
   std::vector<glm::vec3> colors;              // per-vertex linear albedo
   std::vector<glm::uvec3> triangles;          // counter-clockwise seen from outside
+  std::vector<glm::vec2> uvs;                 // TEXCOORD_0 per vertex, or empty
+  // Multiplies the vertex colour at the hit's `uvs` (an imported glTF's
+  // baseColorTexture); null for none.
+  std::shared_ptr<const Texture> base_color;
 };
 
 // Diffuse comes from the vertex colours; this adds a soft specular lobe.

@@ -68,6 +68,10 @@ int BufferBuilder::add_vec3(std::span<const glm::vec3> values, int target, bool 
                     TINYGLTF_TYPE_VEC3, target, with_bounds);
 }
 
+int BufferBuilder::add_bytes(std::span<const unsigned char> bytes) {
+  return add_view(bytes.data(), bytes.size(), 0);
+}
+
 int BufferBuilder::add_triangles(std::span<const glm::uvec3> triangles) {
   static_assert(sizeof(glm::uvec3) == 3 * sizeof(unsigned));
   tinygltf::Accessor a;

@@ -53,6 +53,44 @@ int add_material(tinygltf::Model& m, std::string name, const glm::vec3& color, d
   return static_cast<int>(m.materials.size() - 1);
 }
 
+// The mesh's baseColorTexture as the file had it (its encoded bytes in a
+// buffer view), with TEXCOORD_0 on the primitive; -1 and nothing added for
+// a mesh without one.
+int add_texture(tinygltf::Model& m, BufferBuilder& buf, const geometry::Mesh& mesh,
+                tinygltf::Primitive& prim) {
+  if (!mesh.base_color || mesh.uvs.size() != mesh.positions.size() ||
+      mesh.base_color->encoded.empty())
+    return -1;
+  const geometry::Texture& tex = *mesh.base_color;
+  prim.attributes["TEXCOORD_0"] = buf.add_floats(
+      std::span(reinterpret_cast<const float*>(mesh.uvs.data()), mesh.uvs.size() * 2),
+      TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  tinygltf::Image image;
+  image.mimeType = tex.mime_type;
+  image.bufferView = buf.add_bytes(tex.encoded);
+  m.images.push_back(std::move(image));
+  tinygltf::Sampler sampler;
+  const auto gl = [](geometry::Wrap w) {
+    return w == geometry::Wrap::ClampToEdge      ? TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE
+           : w == geometry::Wrap::MirroredRepeat ? TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT
+                                                 : TINYGLTF_TEXTURE_WRAP_REPEAT;
+  };
+  sampler.wrapS = gl(tex.wrap_s);
+  sampler.wrapT = gl(tex.wrap_t);
+  m.samplers.push_back(std::move(sampler));
+  tinygltf::Texture texture;
+  texture.source = static_cast<int>(m.images.size() - 1);
+  texture.sampler = static_cast<int>(m.samplers.size() - 1);
+  m.textures.push_back(std::move(texture));
+  return static_cast<int>(m.textures.size() - 1);
+}
+
+void use_texture(tinygltf::Model& m, int material, int texture) {
+  if (texture >= 0)
+    m.materials[static_cast<size_t>(material)].pbrMetallicRoughness.baseColorTexture.index =
+        texture;
+}
+
 int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
                   const geometry::Mesh& mesh, const geometry::Material& look) {
   tinygltf::Primitive prim;
@@ -64,6 +102,7 @@ int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& nam
   prim.attributes["COLOR_0"] = buf.add_vec3(mesh.colors, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   prim.indices = buf.add_triangles(mesh.triangles);
   prim.material = add_material(m, name, glm::vec3(1), look.roughness);
+  use_texture(m, prim.material, add_texture(m, buf, mesh, prim));
   tinygltf::Mesh gm;
   gm.name = name;
   gm.primitives.push_back(std::move(prim));
@@ -90,6 +129,7 @@ int add_prop_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& nam
     prim.indices = buf.add_triangles(piece.mesh.triangles);
     prim.material =
         add_material(m, name + "." + std::to_string(i), glm::vec3(1), piece.material.roughness);
+    use_texture(m, prim.material, add_texture(m, buf, piece.mesh, prim));
     gm.primitives.push_back(std::move(prim));
   }
   m.meshes.push_back(std::move(gm));

@@ -72,41 +72,70 @@ std::vector<glm::vec3> read_vec3(const tinygltf::Model& m, int accessor, const s
   return out;
 }
 
-std::vector<glm::vec3> read_color(const tinygltf::Model& m, int accessor, const std::string& what) {
-  if (accessor < 0 || static_cast<std::size_t>(accessor) >= m.accessors.size())
-    throw ImportError(what + ": accessor " + std::to_string(accessor) + " does not exist");
-  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
-  const int components = a.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
-  if (a.type != TINYGLTF_TYPE_VEC3 && a.type != TINYGLTF_TYPE_VEC4)
-    throw ImportError(what + ": expected VEC3 or VEC4");
-  std::size_t bytes = 0;
-  double scale = 1;
+namespace {
+
+// Component size and the scale that normalises it: FLOAT, or normalised
+// UNSIGNED_BYTE / UNSIGNED_SHORT (glTF §3.7.2.1, COLOR_0 and TEXCOORD_n).
+std::size_t normalized_bytes(const tinygltf::Accessor& a, const std::string& what, double& scale) {
   switch (a.componentType) {
     case TINYGLTF_COMPONENT_TYPE_FLOAT:
-      bytes = 4;
-      break;
+      scale = 1;
+      return 4;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      bytes = 1, scale = 1.0 / 255;
-      break;
+      scale = 1.0 / 255;
+      return 1;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-      bytes = 2, scale = 1.0 / 65535;
-      break;
+      scale = 1.0 / 65535;
+      return 2;
     default:
       throw ImportError(what + ": expected FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT");
   }
+}
+
+double load_normalized(const unsigned char* p, std::size_t bytes, double scale) {
+  if (bytes == 4) return load_float(p);
+  if (bytes == 1) return p[0] * scale;
+  return (p[0] | p[1] << 8) * scale;
+}
+
+const tinygltf::Accessor& accessor_at(const tinygltf::Model& m, int accessor,
+                                      const std::string& what) {
+  if (accessor < 0 || static_cast<std::size_t>(accessor) >= m.accessors.size())
+    throw ImportError(what + ": accessor " + std::to_string(accessor) + " does not exist");
+  return m.accessors[static_cast<std::size_t>(accessor)];
+}
+
+}  // namespace
+
+std::vector<glm::vec3> read_color(const tinygltf::Model& m, int accessor, const std::string& what) {
+  const tinygltf::Accessor& a = accessor_at(m, accessor, what);
+  const int components = a.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+  if (a.type != TINYGLTF_TYPE_VEC3 && a.type != TINYGLTF_TYPE_VEC4)
+    throw ImportError(what + ": expected VEC3 or VEC4");
+  double scale = 1;
+  const std::size_t bytes = normalized_bytes(a, what, scale);
   const Layout l = layout(m, accessor, what, -1, bytes, components);
   std::vector<glm::vec3> out(l.count);
   for (std::size_t i = 0; i < l.count; ++i)
     for (int c = 0; c < 3; ++c) {
-      const unsigned char* p = l.base + i * l.stride + static_cast<std::size_t>(c) * bytes;
-      double v = 0;
-      if (bytes == 4)
-        v = load_float(p);
-      else if (bytes == 1)
-        v = p[0] * scale;
-      else
-        v = (p[0] | p[1] << 8) * scale;
+      const double v = load_normalized(l.base + i * l.stride + static_cast<std::size_t>(c) * bytes,
+                                       bytes, scale);
       out[i][c] = static_cast<float>(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0);
+    }
+  return out;
+}
+
+std::vector<glm::vec2> read_uv(const tinygltf::Model& m, int accessor, const std::string& what) {
+  const tinygltf::Accessor& a = accessor_at(m, accessor, what);
+  double scale = 1;
+  const std::size_t bytes = normalized_bytes(a, what, scale);
+  const Layout l = layout(m, accessor, what, TINYGLTF_TYPE_VEC2, bytes, 2);
+  std::vector<glm::vec2> out(l.count);
+  for (std::size_t i = 0; i < l.count; ++i)
+    for (int c = 0; c < 2; ++c) {
+      const double v = load_normalized(l.base + i * l.stride + static_cast<std::size_t>(c) * bytes,
+                                       bytes, scale);
+      out[i][c] = static_cast<float>(std::isfinite(v) ? v : 0.0);
     }
   return out;
 }

@@ -17,6 +17,7 @@ namespace {
 // A primitive's attributes as read, checked against each other.
 struct PrimitiveData {
   std::vector<glm::vec3> position, normal, color;
+  std::vector<glm::vec2> uv;
   std::vector<std::uint32_t> index;
 };
 
@@ -39,8 +40,11 @@ PrimitiveData read_data(const tinygltf::Model& m, const tinygltf::Primitive& pri
     d.normal = read_vec3(m, it->second, what + " NORMAL");
   if (const auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end())
     d.color = read_color(m, it->second, what + " COLOR_0");
+  if (const auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end())
+    d.uv = read_uv(m, it->second, what + " TEXCOORD_0");
   const size_t n = d.position.size();
-  if ((!d.normal.empty() && d.normal.size() != n) || (!d.color.empty() && d.color.size() != n))
+  if ((!d.normal.empty() && d.normal.size() != n) || (!d.color.empty() && d.color.size() != n) ||
+      (!d.uv.empty() && d.uv.size() != n))
     throw ImportError(what + ": attributes of different lengths");
   if (prim.indices >= 0) {
     d.index = read_indices(m, prim.indices, what + " indices");
@@ -57,9 +61,31 @@ PrimitiveData read_data(const tinygltf::Model& m, const tinygltf::Primitive& pri
   return d;
 }
 
-// baseColorFactor (clamped to [0, 1]) and roughness; unread features named.
-PrimitiveLook read_material(const tinygltf::Model& m, int material, const std::string& what,
-                            glm::vec3& base, std::vector<std::string>& warnings) {
+// The baseColorTexture, when it can be read: TEXCOORD_0 there, a decoder given.
+std::shared_ptr<const geometry::Texture> base_texture(const tinygltf::TextureInfo& info,
+                                                      const PrimitiveData& d,
+                                                      const std::string& what,
+                                                      TextureCache& textures,
+                                                      std::vector<std::string>& warnings) {
+  if (info.index < 0) return nullptr;
+  if (!textures.decodes()) {
+    warnings.push_back(what +
+                       ": baseColorTexture is not read (base colour and vertex colours are)");
+    return nullptr;
+  }
+  if (info.texCoord != 0 || d.uv.empty()) {
+    warnings.push_back(what + ": baseColorTexture needs TEXCOORD_0, which the primitive " +
+                       (info.texCoord != 0 ? "does not name" : "lacks") + "; not read");
+    return nullptr;
+  }
+  return textures.get(info.index);
+}
+
+// baseColorFactor (clamped to [0, 1]), roughness and the base texture;
+// unread features named.
+PrimitiveLook read_material(const tinygltf::Model& m, int material, const PrimitiveData& d,
+                            const std::string& what, TextureCache& textures, glm::vec3& base,
+                            std::vector<std::string>& warnings) {
   PrimitiveLook look;
   base = glm::vec3(0.8f);
   if (material < 0 || static_cast<size_t>(material) >= m.materials.size()) return look;
@@ -69,13 +95,22 @@ PrimitiveLook read_material(const tinygltf::Model& m, int material, const std::s
   base = glm::vec3(1);
   for (int i = 0; i < 3 && i < static_cast<int>(pbr.baseColorFactor.size()); ++i)
     base[i] = static_cast<float>(std::clamp(pbr.baseColorFactor[static_cast<size_t>(i)], 0.0, 1.0));
-  if (pbr.baseColorTexture.index >= 0)
-    warnings.push_back(what +
-                       ": baseColorTexture is not read (base colour and vertex colours are)");
+  look.base_color = base_texture(pbr.baseColorTexture, d, what, textures, warnings);
   for (const auto& [name, value] : mat.extensions)
     if (!known_extensions().count(name))
       warnings.push_back(what + ": material extension " + name + " is not read");
   return look;
+}
+
+geometry::Wrap wrap_mode(int gl) {
+  switch (gl) {
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+      return geometry::Wrap::ClampToEdge;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+      return geometry::Wrap::MirroredRepeat;
+    default:
+      return geometry::Wrap::Repeat;
+  }
 }
 
 void append(const PrimitiveData& d, const glm::vec3& base, const std::string& what,
@@ -98,6 +133,14 @@ void append(const PrimitiveData& d, const glm::vec3& base, const std::string& wh
     out.normals.emplace_back(glm::length(nn) > 1e-12 ? glm::normalize(nn) : glm::dvec3(0));
     out.colors.push_back(base * (d.color.empty() ? glm::vec3(1) : d.color[i]));
   }
+  // uvs stay parallel to positions once any primitive of the mesh has them.
+  if (!d.uv.empty() || !out.uvs.empty()) {
+    out.uvs.resize(first, glm::vec2(0));
+    if (d.uv.empty())
+      out.uvs.resize(out.positions.size(), glm::vec2(0));
+    else
+      out.uvs.insert(out.uvs.end(), d.uv.begin(), d.uv.end());
+  }
   for (size_t t = 0; t + 2 < d.index.size(); t += 3) {
     glm::uvec3 tri(first + d.index[t], first + d.index[t + 1], first + d.index[t + 2]);
     if (tri.x == tri.y || tri.y == tri.z || tri.x == tri.z) continue;
@@ -114,12 +157,40 @@ const std::set<std::string>& known_extensions() {
   return known;
 }
 
+std::shared_ptr<const geometry::Texture> TextureCache::get(int index) {
+  if (const auto it = done_.find(index); it != done_.end()) return it->second;
+  const std::string what = "texture " + std::to_string(index);
+  if (index < 0 || static_cast<size_t>(index) >= m_.textures.size())
+    throw ImportError(what + " does not exist");
+  const tinygltf::Texture& t = m_.textures[static_cast<size_t>(index)];
+  if (t.source < 0 || static_cast<size_t>(t.source) >= m_.images.size())
+    throw ImportError(what + ": its image " + std::to_string(t.source) + " does not exist");
+  const tinygltf::Image& image = m_.images[static_cast<size_t>(t.source)];
+  if (image.image.empty())
+    throw ImportError(what + ": image " + std::to_string(t.source) + " ('" + image.name +
+                      "') holds no data (missing file?)");
+  geometry::Texture tex;
+  try {
+    tex = decoder_(image.image);
+  } catch (const ImportError& e) {
+    throw ImportError(what + ": " + e.what());
+  }
+  tex.encoded = image.image;
+  tex.mime_type = image.mimeType.empty() ? "image/png" : image.mimeType;
+  if (t.sampler >= 0 && static_cast<size_t>(t.sampler) < m_.samplers.size()) {
+    tex.wrap_s = wrap_mode(m_.samplers[static_cast<size_t>(t.sampler)].wrapS);
+    tex.wrap_t = wrap_mode(m_.samplers[static_cast<size_t>(t.sampler)].wrapT);
+  }
+  return done_[index] = std::make_shared<const geometry::Texture>(std::move(tex));
+}
+
 PrimitiveLook add_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim,
                             const std::string& what, const PrimitivePlacement& place,
-                            geometry::Mesh& out, std::vector<std::string>& warnings) {
+                            TextureCache& textures, geometry::Mesh& out,
+                            std::vector<std::string>& warnings) {
   const PrimitiveData d = read_data(m, prim, what);
   glm::vec3 base;
-  const PrimitiveLook look = read_material(m, prim.material, what, base, warnings);
+  const PrimitiveLook look = read_material(m, prim.material, d, what, textures, base, warnings);
   append(d, base, what, place, out);
   return look;
 }

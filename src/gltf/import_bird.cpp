@@ -107,9 +107,19 @@ Pivots pivots(const Hierarchy& h, const PartNodes& part_node) {
 
 // --- meshes ----------------------------------------------------------------------
 
+// A part has one material: its first texture; another one is named.
+void keep_texture(const PrimitiveLook& look, const std::string& what, geometry::Mesh& mesh,
+                  std::vector<std::string>& warnings) {
+  if (!look.base_color || look.base_color == mesh.base_color) return;
+  if (mesh.base_color)
+    warnings.push_back(what + ": a second baseColorTexture on one part; the first is used");
+  else
+    mesh.base_color = look.base_color;
+}
+
 // Every mesh on a node at or under a part, into that part's frame.
 void read_part_meshes(const tinygltf::Model& m, const Hierarchy& h, const PartNodes& part_node,
-                      const Pivots& pivot_world, ImportedBird& bird) {
+                      const Pivots& pivot_world, TextureCache& textures, ImportedBird& bird) {
   std::array<float, motion::kPartCount> roughness;
   roughness.fill(0.5f);
   bool any_skin = false;
@@ -129,11 +139,13 @@ void read_part_meshes(const tinygltf::Model& m, const Hierarchy& h, const PartNo
     const PrimitivePlacement place{h.world[i], pivot_world[p], kMaxBirdCoordinate,
                                    "a bird may span"};
     const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(n.mesh)];
-    for (size_t k = 0; k < mesh.primitives.size(); ++k)
-      roughness[p] = add_primitive(m, mesh.primitives[k],
-                                   "mesh '" + mesh.name + "' primitive " + std::to_string(k), place,
-                                   bird.model.parts[p], bird.warnings)
-                         .roughness;
+    for (size_t k = 0; k < mesh.primitives.size(); ++k) {
+      const std::string what = "mesh '" + mesh.name + "' primitive " + std::to_string(k);
+      const PrimitiveLook look = add_primitive(m, mesh.primitives[k], what, place, textures,
+                                               bird.model.parts[p], bird.warnings);
+      roughness[p] = look.roughness;
+      keep_texture(look, what, bird.model.parts[p], bird.warnings);
+    }
   }
   if (any_skin) throw ImportError("skinned meshes are not read yet; give each part its own node");
   for (int p = 0; p < motion::kPartCount; ++p) {
@@ -176,7 +188,7 @@ void fit_rig(const Pivots& pivot_world, ImportedBird& bird) {
   bird.span_m = hi.x - lo.x;
 }
 
-ImportedBird build(const tinygltf::Model& m) {
+ImportedBird build(const tinygltf::Model& m, const ImageDecoder& decoder) {
   ImportedBird bird;
   for (const std::string& ext : m.extensionsUsed)
     if (!known_extensions().count(ext))
@@ -185,7 +197,8 @@ ImportedBird build(const tinygltf::Model& m) {
   const PartNodes part_node = find_parts(m);
   check_parenting(m, h, part_node);
   const Pivots pivot_world = pivots(h, part_node);
-  read_part_meshes(m, h, part_node, pivot_world, bird);
+  TextureCache textures(m, decoder);
+  read_part_meshes(m, h, part_node, pivot_world, textures, bird);
   fit_rig(pivot_world, bird);
   return bird;
 }
@@ -193,13 +206,13 @@ ImportedBird build(const tinygltf::Model& m) {
 }  // namespace
 
 ImportedBird import_bird_from_memory(const unsigned char* data, std::size_t size,
-                                     const std::string& base_dir) {
-  return build(parse_model(data, size, base_dir));
+                                     const std::string& base_dir, const ImageDecoder& decoder) {
+  return build(parse_model(data, size, base_dir), decoder);
 }
 
-ImportedBird import_bird(const std::string& path) {
+ImportedBird import_bird(const std::string& path, const ImageDecoder& decoder) {
   const std::vector<unsigned char> bytes = read_model_bytes(path);
-  return import_bird_from_memory(bytes.data(), bytes.size(), model_folder(path));
+  return import_bird_from_memory(bytes.data(), bytes.size(), model_folder(path), decoder);
 }
 
 void rescale(ImportedBird& bird, double span_m) {

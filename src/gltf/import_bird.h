@@ -11,6 +11,7 @@
 
 #include "geometry/bird_mesh.h"
 #include "gltf/gltf_file.h"
+#include "gltf/gltf_mesh.h"
 #include "motion/rig.h"
 
 namespace wingbeat::gltf {
@@ -27,11 +28,13 @@ struct ImportedBird {
 };
 
 // Reads `path` (.glb or .gltf; buffers a .gltf names are read from its folder).
-ImportedBird import_bird(const std::string& path);
+// `decoder` reads baseColorTexture images; without one they are named in a
+// warning and left out.
+ImportedBird import_bird(const std::string& path, const ImageDecoder& decoder = {});
 // The same from bytes in memory; `base_dir` is where a .gltf's external
 // buffers are, "" to refuse them (the fuzz target).
 ImportedBird import_bird_from_memory(const unsigned char* data, std::size_t size,
-                                     const std::string& base_dir);
+                                     const std::string& base_dir, const ImageDecoder& decoder = {});
 
 // The bird scaled about its body origin so its span is `span_m`.
 void rescale(ImportedBird& bird, double span_m);

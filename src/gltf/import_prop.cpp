@@ -7,12 +7,13 @@ namespace wingbeat::gltf {
 
 namespace {
 
-ImportedProp build(const tinygltf::Model& m) {
+ImportedProp build(const tinygltf::Model& m, const ImageDecoder& decoder) {
   ImportedProp prop;
   for (const std::string& ext : m.extensionsUsed)
     if (!known_extensions().count(ext))
       prop.warnings.push_back("extension " + ext + " is not read");
   const Hierarchy h = walk(m);
+  TextureCache textures(m, decoder);
   size_t triangles = 0;
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     const tinygltf::Node& n = m.nodes[i];
@@ -28,10 +29,11 @@ ImportedProp build(const tinygltf::Model& m) {
       geometry::PropPiece piece;
       const PrimitiveLook look = add_primitive(
           m, mesh.primitives[k], "mesh '" + mesh.name + "' primitive " + std::to_string(k), place,
-          piece.mesh, prop.warnings);
+          textures, piece.mesh, prop.warnings);
       if (piece.mesh.triangles.empty()) continue;
       fill_missing_normals(piece.mesh);
       piece.material.roughness = look.roughness;
+      piece.mesh.base_color = look.base_color;
       triangles += piece.mesh.triangles.size();
       prop.model.pieces.push_back(std::move(piece));
     }
@@ -43,13 +45,13 @@ ImportedProp build(const tinygltf::Model& m) {
 }  // namespace
 
 ImportedProp import_prop_from_memory(const unsigned char* data, std::size_t size,
-                                     const std::string& base_dir) {
-  return build(parse_model(data, size, base_dir));
+                                     const std::string& base_dir, const ImageDecoder& decoder) {
+  return build(parse_model(data, size, base_dir), decoder);
 }
 
-ImportedProp import_prop(const std::string& path) {
+ImportedProp import_prop(const std::string& path, const ImageDecoder& decoder) {
   const std::vector<unsigned char> bytes = read_model_bytes(path);
-  return import_prop_from_memory(bytes.data(), bytes.size(), model_folder(path));
+  return import_prop_from_memory(bytes.data(), bytes.size(), model_folder(path), decoder);
 }
 
 }  // namespace wingbeat::gltf

@@ -9,6 +9,7 @@
 
 #include "geometry/prop_model.h"
 #include "gltf/gltf_file.h"
+#include "gltf/gltf_mesh.h"
 
 namespace wingbeat::gltf {
 
@@ -21,9 +22,10 @@ struct ImportedProp {
   std::vector<std::string> warnings;  // what was read only in part, or ignored
 };
 
-ImportedProp import_prop(const std::string& path);
+// `decoder` as for import_bird.
+ImportedProp import_prop(const std::string& path, const ImageDecoder& decoder = {});
 // From bytes in memory; `base_dir` as for import_bird_from_memory.
 ImportedProp import_prop_from_memory(const unsigned char* data, std::size_t size,
-                                     const std::string& base_dir);
+                                     const std::string& base_dir, const ImageDecoder& decoder = {});
 
 }  // namespace wingbeat::gltf

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "render/embree_world_impl.h"
+#include "render/surface_texture.h"
 
 namespace wingbeat::render {
 
@@ -69,7 +70,7 @@ void World::Impl::resolve_prop(unsigned geom, unsigned prim, float u, float v, g
   const float w = 1 - u - v;
   ns = g.normal_matrix *
        (w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
-  hit.albedo = w * mesh.colors[tri.x] + u * mesh.colors[tri.y] + v * mesh.colors[tri.z];
+  hit.albedo = surface_albedo(mesh, tri, u, v);
   hit.specular = g.piece->material.specular;
   hit.roughness = g.piece->material.roughness;
   hit.kind = SurfaceHit::Kind::Prop;

@@ -17,6 +17,7 @@
 #include "render/cpu_isa.h"
 #include "render/embree_world_impl.h"
 #include "render/part_ids.h"
+#include "render/surface_texture.h"
 
 namespace wingbeat::render {
 namespace {
@@ -154,7 +155,7 @@ void World::Impl::resolve(unsigned geom, unsigned inst, unsigned prim, float u, 
     const glm::uvec3 tri = p.mesh->triangles[prim];
     const float w = 1 - u - v;
     ns = w * p.mesh->normals[tri.x] + u * p.mesh->normals[tri.y] + v * p.mesh->normals[tri.z];
-    hit.albedo = w * p.mesh->colors[tri.x] + u * p.mesh->colors[tri.y] + v * p.mesh->colors[tri.z];
+    hit.albedo = surface_albedo(*p.mesh, tri, u, v);
     hit.specular = p.material.specular;
     hit.roughness = p.material.roughness;
     // Normals come back in the part's frame: rotate them by the part's

@@ -39,6 +39,59 @@ rc=$?
 ((rc <= 1)) || fail "imported gull differs from the procedural one: $(cat compare.txt)"
 roundtrip=$(grep -E 'over 0.004' compare.txt | head -n 1 | sed 's/^ *//')
 
+# baseColorTexture on a bird: the gull's Body and wings painted with blue and
+# yellow stripes (a PNG in a data URI, TEXCOORD_0 from each vertex's x, z).
+python3 - <<'PY'
+import base64, json, struct, zlib
+g = json.load(open("gull.gltf"))
+buf = bytearray(base64.b64decode(g["buffers"][0]["uri"].split(",", 1)[1]))
+def png(w, h, pixel):
+    raw = b"".join(b"\0" + bytes(c for x in range(w) for c in pixel(x, y)) for y in range(h))
+    chunk = lambda k, d: struct.pack(">I", len(d)) + k + d + struct.pack(">I", zlib.crc32(k + d))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+stripes = png(16, 16, lambda x, y: (30, 60, 220) if (x // 4) % 2 else (240, 200, 20))
+def uv_accessor(pos):
+    a = g["accessors"][pos]; v = g["bufferViews"][a["bufferView"]]
+    off = v.get("byteOffset", 0) + a.get("byteOffset", 0)
+    uvs = b""
+    for i in range(a["count"]):
+        x, y, z = struct.unpack_from("<3f", buf, off + 12 * i)
+        uvs += struct.pack("<2f", x * 4, z * 4)
+    while len(buf) % 4: buf.append(0)
+    g["bufferViews"].append({"buffer": 0, "byteOffset": len(buf), "byteLength": len(uvs)})
+    buf.extend(uvs)
+    g["accessors"].append({"bufferView": len(g["bufferViews"]) - 1, "componentType": 5126,
+                           "count": a["count"], "type": "VEC2"})
+    return len(g["accessors"]) - 1
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(stripes).decode()}]
+g["textures"] = [{"source": 0}]
+for mesh in g["meshes"]:
+    if mesh["name"].split(".")[-1] not in ("Body", "LeftArm1", "RightArm1"): continue
+    prim = mesh["primitives"][0]
+    prim["attributes"]["TEXCOORD_0"] = uv_accessor(prim["attributes"]["POSITION"])
+    g["materials"][prim["material"]]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": 0}
+g["buffers"][0] = {"byteLength": len(buf),
+                   "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(buf)).decode()}
+json.dump(g, open("striped.gltf", "w"))
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(b"not an image").decode()}]
+json.dump(g, open("badimage.gltf", "w"))
+PY
+sed 's/^species = "gull"/species = "gull"\nmesh = "striped.gltf"/' proc.toml >striped.toml
+"$bin" render striped.toml --frames 7 --out "$scratch/out/striped.####.png" --quiet 2>striped.err ||
+  fail "render of the striped gull failed: $(cat striped.err)"
+[[ -s striped.err ]] && fail "warnings for the striped gull: $(cat striped.err)"
+"$bin" compare out/user.0007.png out/striped.0007.png --fail 0.1 --failpercent 0.5 >striped.txt
+(($? == 2)) || fail "the stripes change under 0.5% of the frame: $(cat striped.txt)"
+striped=$(grep -E 'over 0.1 \(--fail\)' striped.txt | sed 's/^ *//')
+"$bin" export striped.toml --no-route --no-camera --frames 1 -o striped_out.glb ||
+  fail "export of the striped gull failed"
+sed 's/^species = "gull"/species = "gull"\nmesh = "striped_out.glb"/' proc.toml >again.toml
+"$bin" render again.toml --frames 7 --out "$scratch/out/again.####.png" --quiet ||
+  fail "render of the re-imported striped gull failed"
+"$bin" compare out/striped.0007.png out/again.0007.png "${thresholds[@]}" >again.txt
+(($? <= 1)) || fail "the striped gull, exported and imported again, differs: $(cat again.txt)"
+
 # Bad files, each from the good .gltf.
 python3 - <<'PY'
 import base64, json, struct
@@ -92,5 +145,6 @@ expect_bad notgltf.glb "not a glTF file"
 expect_bad truncated.glb ""
 expect_bad big.glb "over the limit of 67108864"
 expect_bad nothere.glb "no such file"
+expect_bad badimage.gltf "texture 0: baseColorTexture image: neither PNG nor JPEG"
 
-finish gltf_import "round trip: $roundtrip"
+finish gltf_import "round trip: $roundtrip; stripes: $striped"

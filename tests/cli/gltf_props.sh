@@ -11,6 +11,7 @@ source "$(dirname "$0")/lib/setup.sh"
 fresh_scratch "$scratch" out
 cd "$scratch" || exit 1
 python3 "$src/tools/props/make_tower.py" tower.glb || fail "make_tower.py failed"
+python3 "$src/tools/props/make_tower.py" plain.glb --no-texture || fail "make_tower.py failed"
 
 cat >bare.toml <<'TOML'
 [clip]
@@ -47,6 +48,15 @@ TOML
 "$bin" compare out/bare.0002.png out/prop.0002.png --fail 0.1 --failpercent 5 >changed.txt
 (($? == 2)) || fail "the tower changes under 5% of the frame: $(cat changed.txt)"
 changed=$(grep -E 'over 0.1 \(--fail\)' changed.txt | sed 's/^ *//')
+[[ -s prop.err ]] && fail "warnings for the tower: $(cat prop.err)"
+# The bricks: the tower's baseColorTexture (a PNG in its buffer) against the
+# same tower without it, coloured by its base colour alone.
+sed 's/^mesh = "tower.glb"/mesh = "plain.glb"/' prop.toml >plain.toml
+"$bin" render plain.toml --frames 2 --out "$scratch/out/plain.####.png" --quiet ||
+  fail "render of the untextured tower failed"
+"$bin" compare out/plain.0002.png out/prop.0002.png --fail 0.1 --failpercent 1 >bricks.txt
+(($? == 2)) || fail "the brick texture changes under 1% of the frame: $(cat bricks.txt)"
+bricks=$(grep -E 'over 0.1 \(--fail\)' bricks.txt | sed 's/^ *//')
 "$bin" render prop.toml --frames 2 --threads 1 --out "$scratch/out/one.####.png" --quiet 2>/dev/null ||
   fail "one-thread render failed"
 cmp -s out/prop.0002.png out/one.0002.png || fail "the prop render differs with 1 and 2 threads"
@@ -71,7 +81,18 @@ assert node["scale"] == [1, 0.75, 1], node
 want, got = triangles(tower, 0), triangles(flight, node["mesh"])
 assert want == got, f"{got} triangles exported, the file has {want}"
 assert node in [flight["nodes"][i] for i in flight["scenes"][0]["nodes"]], "tower not in the scene"
-print(f"exported prop: {got} triangles, placement kept")
+# The texture goes out as it came in: the same PNG bytes, TEXCOORD_0 on the shaft.
+def image_bytes(path, d):
+    b = open(path, "rb").read()
+    n = struct.unpack_from("<I", b, 12)[0]
+    binary = b[20 + n + 8:]
+    v = d["bufferViews"][d["images"][0]["bufferView"]]
+    return binary[v.get("byteOffset", 0):v.get("byteOffset", 0) + v["byteLength"]]
+assert image_bytes(sys.argv[1], tower) == image_bytes(sys.argv[2], flight), "texture bytes differ"
+shaft = flight["meshes"][node["mesh"]]["primitives"][0]
+assert "TEXCOORD_0" in shaft["attributes"], shaft
+assert flight["materials"][shaft["material"]]["pbrMetallicRoughness"]["baseColorTexture"]["index"] == 0
+print(f"exported prop: {got} triangles, placement kept, texture kept")
 PY
 
 # Bad prop files.
@@ -114,4 +135,4 @@ expect_bad big.glb "over the limit of 67108864"
 expect_bad lines.gltf "mesh 'tower' primitive 1: primitive mode 1; only triangles (mode 4) are read"
 expect_bad nothere.glb "no such file"
 
-finish gltf_props "$changed"
+finish gltf_props "tower: $changed; bricks: $bricks"
