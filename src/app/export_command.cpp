@@ -87,7 +87,8 @@ void add_props(const scene::SceneDesc& sc, const UserProps& models, gltf::Export
   }
 }
 
-int run_export(const ExportArgs& args) {
+// The flags alone, before the scene is read: the container -o asks for.
+gltf::Container check_args(const ExportArgs& args) {
   if (args.out.empty() && args.html.empty())
     throw UsageError("export: give -o FILE.glb|FILE.gltf, --html FILE.html, or both");
   const std::optional<gltf::Container> container =
@@ -98,6 +99,70 @@ int run_export(const ExportArgs& args) {
   if (args.samples_per_frame < 1 || args.samples_per_frame > kMaxSamplesPerFrame)
     throw UsageError("--samples-per-frame: expected 1.." + std::to_string(kMaxSamplesPerFrame) +
                      ", got " + std::to_string(args.samples_per_frame));
+  return *container;
+}
+
+// The chosen birds, each with its model: an imported bird its file's
+// meshes, the others one model per distinct species shape (kept in
+// `models`), as the renderer shares prototypes.
+void add_birds(const scene::SceneDesc& sc, const std::vector<size_t>& chosen,
+               const std::vector<motion::Flight>& flights, const UserModels& user_models,
+               std::map<std::string, std::unique_ptr<geometry::BirdModel>>& models,
+               gltf::ExportDesc& desc) {
+  for (size_t b : chosen) {
+    if (user_models[b]) {
+      desc.birds.push_back(
+          {sc.bird_names[b], &flights[b], user_models[b].get(),
+           "user/" + sc.bird_meshes[b].path + "/" + std::to_string(sc.birds[b].species.span_m)});
+      continue;
+    }
+    const motion::Species& sp = sc.birds[b].species;
+    const std::string key = sp.name + "/" + std::to_string(sp.span_m);
+    auto& model = models[key];
+    if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(sp));
+    desc.birds.push_back({sc.bird_names[b], &flights[b], model.get(), key});
+  }
+}
+
+// The scene's camera at every sample time, as the renderer places it.
+gltf::CameraTrack camera_track(const scene::SceneDesc& sc,
+                               const std::vector<motion::Flight>& flights,
+                               const std::vector<double>& times) {
+  const double aspect = double(sc.render.width) / sc.render.height;
+  const render::Bounds bounds = render::flight_bounds(flights);
+  gltf::CameraTrack track;
+  track.yfov_rad = sc.camera.fov_rad;
+  track.aspect = aspect;
+  for (double t : times) {
+    const render::Camera c = render::camera_at(sc.camera, t, flights, bounds, aspect);
+    track.keys.push_back({c.position, gltf::camera_rotation(c.forward, c.up)});
+  }
+  return track;
+}
+
+void write_outputs(const ExportArgs& args, const scene::SceneDesc& sc, const gltf::ExportDesc& desc,
+                   gltf::Container container) {
+  const std::vector<unsigned char> bytes = gltf::export_gltf(desc, container);
+  try {
+    if (!args.out.empty()) image::write_file_atomically(args.out, bytes);
+    if (!args.html.empty()) {
+      gltf::WebPageDesc page;
+      page.title = sc.name + " — wingbeat";
+      page.start_s = desc.times.front();
+      page.end_s = desc.times.back();
+      page.background = sc.sky.horizon;
+      write_text(args.html, gltf::web_page(container == gltf::Container::Glb
+                                               ? bytes
+                                               : gltf::export_gltf(desc, gltf::Container::Glb),
+                                           page));
+    }
+  } catch (const image::WriteError& e) {
+    throw RunError(e.what());
+  }
+}
+
+int run_export(const ExportArgs& args) {
+  const gltf::Container container = check_args(args);
   scene::SceneDesc sc = load_scene_or_throw(args.scene);
   const UserModels user_models = load_user_birds(sc);
   const UserProps props = load_user_props(sc);
@@ -112,51 +177,11 @@ int run_export(const ExportArgs& args) {
   desc.routes = !args.no_route;
   desc.route_color = glm::vec3(sc.render.route_color);
   desc.sun = sc.sun;
-  // One model per distinct species shape, as the renderer shares prototypes.
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
-  for (size_t b : chosen) {
-    if (user_models[b]) {  // an imported bird: its file's meshes
-      desc.birds.push_back(
-          {sc.bird_names[b], &flights[b], user_models[b].get(),
-           "user/" + sc.bird_meshes[b].path + "/" + std::to_string(sc.birds[b].species.span_m)});
-      continue;
-    }
-    const motion::Species& sp = sc.birds[b].species;
-    const std::string key = sp.name + "/" + std::to_string(sp.span_m);
-    auto& model = models[key];
-    if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(sp));
-    desc.birds.push_back({sc.bird_names[b], &flights[b], model.get(), key});
-  }
+  add_birds(sc, chosen, flights, user_models, models, desc);
   add_props(sc, props, desc);
-  if (!args.no_camera) {
-    const double aspect = double(sc.render.width) / sc.render.height;
-    const render::Bounds bounds = render::flight_bounds(flights);
-    gltf::CameraTrack track;
-    track.yfov_rad = sc.camera.fov_rad;
-    track.aspect = aspect;
-    for (double t : desc.times) {
-      const render::Camera c = render::camera_at(sc.camera, t, flights, bounds, aspect);
-      track.keys.push_back({c.position, gltf::camera_rotation(c.forward, c.up)});
-    }
-    desc.camera = std::move(track);
-  }
-  const std::vector<unsigned char> bytes = gltf::export_gltf(desc, *container);
-  try {
-    if (!args.out.empty()) image::write_file_atomically(args.out, bytes);
-    if (!args.html.empty()) {
-      gltf::WebPageDesc page;
-      page.title = sc.name + " — wingbeat";
-      page.start_s = desc.times.front();
-      page.end_s = desc.times.back();
-      page.background = sc.sky.horizon;
-      write_text(args.html, gltf::web_page(*container == gltf::Container::Glb
-                                               ? bytes
-                                               : gltf::export_gltf(desc, gltf::Container::Glb),
-                                           page));
-    }
-  } catch (const image::WriteError& e) {
-    throw RunError(e.what());
-  }
+  if (!args.no_camera) desc.camera = camera_track(sc, flights, desc.times);
+  write_outputs(args, sc, desc, container);
   return kOk;
 }
 
