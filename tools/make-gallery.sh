@@ -47,3 +47,13 @@ route = [[0, 3, 0], [5, 4.5, 2], [10, 4.5, 2], [15, 3, 0]]
 draw_route = true
 TOML
 run $W still /tmp/wingbeat-gallery/kite.toml -o $G/blender_bird_strobe.png --layout strobe --count 7 --resolution 800x340
+# Props and Blender: scenes/pigeon_tower.toml's frame 71 by wingbeat beside its
+# export rendered by Blender (Cycles on the CPU, tools/gallery/blender_render.py)
+# through the exported camera at the same time, 70/24 s.
+run $W render scenes/pigeon_tower.toml --frames 71 --resolution 480x270 \
+  --out /tmp/wingbeat-gallery/pt.####.png --quiet
+run $W export scenes/pigeon_tower.toml -o /tmp/wingbeat-gallery/pigeon_tower.glb
+run blender -b --factory-startup -noaudio --python-exit-code 1 -P tools/gallery/blender_render.py -- \
+  /tmp/wingbeat-gallery/pigeon_tower.glb 2.9166667 24 480 270 32 /tmp/wingbeat-gallery/pt_blender.png >/dev/null
+run oiiotool /tmp/wingbeat-gallery/pt.0071.png /tmp/wingbeat-gallery/pt_blender.png --mosaic 2x1 \
+  -o $G/pigeon_tower_blender.png
