@@ -36,7 +36,7 @@ foreach(file ${cli_tests})
 endforeach()
 # The glTF checks that drive outside programs (docs/gltf.md): run once, under
 # the Release build, never skipped.
-set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web cli.gltf_blender_bird PROPERTIES
+set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web cli.gltf_blender_bird cli.gltf_skinned PROPERTIES
   LABELS real_tool TIMEOUT 1500)
 add_subdirectory(references)
 

@@ -33,6 +33,7 @@ struct ExportArgs {
   int samples_per_frame = 1;
   bool no_route = false;
   bool no_camera = false;
+  bool skinned = false;
 };
 
 std::optional<gltf::Container> container_for(const std::string& path) {
@@ -175,6 +176,7 @@ int run_export(const ExportArgs& args) {
   desc.clip_name = sc.name;
   desc.times = gltf::sample_times(sc.clip, frames, args.samples_per_frame);
   desc.routes = !args.no_route;
+  desc.skinned = args.skinned;
   desc.route_color = glm::vec3(sc.render.route_color);
   desc.sun = sc.sun;
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
@@ -200,6 +202,8 @@ std::function<int()> add_export_command(CLI::App& app) {
                   "animation keys per frame interval (fast wing beats need more)");
   cmd->add_flag("--no-route", args->no_route, "leave the routes out");
   cmd->add_flag("--no-camera", args->no_camera, "leave the camera out");
+  cmd->add_flag("--skinned", args->skinned,
+                "one skinned mesh per bird, the rig's parts its joints (weights 1.0 per part)");
   return [args, cmd]() -> int { return cmd->parsed() ? run_export(*args) : -1; };
 }
 

@@ -16,6 +16,8 @@ int components(int type) {
       return 2;
     case TINYGLTF_TYPE_VEC3:
       return 3;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
     default:
       return 4;
   }
@@ -66,6 +68,16 @@ int BufferBuilder::add_vec3(std::span<const glm::vec3> values, int target, bool 
   static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
   return add_floats(std::span(reinterpret_cast<const float*>(values.data()), values.size() * 3),
                     TINYGLTF_TYPE_VEC3, target, with_bounds);
+}
+
+int BufferBuilder::add_joints(std::span<const unsigned char> joints) {
+  tinygltf::Accessor a;
+  a.bufferView = add_view(joints.data(), joints.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  a.type = TINYGLTF_TYPE_VEC4;
+  a.count = joints.size() / 4;
+  model_.accessors.push_back(std::move(a));
+  return static_cast<int>(model_.accessors.size() - 1);
 }
 
 int BufferBuilder::add_bytes(std::span<const unsigned char> bytes) {

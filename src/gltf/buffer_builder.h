@@ -22,6 +22,8 @@ class BufferBuilder {
   int add_vec3(std::span<const glm::vec3> values, int target, bool with_bounds);
   // Triangle corners as one UNSIGNED_INT index accessor.
   int add_triangles(std::span<const glm::uvec3> triangles);
+  // JOINTS_0: VEC4 of UNSIGNED_BYTE joint indices, 4 per vertex.
+  int add_joints(std::span<const unsigned char> joints);
   // Bytes as they are (an embedded image): a buffer view, no accessor.
   int add_bytes(std::span<const unsigned char> bytes);
 

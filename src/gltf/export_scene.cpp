@@ -91,8 +91,8 @@ void use_texture(tinygltf::Model& m, int material, int texture) {
         texture;
 }
 
-int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
-                  const geometry::Mesh& mesh, const geometry::Material& look) {
+tinygltf::Primitive part_primitive(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
+                                   const geometry::Mesh& mesh, const geometry::Material& look) {
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] = buf.add_vec3(mesh.positions, TINYGLTF_TARGET_ARRAY_BUFFER, true);
@@ -103,9 +103,14 @@ int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& nam
   prim.indices = buf.add_triangles(mesh.triangles);
   prim.material = add_material(m, name, glm::vec3(1), look.roughness);
   use_texture(m, prim.material, add_texture(m, buf, mesh, prim));
+  return prim;
+}
+
+int add_part_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
+                  const geometry::Mesh& mesh, const geometry::Material& look) {
   tinygltf::Mesh gm;
   gm.name = name;
-  gm.primitives.push_back(std::move(prim));
+  gm.primitives.push_back(part_primitive(m, buf, name, mesh, look));
   m.meshes.push_back(std::move(gm));
   return static_cast<int>(m.meshes.size() - 1);
 }
@@ -286,6 +291,13 @@ class Exporter {
 
  private:
   const PartMeshes& part_meshes(const ExportBird& bird);
+  // The bird's skinned form: one mesh (a primitive per part) in the bind
+  // pose, shared per model, and a skin over the part nodes.
+  void add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints);
+  struct SkinnedMesh {
+    int mesh = -1, inverse_binds = -1;
+  };
+  std::map<std::string, SkinnedMesh> skinned_meshes_;
   std::array<int, motion::kPartCount> add_rig_nodes(const ExportBird& bird, const PartMeshes& mesh);
   void animate_rig(const ExportBird& bird, const std::array<int, motion::kPartCount>& node);
   void add_route(const ExportBird& bird);
@@ -381,9 +393,67 @@ void Exporter::add_route(const ExportBird& bird) {
 }
 
 void Exporter::add_bird(const ExportBird& bird) {
-  const PartMeshes& mesh = part_meshes(bird);
-  animate_rig(bird, add_rig_nodes(bird, mesh));
+  PartMeshes none;
+  none.fill(-1);
+  const auto nodes = add_rig_nodes(bird, desc_.skinned ? none : part_meshes(bird));
+  animate_rig(bird, nodes);
+  if (desc_.skinned) add_skin(bird, nodes);
   if (desc_.routes) add_route(bird);
+}
+
+// The bind pose has Body at the origin and every part unrotated at its
+// pivot (the rest pose without Body's place on the route), so one mesh and
+// one set of inverse bind matrices serve every bird of a model: a joint's
+// world transform times its inverse bind matrix moves a bind-pose vertex
+// exactly as the part's transform moves the part-frame vertex (glTF §3.7.3).
+void Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints) {
+  auto [it, fresh] = skinned_meshes_.try_emplace(bird.model_key);
+  if (fresh) {
+    std::array<glm::dvec3, motion::kPartCount> bind{};
+    for (Part part : motion::kParts)
+      if (part != Part::Body)
+        bind[at(part)] =
+            bind[at(motion::part_parent(part))] + bird.flight->desc.species.rig.pivot[at(part)];
+    tinygltf::Mesh gm;
+    gm.name = bird.flight->desc.species.name + ".skinned";
+    std::vector<float> inverse;
+    for (Part part : motion::kParts) {
+      const size_t i = at(part);
+      // Column-major 4×4: identity with translation −bind.
+      inverse.insert(inverse.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(-bind[i].x),
+                                     float(-bind[i].y), float(-bind[i].z), 1});
+      const geometry::Mesh& mesh = bird.model->parts[i];
+      if (!mesh_is_usable(mesh)) continue;
+      geometry::Mesh placed = mesh;
+      for (glm::vec3& v : placed.positions) v = glm::vec3(glm::dvec3(v) + bind[i]);
+      tinygltf::Primitive prim =
+          part_primitive(m_, buf_, gm.name + "." + std::string(motion::part_name(part)), placed,
+                         bird.model->materials[i]);
+      std::vector<unsigned char> j(placed.positions.size() * 4, 0);
+      for (size_t v = 0; v < placed.positions.size(); ++v) j[v * 4] = static_cast<unsigned char>(i);
+      prim.attributes["JOINTS_0"] = buf_.add_joints(j);
+      std::vector<float> w(placed.positions.size() * 4, 0.0f);
+      for (size_t v = 0; v < placed.positions.size(); ++v) w[v * 4] = 1.0f;
+      prim.attributes["WEIGHTS_0"] =
+          buf_.add_floats(w, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+      gm.primitives.push_back(std::move(prim));
+    }
+    m_.meshes.push_back(std::move(gm));
+    it->second.mesh = static_cast<int>(m_.meshes.size() - 1);
+    it->second.inverse_binds = buf_.add_floats(inverse, TINYGLTF_TYPE_MAT4, 0, false);
+  }
+  tinygltf::Skin skin;
+  skin.name = bird.name;
+  skin.skeleton = joints[at(Part::Body)];
+  skin.inverseBindMatrices = it->second.inverse_binds;
+  skin.joints.assign(joints.begin(), joints.end());
+  m_.skins.push_back(std::move(skin));
+  // A skinned mesh's node stays a root without a transform of its own (the
+  // joints place it; glTF §3.7.3.1).
+  const int n = add_node(m_, bird.name + ".skinned");
+  m_.nodes[static_cast<size_t>(n)].mesh = it->second.mesh;
+  m_.nodes[static_cast<size_t>(n)].skin = static_cast<int>(m_.skins.size() - 1);
+  scene_.nodes.push_back(n);
 }
 
 void Exporter::add_prop(const ExportProp& prop) {

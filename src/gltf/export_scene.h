@@ -53,6 +53,9 @@ struct ExportDesc {
   std::vector<ExportProp> props;
   std::vector<double> times;  // seconds, strictly increasing
   bool routes = true;
+  // One skinned mesh per bird (the rig's part nodes its joints, each vertex
+  // weighted 1.0 to its part) instead of a mesh on each part node.
+  bool skinned = false;
   glm::vec3 route_color{1.0f, 0.35f, 0.1f};
   std::optional<CameraTrack> camera;
   std::optional<scene::SunDesc> sun;

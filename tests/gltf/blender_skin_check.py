@@ -1,0 +1,85 @@
+# Run by Blender headless (tests/cli/gltf_skinned.sh):
+#   blender -b --factory-startup -noaudio --python-exit-code 1 -P blender_skin_check.py -- \
+#       FLIGHT.glb PARTS.csv FPS
+# Imports a `wingbeat export --skinned` file (one skinned mesh per bird, the
+# rig's part nodes its joints), and checks every joint's world position and
+# rotation at each frame of PARTS.csv (`wingbeat motion --parts`) against
+# wingbeat's pose, within 1e-4 m and 0.05°. Blender turns joints into bones
+# of an armature and may turn each bone to point at its child; the export's
+# rest pose has every joint unrotated, so a bone's own rest rotation is that
+# turn, and pose · rest⁻¹ is the joint's rotation.
+import csv
+import math
+import sys
+
+import numpy
+
+# Blender 3.4's glTF importer still uses numpy.bool, which numpy 1.24 removed.
+if not hasattr(numpy, "bool") or numpy.bool is not bool:
+    numpy.bool = bool
+
+import bpy  # noqa: E402
+from mathutils import Matrix, Quaternion, Vector  # noqa: E402
+
+MAX_M = 1e-4
+MAX_DEG = 0.05
+
+glb, parts_csv, fps = sys.argv[sys.argv.index("--") + 1:][:3]
+fps = float(fps)
+
+bpy.ops.wm.read_factory_settings(use_empty=True)
+scene = bpy.context.scene
+# The importer puts a key at time t on frame t·fps of the scene's rate.
+scene.render.fps = round(fps)
+scene.render.fps_base = round(fps) / fps
+bpy.ops.import_scene.gltf(filepath=glb)
+
+# glTF is +Y up, Blender +Z up: the importer maps (x, y, z) to (x, -z, y),
+# vertices and transforms alike, so a world matrix M in Blender is C·M_gltf·C⁻¹.
+C = Matrix(((1, 0, 0), (0, 0, -1), (0, 1, 0)))
+C_inv = C.transposed()
+
+rows = list(csv.DictReader(open(parts_csv)))
+if not rows:
+    sys.exit("no rows in " + parts_csv)
+by_frame = {}
+for r in rows:
+    by_frame.setdefault(int(r["frame"]), []).append(r)
+
+max_m = 0.0
+max_deg = 0.0
+count = 0
+worst_m = worst_deg = "-"
+for frame, frame_rows in sorted(by_frame.items()):
+    t = float(frame_rows[0]["time_s"])
+    f = t * scene.render.fps / scene.render.fps_base
+    whole = math.floor(f + 1e-9)
+    scene.frame_set(whole, subframe=max(0.0, f - whole))
+    for r in frame_rows:
+        name = r["bird"] + "." + r["part"]
+        arm = next((o for o in scene.objects if o.type == "ARMATURE" and name in o.pose.bones), None)
+        if arm is None:
+            sys.exit("Blender has no bone named " + name)
+        pose = arm.matrix_world @ arm.pose.bones[name].matrix
+        rest = arm.matrix_world @ arm.data.bones[name].matrix_local
+        pos = C_inv @ pose.to_translation()
+        rot = (C_inv @ (pose.to_3x3().normalized() @ rest.to_3x3().normalized().inverted()) @ C).to_quaternion()
+        want_p = Vector((float(r["x"]), float(r["y"]), float(r["z"])))
+        want_q = Quaternion((float(r["qw"]), float(r["qx"]), float(r["qy"]), float(r["qz"])))
+        dm = (pos - want_p).length
+        # The angle of the rotation between the two, from atan2 rather than
+        # acos(dot): acos is blind below ~0.05° in float data, the very limit.
+        d = want_q.normalized().conjugated() @ rot.normalized()
+        deg = math.degrees(2 * math.atan2(math.sqrt(d.x * d.x + d.y * d.y + d.z * d.z), abs(d.w)))
+        count += 1
+        if dm > max_m:
+            worst_m = "%s at frame %d" % (name, frame)
+        if deg > max_deg:
+            worst_deg = "%s at frame %d" % (name, frame)
+        max_m = max(max_m, dm)
+        max_deg = max(max_deg, deg)
+
+print("blender-agreement: %d transforms, max %.3g m (%s), max %.3g deg (%s)" %
+      (count, max_m, worst_m, max_deg, worst_deg))
+if max_m > MAX_M or max_deg > MAX_DEG:
+    sys.exit("Blender's pose differs from wingbeat's past %g m / %g deg" % (MAX_M, MAX_DEG))
