@@ -8,12 +8,14 @@
 #include "app/cli_error.h"
 #include "app/scene_options.h"
 #include "app/user_birds.h"
+#include "app/user_props.h"
 #include "geometry/bird_mesh.h"
 #include "gltf/export_scene.h"
 #include "gltf/web_page.h"
 #include "frames/atomic_file.h"
 #include "frames/write_error.h"
 #include "render/camera.h"
+#include "scene/prop_transform.h"
 
 namespace wingbeat::app {
 namespace {
@@ -31,6 +33,7 @@ struct ExportArgs {
   int samples_per_frame = 1;
   bool no_route = false;
   bool no_camera = false;
+  bool skinned = false;
 };
 
 std::optional<gltf::Container> container_for(const std::string& path) {
@@ -76,7 +79,17 @@ void write_text(const std::string& path, const std::string& text) {
       path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
-int run_export(const ExportArgs& args) {
+// Each [[prop]] as a node at its scene placement; one mesh per file.
+void add_props(const scene::SceneDesc& sc, const UserProps& models, gltf::ExportDesc& desc) {
+  for (size_t i = 0; i < sc.props.size(); ++i) {
+    const scene::PropDesc& p = sc.props[i];
+    desc.props.push_back(
+        {p.name, models[i].get(), p.mesh.path, p.position, scene::prop_rotation(p), p.scale});
+  }
+}
+
+// The flags alone, before the scene is read: the container -o asks for.
+gltf::Container check_args(const ExportArgs& args) {
   if (args.out.empty() && args.html.empty())
     throw UsageError("export: give -o FILE.glb|FILE.gltf, --html FILE.html, or both");
   const std::optional<gltf::Container> container =
@@ -87,23 +100,18 @@ int run_export(const ExportArgs& args) {
   if (args.samples_per_frame < 1 || args.samples_per_frame > kMaxSamplesPerFrame)
     throw UsageError("--samples-per-frame: expected 1.." + std::to_string(kMaxSamplesPerFrame) +
                      ", got " + std::to_string(args.samples_per_frame));
-  scene::SceneDesc sc = load_scene_or_throw(args.scene);
-  const UserModels user_models = load_user_birds(sc);
-  const std::vector<int> frames = frames_or_throw(sc, args.frames);
-  const std::vector<size_t> chosen = chosen_birds(sc, args.birds);
+  return *container;
+}
 
-  std::vector<motion::Flight> flights;
-  for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
-  gltf::ExportDesc desc;
-  desc.clip_name = sc.name;
-  desc.times = gltf::sample_times(sc.clip, frames, args.samples_per_frame);
-  desc.routes = !args.no_route;
-  desc.route_color = glm::vec3(sc.render.route_color);
-  desc.sun = sc.sun;
-  // One model per distinct species shape, as the renderer shares prototypes.
-  std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
+// The chosen birds, each with its model: an imported bird its file's
+// meshes, the others one model per distinct species shape (kept in
+// `models`), as the renderer shares prototypes.
+void add_birds(const scene::SceneDesc& sc, const std::vector<size_t>& chosen,
+               const std::vector<motion::Flight>& flights, const UserModels& user_models,
+               std::map<std::string, std::unique_ptr<geometry::BirdModel>>& models,
+               gltf::ExportDesc& desc) {
   for (size_t b : chosen) {
-    if (user_models[b]) {  // an imported bird: its file's meshes
+    if (user_models[b]) {
       desc.birds.push_back(
           {sc.bird_names[b], &flights[b], user_models[b].get(),
            "user/" + sc.bird_meshes[b].path + "/" + std::to_string(sc.birds[b].species.span_m)});
@@ -115,19 +123,27 @@ int run_export(const ExportArgs& args) {
     if (!model) model = std::make_unique<geometry::BirdModel>(geometry::build_bird(sp));
     desc.birds.push_back({sc.bird_names[b], &flights[b], model.get(), key});
   }
-  if (!args.no_camera) {
-    const double aspect = double(sc.render.width) / sc.render.height;
-    const render::Bounds bounds = render::flight_bounds(flights);
-    gltf::CameraTrack track;
-    track.yfov_rad = sc.camera.fov_rad;
-    track.aspect = aspect;
-    for (double t : desc.times) {
-      const render::Camera c = render::camera_at(sc.camera, t, flights, bounds, aspect);
-      track.keys.push_back({c.position, gltf::camera_rotation(c.forward, c.up)});
-    }
-    desc.camera = std::move(track);
+}
+
+// The scene's camera at every sample time, as the renderer places it.
+gltf::CameraTrack camera_track(const scene::SceneDesc& sc,
+                               const std::vector<motion::Flight>& flights,
+                               const std::vector<double>& times) {
+  const double aspect = double(sc.render.width) / sc.render.height;
+  const render::Bounds bounds = render::flight_bounds(flights);
+  gltf::CameraTrack track;
+  track.yfov_rad = sc.camera.fov_rad;
+  track.aspect = aspect;
+  for (double t : times) {
+    const render::Camera c = render::camera_at(sc.camera, t, flights, bounds, aspect);
+    track.keys.push_back({c.position, gltf::camera_rotation(c.forward, c.up)});
   }
-  const std::vector<unsigned char> bytes = gltf::export_gltf(desc, *container);
+  return track;
+}
+
+void write_outputs(const ExportArgs& args, const scene::SceneDesc& sc, const gltf::ExportDesc& desc,
+                   gltf::Container container) {
+  const std::vector<unsigned char> bytes = gltf::export_gltf(desc, container);
   try {
     if (!args.out.empty()) image::write_file_atomically(args.out, bytes);
     if (!args.html.empty()) {
@@ -136,7 +152,7 @@ int run_export(const ExportArgs& args) {
       page.start_s = desc.times.front();
       page.end_s = desc.times.back();
       page.background = sc.sky.horizon;
-      write_text(args.html, gltf::web_page(*container == gltf::Container::Glb
+      write_text(args.html, gltf::web_page(container == gltf::Container::Glb
                                                ? bytes
                                                : gltf::export_gltf(desc, gltf::Container::Glb),
                                            page));
@@ -144,6 +160,30 @@ int run_export(const ExportArgs& args) {
   } catch (const image::WriteError& e) {
     throw RunError(e.what());
   }
+}
+
+int run_export(const ExportArgs& args) {
+  const gltf::Container container = check_args(args);
+  scene::SceneDesc sc = load_scene_or_throw(args.scene);
+  const UserModels user_models = load_user_birds(sc);
+  const UserProps props = load_user_props(sc);
+  const std::vector<int> frames = frames_or_throw(sc, args.frames);
+  const std::vector<size_t> chosen = chosen_birds(sc, args.birds);
+
+  std::vector<motion::Flight> flights;
+  for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
+  gltf::ExportDesc desc;
+  desc.clip_name = sc.name;
+  desc.times = gltf::sample_times(sc.clip, frames, args.samples_per_frame);
+  desc.routes = !args.no_route;
+  desc.skinned = args.skinned;
+  desc.route_color = glm::vec3(sc.render.route_color);
+  desc.sun = sc.sun;
+  std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
+  add_birds(sc, chosen, flights, user_models, models, desc);
+  add_props(sc, props, desc);
+  if (!args.no_camera) desc.camera = camera_track(sc, flights, desc.times);
+  write_outputs(args, sc, desc, container);
   return kOk;
 }
 
@@ -162,6 +202,8 @@ std::function<int()> add_export_command(CLI::App& app) {
                   "animation keys per frame interval (fast wing beats need more)");
   cmd->add_flag("--no-route", args->no_route, "leave the routes out");
   cmd->add_flag("--no-camera", args->no_camera, "leave the camera out");
+  cmd->add_flag("--skinned", args->skinned,
+                "one skinned mesh per bird, the rig's parts its joints (weights 1.0 per part)");
   return [args, cmd]() -> int { return cmd->parsed() ? run_export(*args) : -1; };
 }
 

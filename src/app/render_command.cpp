@@ -14,6 +14,7 @@
 #include "app/signals.h"
 #include "app/stale_temps.h"
 #include "app/user_birds.h"
+#include "app/user_props.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
@@ -53,6 +54,7 @@ struct RenderPlan {
   std::string hash;                // pixel_hash(scene)
   std::unique_ptr<image::Preview> preview;
   UserModels user_models;  // the birds' own mesh files, read once
+  UserProps props;         // the props' files, read once
 };
 
 // What the run did, for its last lines.
@@ -106,6 +108,7 @@ RenderPlan plan_render(const RenderArgs& args) {
     check_output_folder(*args.camera_track);
   }
   plan.user_models = load_user_birds(sc);
+  plan.props = load_user_props(sc);
   if (args.out) {
     if (!image::output_format(*args.out))
       throw UsageError("--out: unknown image format '" + *args.out +
@@ -240,7 +243,7 @@ void write_camera_track(const std::string& path, const render::Renderer& rendere
 // stopped it; either way every frame rendered before is written whole.
 int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
                   RenderCounts& counts) {
-  render::Renderer renderer(plan.scene, {}, plan.user_models);
+  render::Renderer renderer(plan.scene, {}, plan.user_models, plan.props);
   if (args.camera_track) write_camera_track(*args.camera_track, renderer);
   const bool exr = image::output_format(plan.paths.front()) == std::optional<std::string>("exr");
   image::WriteOptions options;

@@ -6,26 +6,19 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "geometry/bird_mesh.h"
+#include "gltf/gltf_file.h"
+#include "gltf/gltf_mesh.h"
 #include "motion/rig.h"
 
 namespace wingbeat::gltf {
 
-// Larger files are refused before parsing (a bird of a million triangles is
-// ~50 MB); it bounds what a hostile file can make the reader allocate.
-inline constexpr std::size_t kMaxBirdFileBytes = 64u << 20;
 // Coordinates beyond this (metres, after the file's own transforms) are
 // refused: no bird is that large, and such numbers break the ray tracer.
 inline constexpr double kMaxBirdCoordinate = 1000;
-
-// What is wrong with the file, one line, without the file's name.
-struct ImportError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct ImportedBird {
   geometry::BirdModel model;          // each part's mesh in its part's frame
@@ -35,11 +28,13 @@ struct ImportedBird {
 };
 
 // Reads `path` (.glb or .gltf; buffers a .gltf names are read from its folder).
-ImportedBird import_bird(const std::string& path);
+// `decoder` reads baseColorTexture images; without one they are named in a
+// warning and left out.
+ImportedBird import_bird(const std::string& path, const ImageDecoder& decoder = {});
 // The same from bytes in memory; `base_dir` is where a .gltf's external
 // buffers are, "" to refuse them (the fuzz target).
 ImportedBird import_bird_from_memory(const unsigned char* data, std::size_t size,
-                                     const std::string& base_dir);
+                                     const std::string& base_dir, const ImageDecoder& decoder = {});
 
 // The bird scaled about its body origin so its span is `span_m`.
 void rescale(ImportedBird& bird, double span_m);

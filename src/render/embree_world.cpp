@@ -17,6 +17,7 @@
 #include "render/cpu_isa.h"
 #include "render/embree_world_impl.h"
 #include "render/part_ids.h"
+#include "render/surface_texture.h"
 
 namespace wingbeat::render {
 namespace {
@@ -146,13 +147,15 @@ void World::Impl::resolve(unsigned geom, unsigned inst, unsigned prim, float u, 
                           glm::vec3 ng, const Ray& ray, float t, SurfaceHit& hit) const {
   hit.t = t;
   glm::vec3 ns = ng;
-  if (inst != kInvalid) {
+  if (inst != kInvalid && geom != parts_id) {
+    resolve_prop(geom, prim, u, v, ns, hit);  // the props' instance (embree_props.cpp)
+  } else if (inst != kInvalid) {
     const Instance& in = instances[inst];
     const Prototype& p = prototypes[in.prototype];
     const glm::uvec3 tri = p.mesh->triangles[prim];
     const float w = 1 - u - v;
     ns = w * p.mesh->normals[tri.x] + u * p.mesh->normals[tri.y] + v * p.mesh->normals[tri.z];
-    hit.albedo = w * p.mesh->colors[tri.x] + u * p.mesh->colors[tri.y] + v * p.mesh->colors[tri.z];
+    hit.albedo = surface_albedo(*p.mesh, tri, u, v);
     hit.specular = p.material.specular;
     hit.roughness = p.material.roughness;
     // Normals come back in the part's frame: rotate them by the part's
@@ -230,6 +233,7 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
     w.add_route(r, route_id);
     route_id += 3;
   }
+  w.add_props(desc.props, route_id);
   check(w.device, "creating the scene");
 }
 
