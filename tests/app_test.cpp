@@ -58,7 +58,15 @@ TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
                                              "tip_r_y",
                                              "tip_r_z",
                                              "species",
-                                             "span_m"};
+                                             "span_m",
+                                             "style",
+                                             "head_yaw_deg",
+                                             "head_pitch_deg",
+                                             "head_roll_deg",
+                                             "tail_pitch_deg",
+                                             "tail_spread_deg",
+                                             "limited",
+                                             "amplitude"};
   EXPECT_EQ(split(line, ','), expected);
   int rows = 0, last_frame = 0;
   while (std::getline(in, line)) {
@@ -70,8 +78,8 @@ TEST(MotionCommand, CsvHasEveryColumnInOrderAndParses) {
     EXPECT_EQ(cells[3], "natural");
     EXPECT_TRUE(cells[4] == "level" || cells[4] == "ascent" || cells[4] == "descent") << cells[4];
     EXPECT_TRUE(cells[5].empty() || cells[5] == "level" || cells[5] == "ascent" || cells[5] == "descent");
-    for (size_t c :
-         {1, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 26}) {
+    for (size_t c : {1,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15, 16, 17, 18,
+                     19, 20, 21, 22, 23, 24, 26, 28, 29, 30, 31, 32, 33, 34}) {
       size_t used = 0;
       const double v = std::stod(cells[c], &used);
       EXPECT_EQ(used, cells[c].size()) << expected[c] << " = " << cells[c];

@@ -30,8 +30,18 @@ struct Phase {
   double phi, sin_phi, cos_phi;
 };
 
-ArmJoints pure_joints(Mode mode, const Phase& ph) {
-  return joints_of(wing_angles(mode, ph.phi, ph.sin_phi, ph.cos_phi));
+// A mode's angles at the phase, the flaps times the flight's amplitude
+// (the keyframe baseline's two key poses stay as keyed).
+WingAngles scaled_angles(Mode mode, const Phase& ph, double amplitude) {
+  WingAngles a = wing_angles(mode, ph.phi, ph.sin_phi, ph.cos_phi);
+  if (mode != Mode::Keyframe) {
+    a.arm1_flap *= amplitude;
+  }
+  return a;
+}
+
+ArmJoints pure_joints(Mode mode, const Phase& ph, double amplitude) {
+  return joints_of(scaled_angles(mode, ph, amplitude));
 }
 
 // The pose of event e at blend weight alpha, recursively blending from the
@@ -41,10 +51,10 @@ ArmJoints blended_joints(const Flight& f, int e, double alpha, const Phase& ph,
                          const ArmJoints& target, int depth = 0) {
   if (e == 0 || alpha >= 1) return target;
   const double src_alpha = f.events[e].source_alpha;
+  const ArmJoints prev = pure_joints(f.events[e - 1].target, ph, f.hot.amplitude);
   const ArmJoints source = (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
-                               ? pure_joints(f.events[e - 1].target, ph)
-                               : blended_joints(f, e - 1, src_alpha, ph,
-                                                pure_joints(f.events[e - 1].target, ph), depth + 1);
+                               ? prev
+                               : blended_joints(f, e - 1, src_alpha, ph, prev, depth + 1);
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
 }
 
@@ -151,6 +161,7 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   h.timeline_scale = desc.model == Model::Paper ? clip.fps : 1.0;
   h.timeline_lead = desc.model == Model::Paper ? 1.0 : 0.0;
   h.speed_mps = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
+  h.amplitude = desc.model == Model::Natural ? desc.species.stroke_amplitude : 1.0;
   h.model = desc.model;
   h.in_place = desc.in_place;
   f.events = choose_modes(f);
@@ -214,7 +225,7 @@ struct Wing {
 };
 [[gnu::always_inline]] inline Wing wing_at(const Flight& f, int e, double alpha, const Phase& ph) {
   const bool blending = e > 0 && alpha < 1;
-  const WingAngles target = wing_angles(f.events[e].target, ph.phi, ph.sin_phi, ph.cos_phi);
+  const WingAngles target = scaled_angles(f.events[e].target, ph, f.hot.amplitude);
   Wing w{blending ? blended_joints(f, e, alpha, ph, joints_of(target)) : joints_of(target), target,
          blending};  // unblended: the exact equation values
   if (blending) {
@@ -300,7 +311,8 @@ Pose pose(const Flight& f, double time) {
                                                    : std::nullopt,
                         .alpha = wing.blending ? alpha : 0.0,
                         .phase = ph.phi,
-                        .left_wing = wing.left_wing},
+                        .left_wing = wing.left_wing,
+                        .amplitude = h.amplitude},
               k.part_to_world, k.tip_left, k.tip_right};
 }
 

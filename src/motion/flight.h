@@ -10,6 +10,7 @@
 #include "motion/rig.h"
 #include "motion/route.h"
 #include "motion/species.h"
+#include "motion/style.h"
 #include "motion/wingbeat.h"
 
 namespace wingbeat::motion {
@@ -62,6 +63,12 @@ struct BirdState {
   double alpha = 0;
   double phase = 0;      // radians in [0, 2π)
   WingAngles left_wing;  // decomposed, before the stroke offset (spec §10)
+  double amplitude = 1;  // the factor on the flap angles of eqs. 4.1–4.3 (record column)
+  Style style = Style::Flap;
+  // The tail's joint relative to the body: pitch (> 0 = trailing edge up)
+  // and fan (the spread of its outer feathers from the closed tail).
+  double tail_pitch = 0, tail_spread = 0;
+  bool limited = false;  // the route asked for more than the species can (clamped)
 };
 
 struct Pose {
@@ -97,6 +104,9 @@ struct PoseConstants {
   // what a blend's elapsed time adds (paper: the first frame shows one step).
   double timeline_scale = 1, timeline_lead = 0;
   double speed_mps = 0;
+  // The factor on the flap angles of eqs. 4.1–4.3 (natural: the species'
+  // Strouhal correction, else 1); sweep angles stay as printed.
+  double amplitude = 1;
   Model model = Model::Natural;
   bool in_place = false;
 };

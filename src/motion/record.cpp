@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "motion/world_attitude.h"
 #include "util/angles.h"
 
 namespace wingbeat::motion {
@@ -21,13 +22,31 @@ void append(std::string& out, const glm::dvec3& v) {
   append(out, v.z);
 }
 
+// The columns of issue 14 after §10's and species, span_m: style, the head's
+// world attitude, the tail's joint, the limit flag and the flap amplitude.
+void append_beyond(std::string& row, const Pose& pose) {
+  const BirdState& s = pose.state;
+  row += ',';
+  row += style_name(s.style);
+  const WorldAttitude head = world_attitude(pose.part_to_world[index(Part::Head)].rotation);
+  append(row, head.yaw * kDeg);
+  append(row, head.pitch * kDeg);
+  append(row, head.roll * kDeg);
+  append(row, s.tail_pitch * kDeg);
+  append(row, s.tail_spread * kDeg);
+  row += s.limited ? ",1" : ",0";
+  append(row, s.amplitude);
+}
+
 }  // namespace
 
 std::string_view record_header() {
   return "frame,time_s,bird,model,mode,from_mode,alpha,phase_deg,"
          "x,y,z,speed,heading_deg,climb_deg,bank_deg,"
          "arm1_flap_deg,arm2_flap_deg,arm1_sweep_deg,arm2_sweep_deg,"
-         "tip_l_x,tip_l_y,tip_l_z,tip_r_x,tip_r_y,tip_r_z,species,span_m";
+         "tip_l_x,tip_l_y,tip_l_z,tip_r_x,tip_r_y,tip_r_z,species,span_m,"
+         "style,head_yaw_deg,head_pitch_deg,head_roll_deg,tail_pitch_deg,tail_spread_deg,"
+         "limited,amplitude";
 }
 
 std::string record_row(int frame, std::string_view bird, Model model, const Pose& pose,
@@ -59,6 +78,7 @@ std::string record_row(int frame, std::string_view bird, Model model, const Pose
   row += ',';
   row += species.name;
   append(row, species.span_m);
+  append_beyond(row, pose);
   return row;
 }
 

@@ -14,16 +14,17 @@ struct PresetRow {
   const char* name;
   WingGroup group;
   double mass, span, ar, hz, cruise, max_bank_deg, offset_deg, body_length, hand_fraction;
+  double amplitude;  // Strouhal correction (docs/motion-beyond.md)
 };
 
 // Spec §11. Max bank and stroke offset are design values: small birds turn
 // hard, albatross and buzzard hold their wings in a shallower V.
 constexpr std::array<PresetRow, 5> kRows = {{
-    {"sparrow", WingGroup::Elliptical, 0.028, 0.24, 5.5, 14, 10, 65, 25, 0.15, 0.55},
-    {"pigeon", WingGroup::Elliptical, 0.30, 0.67, 7, 7, 12, 60, 25, 0.32, 0.55},
-    {"gull", WingGroup::LongNarrow, 1.1, 1.4, 9, 3.6, 12, 50, 20, 0.55, 0.52},
-    {"albatross", WingGroup::LongNarrow, 8.5, 3.1, 15, 2.6, 15, 40, 12, 1.1, 0.5},
-    {"buzzard", WingGroup::BroadSlotted, 0.85, 1.2, 5.6, 3.6, 10, 45, 15, 0.52, 0.48},
+    {"sparrow", WingGroup::Elliptical, 0.028, 0.24, 5.5, 14, 10, 65, 25, 0.15, 0.55, 1.6},
+    {"pigeon", WingGroup::Elliptical, 0.30, 0.67, 7, 7, 12, 60, 25, 0.32, 0.55, 1.25},
+    {"gull", WingGroup::LongNarrow, 1.1, 1.4, 9, 3.6, 12, 50, 20, 0.55, 0.52, 1.25},
+    {"albatross", WingGroup::LongNarrow, 8.5, 3.1, 15, 2.6, 15, 40, 12, 1.1, 0.5, 1.055},
+    {"buzzard", WingGroup::BroadSlotted, 0.85, 1.2, 5.6, 3.6, 10, 45, 15, 0.52, 0.48, 1.25},
 }};
 
 Species from_row(const PresetRow& r) {
@@ -36,7 +37,11 @@ Species from_row(const PresetRow& r) {
   s.wingbeat_hz = r.hz;
   s.cruise_mps = r.cruise;
   s.max_bank_rad = r.max_bank_deg * kDeg;
-  s.stroke_offset_rad = r.offset_deg * kDeg;
+  // The Strouhal factor deepens the inner wing's stroke (eq. 4.1 reaches
+  // −60°·amplitude); the offset rises by half the added depth so the stroke
+  // keeps its centre and the hand wing does not swing under the body.
+  s.stroke_offset_rad = (r.offset_deg + 30.0 * (r.amplitude - 1.0)) * kDeg;
+  s.stroke_amplitude = r.amplitude;
   s.rig = make_rig(r.span, r.body_length, r.hand_fraction);
   return s;
 }

@@ -23,6 +23,9 @@ struct Species {
   double cruise_mps = 0;
   double max_bank_rad = 0;       // natural model clamps the coordinated-turn bank here
   double stroke_offset_rad = 0;  // natural model's dihedral offset on the arm1 flap (spec §3)
+  // natural model's factor on the flap angles of eqs. 4.1–4.3 so that cruise
+  // meets a Strouhal number of 0.2–0.3 (docs/motion-beyond.md); paper uses 1.
+  double stroke_amplitude = 1;
   Rig rig;
 };
 
