@@ -120,3 +120,39 @@ TEST(FigureRecords, DifferFromTheCommittedOnesOnlyInTheFlapAmplitude) {
     std::printf("%s: %zu rows, %d with amplitude != 1\n", scene, now.rows.size(), scaled);
   }
 }
+
+// A gull (max bank 50°) at 12 m/s on a 90° turn of 5 m radius needs
+// atan(12²/(5·9.81)) = 71°: flown clamped, one warning naming the bird, the
+// segment and the times, and the record's `limited` set at those times only.
+TEST(Limits, ATurnTooTightIsFlownClampedWarnedOnceAndMarked) {
+  const fs::path dir = test_case_dir("motion_beyond");
+  const fs::path scene = dir / "tight.toml";
+  write_text(scene,
+             "[clip]\nfps = 60\n[[bird]]\nname = \"tight\"\nspecies = \"gull\"\n"
+             "route = [[0, 10, 0], [10, 10, 0], [20, 10, 0], [25, 10, 0], [27.76, 10, 0],"
+             " [30, 10, 2.24], [30, 10, 5], [30, 10, 15], [30, 10, 25], [30, 10, 35]]\n");
+  const fs::path csv = dir / "tight.csv";
+  const CommandRun r = run_wingbeat("motion " + scene.string() + " --csv " + csv.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string needle = "bird \"tight\": its turn in route segment 2 of 3";
+  const std::size_t at = r.output.find(needle);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(needle, at + 1), std::string::npos) << "warned twice: " << r.output;
+  double from = 0, to = 0;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + r.output.find(" from ", at), " from %lf s to %lf s",
+                        &from, &to),
+            2)
+      << r.output;
+  const RecordTable rec = parse_record(read_text(csv));
+  int marked = 0;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+    const double t = rec.num(i, "time_s");
+    const bool inside = t >= from - 0.005 && t <= to + 0.005;  // the warning's 2 decimals
+    EXPECT_EQ(rec.num(i, "limited") == 1, inside) << "t = " << t;
+    EXPECT_LE(std::abs(rec.num(i, "bank_deg")), 50.0 + 1e-9) << "t = " << t;
+    marked += rec.num(i, "limited") == 1;
+  }
+  std::printf("limited from %.2f s to %.2f s: %d of %zu frames\n", from, to, marked,
+              rec.rows.size());
+  EXPECT_GT(marked, 5);
+}

@@ -88,20 +88,40 @@ glm::dquat mirror(const glm::dquat& q) {
   return {q.w, q.x, -q.y, -q.z};
 }
 
-std::vector<double> smoothed_bank_table(const Flight& f, double t0, double t1, double step) {
-  const int n = static_cast<int>(std::ceil((t1 - t0) / step)) + 1;
-  std::vector<double> raw(n), out(n);
-  for (int i = 0; i < n; ++i) raw[i] = coordinated_turn_bank(f, sample_route(f, t0 + i * step));
-  // Moving average by prefix sums: removes the jitter of curvature changes at
-  // segment joins without lagging the turn.
-  const int w = std::max(1, static_cast<int>(kBankSmoothing / step));
-  std::vector<double> prefix(n + 1, 0);
+// A moving average over ±w samples by prefix sums: removes the jitter of
+// curvature changes at segment joins without lagging the turn.
+std::vector<double> moving_average(const std::vector<double>& raw, int w) {
+  const int n = static_cast<int>(raw.size());
+  std::vector<double> prefix(raw.size() + 1, 0), out(raw.size());
   for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + raw[i];
   for (int i = 0; i < n; ++i) {
     const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
     out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
   }
   return out;
+}
+
+// The shown bank (the clamped coordinated turn, averaged) into f.bank_table,
+// and the stretches where the bank the turn needs, averaged alike, is more
+// than the species' max_bank into f.limited_spans (the record's `limited`).
+void plan_bank(Flight& f, double t0, double t1, double step) {
+  const int n = static_cast<int>(std::ceil((t1 - t0) / step)) + 1;
+  const double limit = f.desc.species.max_bank_rad;
+  std::vector<double> needed(n), clamped(n);
+  for (int i = 0; i < n; ++i) {
+    needed[i] = coordinated_turn_bank_needed(f, sample_route(f, t0 + i * step));
+    clamped[i] = std::clamp(needed[i], -limit, limit);
+  }
+  const int w = std::max(1, static_cast<int>(kBankSmoothing / step));
+  f.bank_table = moving_average(clamped, w);
+  const std::vector<double> asked = moving_average(needed, w);
+  for (int i = 0; i < n; ++i) {
+    if (!(std::abs(asked[i]) > limit)) continue;
+    const double t = t0 + i * step;
+    if (f.limited_spans.empty() || f.limited_spans.back().second < t - 1.5 * step)
+      f.limited_spans.push_back({t, t});
+    f.limited_spans.back().second = t;
+  }
 }
 
 }  // namespace
@@ -170,7 +190,7 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     f.bank_t0 = -1.0;
     const double t1 = clip.duration() + 1.0;
     f.bank_step = std::max(1.0 / 240.0, (t1 - f.bank_t0) / 2e5);
-    f.bank_table = smoothed_bank_table(f, f.bank_t0, t1, f.bank_step);
+    plan_bank(f, f.bank_t0, t1, f.bank_step);
   }
   return f;
 }
@@ -299,6 +319,8 @@ Pose pose(const Flight& f, double time) {
   const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
                                             : body_rotation(heading, climb, bank);
   const Kinematics k = forward_kinematics(h, body, r.position, wing.joints);
+  // Most flights have no limited stretch: no call for them.
+  const bool limited = !f.limited_spans.empty() && limited_at(f, time);
   return Pose{BirdState{.time = time,
                         .u = r.u,
                         .position = r.position,
@@ -312,7 +334,8 @@ Pose pose(const Flight& f, double time) {
                         .alpha = wing.blending ? alpha : 0.0,
                         .phase = ph.phi,
                         .left_wing = wing.left_wing,
-                        .amplitude = h.amplitude},
+                        .amplitude = h.amplitude,
+                        .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};
 }
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motion/rig.h"
@@ -118,6 +119,9 @@ struct Flight {
   // from bank_t0 on.
   std::vector<double> bank_table;
   double bank_t0 = 0, bank_step = 1;
+  // natural: the times (from, to) where the turn needs more bank than the
+  // species has, flown clamped (the record's `limited`).
+  std::vector<std::pair<double, double>> limited_spans;
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;
@@ -125,6 +129,13 @@ struct Flight {
   Model model() const { return hot.model; }
   bool in_place() const { return hot.in_place; }
 };
+
+// Whether `time` lies in one of the flight's limited_spans.
+inline bool limited_at(const Flight& f, double time) {
+  for (const auto& [from, to] : f.limited_spans)
+    if (time >= from && time <= to) return true;
+  return false;
+}
 
 Flight plan(const FlightDesc& desc, const Clip& clip);
 Pose pose(const Flight& flight, double time);

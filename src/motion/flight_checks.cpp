@@ -61,7 +61,12 @@ std::optional<BankShortfall> bank_shortfall(const Flight& f) {
     }
     return sum / kSamples;
   };
-  const auto s = positive_stretch(f, [&](double t) { return std::abs(needed(t)) - limit; });
+  // Where: the stretches plan() marked for the record's `limited` column
+  // (the same average on its bank table's finer steps), so the warning and
+  // the record agree frame for frame.
+  const auto s = positive_stretch(f, [&](double t) {
+    return limited_at(f, t) ? std::max(1e-12, std::abs(needed(t)) - limit) : 0.0;
+  });
   if (!s) return std::nullopt;
   return BankShortfall{s->from,         s->to,
                        s->peak_time,    segment_at(f.route, sample_route(f, s->peak_time).u),
