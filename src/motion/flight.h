@@ -5,11 +5,13 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motion/rig.h"
 #include "motion/route.h"
 #include "motion/species.h"
+#include "motion/style.h"
 #include "motion/wingbeat.h"
 
 namespace wingbeat::motion {
@@ -63,6 +65,12 @@ struct BirdState {
   double alpha = 0;
   double phase = 0;      // radians in [0, 2π)
   WingAngles left_wing;  // decomposed, before the stroke offset (spec §10)
+  double amplitude = 1;  // the factor on the flap angles of eqs. 4.1–4.3 (record column)
+  Style style = Style::Flap;
+  // The tail's joint relative to the body: pitch (> 0 = trailing edge up)
+  // and fan (the spread of its outer feathers from the closed tail).
+  double tail_pitch = 0, tail_spread = 0;
+  bool limited = false;  // the route asked for more than the species can (clamped)
 };
 
 struct Pose {
@@ -98,6 +106,9 @@ struct PoseConstants {
   // what a blend's elapsed time adds (paper: the first frame shows one step).
   double timeline_scale = 1, timeline_lead = 0;
   double speed_mps = 0;
+  // The factor on the flap angles of eqs. 4.1–4.3 (natural: the species'
+  // Strouhal correction, else 1); sweep angles stay as printed.
+  double amplitude = 1;
   Model model = Model::Natural;
   bool in_place = false;
 };
@@ -109,6 +120,9 @@ struct Flight {
   // from bank_t0 on.
   std::vector<double> bank_table;
   double bank_t0 = 0, bank_step = 1;
+  // natural: the times (from, to) where the turn needs more bank than the
+  // species has, flown clamped (the record's `limited`).
+  std::vector<std::pair<double, double>> limited_spans;
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;
@@ -116,6 +130,13 @@ struct Flight {
   Model model() const { return hot.model; }
   bool in_place() const { return hot.in_place; }
 };
+
+// Whether `time` lies in one of the flight's limited_spans.
+inline bool limited_at(const Flight& f, double time) {
+  for (const auto& [from, to] : f.limited_spans)
+    if (time >= from && time <= to) return true;
+  return false;
+}
 
 Flight plan(const FlightDesc& desc, const Clip& clip);
 Pose pose(const Flight& flight, double time);
