@@ -16,6 +16,9 @@ find_package(glm REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(GIF REQUIRED)  # giflib: per-frame delays of the GIF preview
+# OpenColorIO 2.1: the display and view transforms of PNG/JPEG/GIF (docs/colour.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenColorIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 # Debian's OpenImageIO config lists /usr/include/opencv4 even without OpenCV
 # installed; keep only include folders that exist.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -101,7 +104,12 @@ wingbeat_module(motion MODULES util LIBS glm::glm)
 wingbeat_module(geometry MODULES motion)
 wingbeat_module(flock MODULES motion LIBS TBB::tbb)
 wingbeat_module(scene MODULES motion flock LIBS wingbeat_toml)
-wingbeat_module(frames MODULES util LIBS glm::glm OpenImageIO::OpenImageIO GIF::GIF)
+wingbeat_module(frames MODULES util LIBS glm::glm OpenImageIO::OpenImageIO GIF::GIF
+                PkgConfig::OpenColorIO)
+# The project's own OCIO config (share/ocio), found from the source tree
+# unless installed next to the binary (frames/display_transform.h).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/frames/display_transform.cpp PROPERTIES
+  COMPILE_DEFINITIONS "WINGBEAT_OCIO_DIR=\"${CMAKE_SOURCE_DIR}/share/ocio\"")
 wingbeat_module(figure MODULES frames)
 wingbeat_module(regress MODULES figure frames)
 # glTF in and out: no Embree, no OpenImageIO (docs/gltf.md).

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libglm-dev libtbb-dev
-  libtomlplusplus-dev libcli11-dev libgtest-dev libgif-dev
+  libtomlplusplus-dev libcli11-dev libgtest-dev libgif-dev libopencolorio-dev
   fonts-dejavu-core clang libclang-rt-14-dev
   slurmctld slurmd slurm-client munge
   libtinygltf-dev

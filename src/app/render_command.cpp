@@ -6,6 +6,7 @@
 #include <new>
 
 #include "app/cli_error.h"
+#include "app/colour_flags.h"
 #include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/progress.h"
@@ -31,6 +32,7 @@ struct RenderArgs {
   std::optional<std::string> out;
   std::optional<std::string> frames;
   QualityFlags quality;
+  ColourFlags colour;
   std::optional<std::string> preview;  // .gif or .mp4 of the clip
   bool resume = false;
   bool quiet = false;
@@ -43,6 +45,7 @@ struct RenderPlan {
   std::vector<std::string> paths;  // parallel to frames
   std::string hash;                // pixel_hash(scene)
   std::unique_ptr<image::Preview> preview;
+  image::DisplayTransform display;  // PNG/JPEG/GIF's view
   UserModels user_models;  // the birds' own mesh files, read once
 };
 
@@ -104,7 +107,9 @@ RenderPlan plan_render(const RenderArgs& args) {
   memory.height = sc.render.height;
   memory.birds = static_cast<int>(sc.birds.size());
   memory.format = image::output_format(pattern).value_or("png");
+  plan.display = args.colour.resolve(sc);
   plan.preview = plan_preview(args, sc, plan.frames, memory);
+  if (plan.preview) plan.preview->set_display(&plan.display);
   check_memory(memory);
   check_output_folder(plan.paths.front());
   return plan;
@@ -176,6 +181,7 @@ int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& pro
   render::Renderer renderer(plan.scene, {}, plan.user_models);
   image::WriteOptions options;
   options.alpha = plan.scene.output.alpha;
+  options.display = &plan.display;
   for (std::size_t i = 0; i < plan.frames.size(); ++i) {
     const int frame = plan.frames[i];
     if (interrupted())
@@ -251,6 +257,7 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "output pattern, e.g. out/clip/frame.####.exr");
   cmd->add_option("--frames", args->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
   args->quality.add_to(*cmd);
+  args->colour.add_to(*cmd);
   cmd->add_flag("--resume", args->resume,
                 "skip frames that are on disk, read back whole and were made from the same "
                 "scene at the same resolution, spp and seed");

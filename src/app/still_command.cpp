@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/cli_error.h"
+#include "app/colour_flags.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
 #include "app/user_birds.h"
@@ -41,6 +42,7 @@ struct StillArgs {
   int columns = 0;
   std::optional<std::string> title;  // given but empty: no title
   QualityFlags quality;
+  ColourFlags colour;
 };
 
 // One render of the still: its scene (cut to the panel's birds), the frame it
@@ -60,6 +62,7 @@ struct StillPlan {
   int columns = 0;
   std::string title;  // "" = none
   image::FrameMetadata meta;
+  image::DisplayTransform display;  // PNG/JPEG's view
 };
 
 // Which Embree made the still, for its metadata (references check it).
@@ -263,6 +266,7 @@ StillPlan plan_still(StillArgs& a) {
       break;
   }
   check_output_folder(a.out);
+  plan.display = a.colour.resolve(first);
   plan.meta.scene = first.path;
   plan.meta.spp = first.render.spp;
   plan.meta.seed = first.render.seed;
@@ -299,7 +303,9 @@ int run_still(StillArgs& a) {
   plan.meta.embree_version = build.version;
   plan.meta.embree_isa = build.isa;
   try {
-    image::write_frame(a.out, still, plan.meta, {});
+    image::WriteOptions options;
+    options.display = &plan.display;
+    image::write_frame(a.out, still, plan.meta, options);
   } catch (const image::WriteError& e) {
     throw RunError(e.what());
   }
@@ -347,6 +353,7 @@ std::function<int()> add_still_command(CLI::App& app) {
   cmd->add_option("--columns", args->columns, "panels per row (default: as square as fits)");
   cmd->add_option("--title", args->title, "title written on the still (\"\" for none)");
   args->quality.add_to(*cmd);
+  args->colour.add_to(*cmd);
   return [args, cmd]() -> int { return cmd->parsed() ? run_still(*args) : -1; };
 }
 

@@ -115,6 +115,9 @@ Encoded encode_exr(const FrameImage& image) {
   e.spec.alpha_channel = 3;
   e.spec.z_channel = z_channel;
   e.spec.attribute("compression", "zip");
+  // Scene-linear Rec.709 / sRGB primaries, D65 white (x, y of R, G, B, white).
+  static const float kRec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+  e.spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), kRec709);
   // Given as float; OIIO converts each channel to its own format above.
   e.type = OIIO::TypeDesc::FLOAT;
   e.f32.reserve(image.pixel_count() * names.size());
@@ -128,11 +131,44 @@ Encoded encode_exr(const FrameImage& image) {
   return e;
 }
 
+// 8- or 16-bit through an OpenColorIO view: un-premultiplied as below, the
+// whole image transformed at once, then quantised.
+template <typename T>
+Encoded encode_display(const FrameImage& image, bool alpha, OIIO::TypeDesc type,
+                       T (*quantize)(float), const DisplayTransform& display) {
+  const int channels = alpha ? 4 : 3;
+  Encoded e;
+  e.spec = OIIO::ImageSpec(image.width, image.height, channels, type);
+  e.spec.attribute("oiio:ColorSpace", "sRGB");  // display-referred, for an sRGB display
+  if (alpha) {
+    e.spec.alpha_channel = 3;
+    e.spec.attribute("oiio:UnassociatedAlpha", 1);
+  }
+  e.type = type;
+  std::vector<float> rgb(3 * image.pixel_count());
+  std::vector<float> alphas(image.pixel_count());
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    const float* p = &image.rgba[4 * i];
+    const float a = p[3] > 0.0f ? std::min(p[3], 1.0f) : 0.0f;
+    alphas[i] = a;
+    for (std::size_t c = 0; c < 3; ++c)
+      rgb[3 * i + c] = alpha ? (a > 0.0f ? p[c] / a : 0.0f) : p[c];
+  }
+  display.apply(rgb.data(), image.pixel_count());
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    for (std::size_t c = 0; c < 3; ++c) e.push(quantize(rgb[3 * i + c]));
+    if (alpha) e.push(quantize(alphas[i]));
+  }
+  return e;
+}
+
 // 8- or 16-bit sRGB. Un-premultiplies so that a viewer compositing the file
 // with its (unassociated) alpha gets the film's colour back.
 template <typename T>
-Encoded encode_srgb(const FrameImage& image, bool alpha, OIIO::TypeDesc type,
-                    T (*quantize)(float)) {
+Encoded encode_srgb(const FrameImage& image, bool alpha, OIIO::TypeDesc type, T (*quantize)(float),
+                    const DisplayTransform* display) {
+  if (display && !display->exact_srgb())
+    return encode_display(image, alpha, type, quantize, *display);
   const int channels = alpha ? 4 : 3;
   Encoded e;
   e.spec = OIIO::ImageSpec(image.width, image.height, channels, type);
@@ -158,13 +194,15 @@ Encoded encode_srgb(const FrameImage& image, bool alpha, OIIO::TypeDesc type,
 
 Encoded encode(const std::string& format, const FrameImage& image, const WriteOptions& options) {
   if (format == "exr") return encode_exr(image);
-  if (format == "png") return encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT8, quantize8);
+  if (format == "png")
+    return encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT8, quantize8, options.display);
   if (format == "tif") {
-    Encoded e = encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT16, quantize16);
+    Encoded e =
+        encode_srgb(image, options.alpha, OIIO::TypeDesc::UINT16, quantize16, options.display);
     e.spec.attribute("compression", "zip");
     return e;
   }
-  Encoded e = encode_srgb(image, false, OIIO::TypeDesc::UINT8, quantize8);
+  Encoded e = encode_srgb(image, false, OIIO::TypeDesc::UINT8, quantize8, options.display);
   e.spec.attribute("Compression", "jpeg:95");
   return e;
 }

@@ -64,16 +64,21 @@ void Preview::add(const FrameImage& frame) {
   OIIO::ImageBuf src(OIIO::ImageSpec(frame.width, frame.height, 4, OIIO::TypeDesc::FLOAT));
   std::memcpy(src.localpixels(), frame.rgba.data(), frame.rgba.size() * sizeof(float));
   OIIO::ImageBuf small = OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, width_, 0, height_));
-  std::vector<unsigned char> rgb(size_t(width_) * height_ * 3);
+  const size_t n = size_t(width_) * height_;
+  std::vector<float> linear(n * 3);
   const float* px = static_cast<const float*>(small.localpixels());
-  for (size_t i = 0; i < size_t(width_) * height_; ++i) {
+  for (size_t i = 0; i < n; ++i) {
     // Over a mid grey where the frame is transparent (premultiplied colour).
     const float a = std::clamp(px[4 * i + 3], 0.0f, 1.0f);
-    for (int c = 0; c < 3; ++c) {
-      const float v = px[4 * i + c] + (1 - a) * 0.18f;
-      rgb[3 * i + c] = static_cast<unsigned char>(std::lround(255 * srgb_encode(v)));
-    }
+    for (size_t c = 0; c < 3; ++c) linear[3 * i + c] = px[4 * i + c] + (1 - a) * 0.18f;
   }
+  if (display_) {
+    display_->apply(linear.data(), n);
+  } else {
+    for (float& v : linear) v = srgb_encode(v);
+  }
+  std::vector<unsigned char> rgb(n * 3);
+  for (size_t i = 0; i < n * 3; ++i) rgb[i] = quantize8(linear[i]);
   frames_.push_back(std::move(rgb));
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "frames/display_transform.h"
 #include "frames/frame_image.h"
 
 namespace wingbeat::image {
@@ -27,6 +28,9 @@ class Preview {
   // Bytes held per frame until finish(), for the memory estimate.
   static std::uint64_t bytes_per_frame(int width, int height, int max_width = 360);
 
+  // The view the frames are encoded with (null: the exact sRGB curve); it
+  // must outlive the preview.
+  void set_display(const DisplayTransform* display) { display_ = display; }
   void add(const FrameImage& frame);  // in clip order
   // Writes the file atomically; WriteError or PreviewError on failure.
   void finish();
@@ -36,6 +40,7 @@ class Preview {
   std::string path_;
   double fps_;
   int max_width_;
+  const DisplayTransform* display_ = nullptr;
   int width_ = 0, height_ = 0;
   std::vector<std::vector<unsigned char>> frames_;  // sRGB RGB, 8 bit
 };

@@ -1,4 +1,5 @@
 // [render] and [output]: how frames are made and where they go.
+#include <algorithm>
 #include <array>
 #include <utility>
 
@@ -9,10 +10,12 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 14> kRenderKeys = {
+constexpr std::array<std::string_view, 15> kRenderKeys = {
     "resolution",          "spp",          "shutter", "seed",    "time_steps",  "draw_route",
     "draw_control_points", "route_radius", "isa",     "threads", "route_color", "filter",
-    "noise_threshold",     "min_spp"};
+    "noise_threshold",     "min_spp",      "view"};
+// The views of the project's OCIO config (share/ocio/config.ocio, docs/colour.md).
+constexpr std::array<std::string_view, 2> kViewNames = {"standard", "filmic"};
 constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
 
 using Filter = RenderDesc::Filter;
@@ -109,6 +112,11 @@ void parse_render(const std::string& file, const toml::node* node, RenderDesc& r
       if (name == *filter) render.filter = kind, known = true;
     }
     if (!known) t.fail("filter", unknown_name_message("pixel filter", *filter, kFilterNames));
+  }
+  if (const auto view = t.string("view")) {
+    if (std::find(kViewNames.begin(), kViewNames.end(), *view) == kViewNames.end())
+      t.fail("view", unknown_name_message("view", *view, kViewNames));
+    render.view = *view;
   }
 }
 

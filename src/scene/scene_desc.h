@@ -108,6 +108,9 @@ struct RenderDesc {
   std::string isa;                         // Embree ISA pin ("" = Embree's choice)
   int threads = 0;                         // 0 = all cores
   Filter filter = Filter::BlackmanHarris;
+  // The display view of PNG/JPEG/GIF in the project's OCIO config: "standard"
+  // (the sRGB curve) or "filmic" (docs/colour.md). EXR stays scene-linear.
+  std::string view = "standard";
   double noise_threshold = 0;  // adaptive sampling (render/adaptive.h); 0 = off
   int min_spp = 0;             // 0 = 16
 
