@@ -7,6 +7,7 @@
 #include <new>
 
 #include "app/cli_error.h"
+#include "app/colour_flags.h"
 #include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/progress.h"
@@ -39,6 +40,7 @@ struct RenderArgs {
   std::optional<std::string> out;
   std::optional<std::string> frames;
   QualityFlags quality;
+  ColourFlags colour;
   std::optional<std::string> preview;  // .gif or .mp4 of the clip
   bool resume = false;
   bool quiet = false;
@@ -53,8 +55,9 @@ struct RenderPlan {
   std::vector<std::string> paths;  // parallel to frames
   std::string hash;                // pixel_hash(scene)
   std::unique_ptr<image::Preview> preview;
-  UserModels user_models;  // the birds' own mesh files, read once
-  UserProps props;         // the props' files, read once
+  image::DisplayTransform display;  // PNG/JPEG/GIF's view
+  UserModels user_models;           // the birds' own mesh files, read once
+  UserProps props;                  // the props' files, read once
 };
 
 // What the run did, for its last lines.
@@ -132,7 +135,9 @@ RenderPlan plan_render(const RenderArgs& args) {
     memory.cryptomatte_levels = sc.render.passes.cryptomatte ? sc.render.cryptomatte_levels : 0;
     memory.vector = sc.render.passes.vector;
   }
+  plan.display = args.colour.resolve(sc);
   plan.preview = plan_preview(args, sc, plan.frames, memory);
+  if (plan.preview) plan.preview->set_display(&plan.display);
   check_memory(memory);
   check_output_folder(plan.paths.front());
   return plan;
@@ -254,6 +259,7 @@ int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& pro
     writer.finish();  // the frames already rendered are written, whole
     return interrupted_exit(progress, what, counts.written);
   };
+  options.display = &plan.display;
   for (std::size_t i = 0; i < plan.frames.size(); ++i) {
     const int frame = plan.frames[i];
     if (interrupted()) return stop("before frame " + std::to_string(frame));
@@ -329,6 +335,7 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "output pattern, e.g. out/clip/frame.####.exr");
   cmd->add_option("--frames", args->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
   args->quality.add_to(*cmd);
+  args->colour.add_to(*cmd);
   cmd->add_flag("--resume", args->resume,
                 "skip frames that are on disk, read back whole and were made from the same "
                 "scene at the same resolution, spp and seed");

@@ -1,4 +1,5 @@
 // [render] and [output]: how frames are made and where they go.
+#include <algorithm>
 #include <array>
 #include <utility>
 
@@ -9,7 +10,7 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 16> kRenderKeys = {"resolution",
+constexpr std::array<std::string_view, 17> kRenderKeys = {"resolution",
                                                           "spp",
                                                           "shutter",
                                                           "seed",
@@ -24,10 +25,13 @@ constexpr std::array<std::string_view, 16> kRenderKeys = {"resolution",
                                                           "cryptomatte_levels",
                                                           "filter",
                                                           "noise_threshold",
-                                                          "min_spp"};
+                                                          "min_spp",
+                                                          "view"};
 
 constexpr std::array<std::string_view, 6> kPasses = {"beauty",      "depth",  "normal",
                                                      "cryptomatte", "vector", "id"};
+// The views of the project's OCIO config (share/ocio/config.ocio, docs/colour.md).
+constexpr std::array<std::string_view, 2> kViewNames = {"standard", "filmic"};
 constexpr std::array<std::string_view, 2> kOutputKeys = {"pattern", "alpha"};
 
 using Filter = RenderDesc::Filter;
@@ -157,6 +161,11 @@ void parse_render(const std::string& file, const toml::node* node, RenderDesc& r
       if (name == *filter) render.filter = kind, known = true;
     }
     if (!known) t.fail("filter", unknown_name_message("pixel filter", *filter, kFilterNames));
+  }
+  if (const auto view = t.string("view")) {
+    if (std::find(kViewNames.begin(), kViewNames.end(), *view) == kViewNames.end())
+      t.fail("view", unknown_name_message("view", *view, kViewNames));
+    render.view = *view;
   }
 }
 

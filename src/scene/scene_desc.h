@@ -121,6 +121,9 @@ struct RenderDesc {
   PassSet passes;
   int cryptomatte_levels = 6;  // ranks per Cryptomatte layer (two per EXR layer)
   Filter filter = Filter::BlackmanHarris;
+  // The display view of PNG/JPEG/GIF in the project's OCIO config: "standard"
+  // (the sRGB curve) or "filmic" (docs/colour.md). EXR stays scene-linear.
+  std::string view = "standard";
   double noise_threshold = 0;  // adaptive sampling (render/adaptive.h); 0 = off
   int min_spp = 0;             // 0 = 16
 
