@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "record_table.h"
 
@@ -19,7 +20,7 @@ constexpr const char* kPresets[] = {"sparrow", "pigeon", "gull", "albatross", "b
 fs::path level_scene(const fs::path& dir, const std::string& species) {
   const fs::path scene = dir / (species + "_level.toml");
   write_text(scene, "[clip]\nfps = 240\n[[bird]]\nname = \"b\"\nspecies = \"" + species +
-                        "\"\nmodel = \"natural\"\n"
+                        "\"\nmodel = \"natural\"\nflight_style = \"flap\"\n"
                         "route = [[0, 20, 0], [30, 20, 0], [60, 20, 0], [90, 20, 0]]\n");
   return scene;
 }
@@ -155,4 +156,147 @@ TEST(Limits, ATurnTooTightIsFlownClampedWarnedOnceAndMarked) {
   std::printf("limited from %.2f s to %.2f s: %d of %zu frames\n", from, to, marked,
               rec.rows.size());
   EXPECT_GT(marked, 5);
+}
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// A gull (flight_style auto = flap-glide) on a route of three straight
+// 20 m legs rising by `rise` metres each, at 60 fps; `seed_birds` more
+// gulls on the same route, each its own [[bird]] (index = seed).
+fs::path gull_scene(const fs::path& dir, const std::string& name, double rise, int birds = 1) {
+  const fs::path scene = dir / (name + ".toml");
+  std::string text = "[clip]\nfps = 60\n";
+  for (int b = 0; b < birds; ++b) {
+    const std::string y0 = std::to_string(20), y1 = std::to_string(20 + rise),
+                      y2 = std::to_string(20 + 2 * rise), y3 = std::to_string(20 + 3 * rise);
+    text += "[[bird]]\nname = \"g" + std::to_string(b) + "\"\nspecies = \"gull\"\n" +
+            "route = [[0, " + y0 + ", 0], [20, " + y1 + ", 0], [40, " + y2 + ", 0], [60, " + y3 +
+            ", 0]]\n";
+  }
+  write_text(scene, text);
+  return scene;
+}
+
+// The glide pose (docs/motion-beyond.md) at a row's phase: the inner wing
+// 5° above the horizontal (the gull's stroke offset 27.5° taken off), the
+// hand in line, the sweeps of eqs. 4.4–4.5.
+bool in_glide_pose(const RecordTable& rec, std::size_t i) {
+  const double phi = rec.num(i, "phase_deg") * kDeg;
+  const double arm1_sweep = std::sin(phi);  // eq. 4.4, degrees
+  const double arm2_sweep = (phi < 3.14159265358979323846 ? -5.0 : -2.0) * std::sin(phi);  // 4.5
+  return std::abs(rec.num(i, "arm1_flap_deg") - (5.0 - 27.5)) <= 1.0 &&
+         std::abs(rec.num(i, "arm2_flap_deg")) <= 1.0 &&
+         std::abs(rec.num(i, "arm1_sweep_deg") - arm1_sweep) <= 1.0 &&
+         std::abs(rec.num(i, "arm2_sweep_deg") - arm2_sweep) <= 1.0;
+}
+
+// The rows of one bird.
+std::vector<std::size_t> rows_of(const RecordTable& rec, const std::string& bird) {
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i)
+    if (rec.text(i, "bird") == bird) rows.push_back(i);
+  return rows;
+}
+
+// A joint's span direction from its flap and sweep (spec §3: q_sweep·q_flap
+// turns +X to (cos f cos s, sin f, cos f sin s)); the angle between two.
+double joint_change_deg(double f0, double s0, double f1, double s1) {
+  f0 *= kDeg, s0 *= kDeg, f1 *= kDeg, s1 *= kDeg;
+  const double dot = std::cos(f0) * std::cos(s0) * std::cos(f1) * std::cos(s1) +
+                     std::sin(f0) * std::sin(f1) +
+                     std::cos(f0) * std::sin(s0) * std::cos(f1) * std::sin(s1);
+  return std::acos(std::clamp(dot, -1.0, 1.0)) / kDeg;
+}
+
+}  // namespace
+
+// A gull on a 60 m level route glides ≥ 30 % of the time, in ≥ 2 glides of
+// ≥ 0.5 s each with every wing angle within 1° of the glide pose, and the
+// record's style column says glide there.
+TEST(FlapGlide, AGullOnALevelRouteGlidesAThirdOfTheTimeInSeveralGlides) {
+  const fs::path dir = test_case_dir("motion_beyond");
+  const RecordTable rec = motion_record(gull_scene(dir, "gull_glide_level", 0), dir);
+  ASSERT_GT(rec.rows.size(), 250u);
+  std::vector<double> glides;  // seconds held in the glide pose, per glide
+  int held = 0;
+  bool in = false;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+    // Held: the record says glide and every angle is the glide pose's (the
+    // blend back's first frames are within 1° too, but flapping again).
+    const bool now = rec.text(i, "style") == "glide" && in_glide_pose(rec, i);
+    if (now) {
+      ++held;
+      if (!in) glides.push_back(0);
+      glides.back() += 1.0 / 60.0;
+    }
+    in = now;
+  }
+  const double share = double(held) / double(rec.rows.size());
+  const long long long_glides =
+      std::count_if(glides.begin(), glides.end(), [](double s) { return s >= 0.5; });
+  std::printf("gliding %.1f %% of %zu frames, %zu glides, %lld of >= 0.5 s\n", 100 * share,
+              rec.rows.size(), glides.size(), long_glides);
+  EXPECT_GE(share, 0.30);
+  EXPECT_GE(long_glides, 2);
+}
+
+// Glides only where the route is level or descending: a steady 3 m per
+// 20 m climb (8.5°) is flapped all the way.
+TEST(FlapGlide, NoGlideInAClimb) {
+  const fs::path dir = test_case_dir("motion_beyond");
+  const RecordTable rec = motion_record(gull_scene(dir, "gull_glide_climb", 3), dir);
+  ASSERT_GT(rec.rows.size(), 250u);
+  int gliding = 0;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i) gliding += rec.text(i, "style") != "flap";
+  EXPECT_EQ(gliding, 0);
+}
+
+// The switches blend (spec §7): at 60 fps no joint's frame-to-frame turn
+// exceeds the largest it makes while flapping steadily (the same gull with
+// flight_style = "flap"), so nothing jumps.
+TEST(FlapGlide, SwitchingMovesNoJointFasterThanFlapping) {
+  const fs::path dir = test_case_dir("motion_beyond");
+  const fs::path glide = gull_scene(dir, "gull_glide_steps", 0);
+  const fs::path flap = dir / "gull_flap_steps.toml";
+  std::string text = read_text(glide);
+  text.insert(text.find("route"), "flight_style = \"flap\"\n");
+  write_text(flap, text);
+  const auto largest = [](const RecordTable& rec, int joint) {
+    const std::string f = joint == 1 ? "arm1_flap_deg" : "arm2_flap_deg";
+    const std::string s = joint == 1 ? "arm1_sweep_deg" : "arm2_sweep_deg";
+    double most = 0;
+    for (std::size_t i = 1; i < rec.rows.size(); ++i)
+      most = std::max(most, joint_change_deg(rec.num(i - 1, f), rec.num(i - 1, s), rec.num(i, f),
+                                             rec.num(i, s)));
+    return most;
+  };
+  const RecordTable gliding = motion_record(glide, dir), flapping = motion_record(flap, dir);
+  for (int joint : {1, 2}) {
+    const double g = largest(gliding, joint), f = largest(flapping, joint);
+    std::printf("arm%d: largest step %.2f deg flap-gliding, %.2f deg flapping\n", joint, g, f);
+    EXPECT_LE(g, f) << "arm" << joint;
+  }
+}
+
+// Two gulls on the same route with different seeds (bird indices) do not
+// glide in step: their style columns disagree in ≥ 20 % of the frames.
+TEST(FlapGlide, TwoBirdsDoNotGlideInStep) {
+  const fs::path dir = test_case_dir("motion_beyond");
+  const RecordTable rec = motion_record(gull_scene(dir, "gull_glide_pair", 0, 2), dir);
+  const auto a = rows_of(rec, "g0"), b = rows_of(rec, "g1");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 250u);
+  int differ = 0, glide_a = 0, glide_b = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    differ += rec.text(a[k], "style") != rec.text(b[k], "style");
+    glide_a += rec.text(a[k], "style") == "glide";
+    glide_b += rec.text(b[k], "style") == "glide";
+  }
+  std::printf("styles differ in %d of %zu frames (glide %d and %d)\n", differ, a.size(), glide_a,
+              glide_b);
+  EXPECT_GT(glide_a, 0);
+  EXPECT_GT(glide_b, 0);
+  EXPECT_GE(double(differ) / double(a.size()), 0.20);
 }

@@ -1,6 +1,7 @@
 #include "motion/flight.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -144,6 +145,13 @@ std::optional<Model> parse_model(std::string_view name) {
   return std::nullopt;
 }
 
+FlightStyle effective_flight_style(const FlightDesc& desc) {
+  if (desc.model != Model::Natural || desc.in_place || desc.forced_mode || desc.frozen_phase_rad)
+    return FlightStyle::Flap;
+  return desc.flight_style == FlightStyle::Auto ? species_flight_style(desc.species)
+                                                : desc.flight_style;
+}
+
 Flight plan(const FlightDesc& desc, const Clip& clip) {
   Flight f;
   f.desc = static_cast<const FlightSetup&>(desc);  // model and in_place go to f.hot
@@ -191,6 +199,18 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     const double t1 = clip.duration() + 1.0;
     f.bank_step = std::max(1.0 / 240.0, (t1 - f.bank_t0) / 2e5);
     plan_bank(f, f.bank_t0, t1, f.bank_step);
+  }
+  if (effective_flight_style(desc) == FlightStyle::FlapGlide) {
+    // The bouts' seed: the scene's per-bird seed, the phase offset and the
+    // route's start (a flock's birds differ in the last two).
+    std::uint64_t seed = desc.style_seed * 0x9e3779b97f4a7c15ULL;
+    seed ^= std::bit_cast<std::uint64_t>(desc.phase_offset_rad) + (seed << 6) + (seed >> 2);
+    if (!desc.route_points.empty())
+      for (int c = 0; c < 3; ++c)
+        seed ^= std::bit_cast<std::uint64_t>(desc.route_points.front()[c]) + (seed << 6) +
+                (seed >> 2);
+    f.glides = plan_glides(f, seed);
+    f.glide_arm1_flap = kGlideDihedral - desc.species.stroke_offset_rad;
   }
   return f;
 }
@@ -291,6 +311,23 @@ struct Kinematics {
           rotate_x_axis(right2, -h.arm2_length) + right2_at};
 }
 
+// Flap–gliding (docs/motion-beyond.md): the glide pose — eqs. 4.4–4.5's
+// held wings with a slight dihedral — blended over the flapping wing by the
+// glide weight g (spec §7's nlerp); g = 1 shows the glide pose's angles.
+inline void apply_glide(const Flight& f, const Phase& ph, double g, Wing& wing) {
+  WingAngles glide = wing_angles(Mode::Descent, ph.phi, ph.sin_phi, ph.cos_phi);
+  glide.arm1_flap = f.glide_arm1_flap;
+  const ArmJoints held = joints_of(glide);
+  if (g >= 1) {
+    wing.joints = held;
+    wing.left_wing = glide;
+    return;
+  }
+  wing.joints = {nlerp(wing.joints.arm1, held.arm1, g), nlerp(wing.joints.arm2, held.arm2, g)};
+  decompose_joint(wing.joints.arm1, wing.left_wing.arm1_flap, wing.left_wing.arm1_sweep);
+  decompose_joint(wing.joints.arm2, wing.left_wing.arm2_flap, wing.left_wing.arm2_sweep);
+}
+
 }  // namespace
 
 Pose pose(const Flight& f, double time) {
@@ -313,7 +350,14 @@ Pose pose(const Flight& f, double time) {
   // frames for paper, seconds otherwise.
   double alpha = 1;
   const int e = event_at(f, time * h.timeline_scale, alpha);
-  const Wing wing = wing_at(f, e, alpha, ph);
+  Wing wing = wing_at(f, e, alpha, ph);
+  Style style = Style::Flap;
+  if (!f.glides.empty()) {
+    bool gliding = false;
+    const double g = glide_weight(f.glides, time, gliding);
+    if (gliding) style = Style::Glide;
+    if (g > 0) apply_glide(f, ph, g, wing);
+  }
   // Where the heading is the direction's own (not borrowed from a nearby
   // point of a vertical stretch), the rotation comes from the direction.
   const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
@@ -335,6 +379,7 @@ Pose pose(const Flight& f, double time) {
                         .phase = ph.phi,
                         .left_wing = wing.left_wing,
                         .amplitude = h.amplitude,
+                        .style = style,
                         .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};
 }

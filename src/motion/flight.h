@@ -3,11 +3,14 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "motion/flight_style.h"
+#include "motion/glide_plan.h"
 #include "motion/rig.h"
 #include "motion/route.h"
 #include "motion/species.h"
@@ -43,6 +46,11 @@ struct FlightSetup {
   double heading_rad = 0;
   std::optional<Mode> forced_mode;         // one motion for the whole clip, no mode choice
   std::optional<double> frozen_phase_rad;  // a still pose: the phase stops here
+  // natural, flown on a route: the style (Auto = the species' own) and what
+  // seeds its bouts besides the phase offset and the route's start, so that
+  // no two birds glide in step (docs/motion-beyond.md).
+  FlightStyle flight_style = FlightStyle::Auto;
+  std::uint64_t style_seed = 0;
 };
 
 struct FlightDesc : FlightSetup {
@@ -122,6 +130,11 @@ struct Flight {
   // natural: the times (from, to) where the turn needs more bank than the
   // species has, flown clamped (the record's `limited`).
   std::vector<std::pair<double, double>> limited_spans;
+  // natural flap-glide: the switches between flapping and the glide pose
+  // (empty otherwise), and that pose's inner-wing flap before the stroke
+  // offset: a slight dihedral of kGlideDihedral in all.
+  std::vector<GlideEvent> glides;
+  double glide_arm1_flap = 0;
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;
@@ -136,6 +149,14 @@ inline bool limited_at(const Flight& f, double time) {
     if (time >= from && time <= to) return true;
   return false;
 }
+
+// The glide pose's dihedral (docs/motion-beyond.md): the inner wing this
+// far above the horizontal, hand in line, sweeps those of eqs. 4.4–4.5.
+inline constexpr double kGlideDihedral = 0.08726646259971647;  // 5°
+
+// The style a flight flies: the species' own for Auto, flap for the paper
+// and keyframe models and for birds in place or with a forced mode.
+FlightStyle effective_flight_style(const FlightDesc& desc);
 
 Flight plan(const FlightDesc& desc, const Clip& clip);
 Pose pose(const Flight& flight, double time);

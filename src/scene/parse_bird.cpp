@@ -11,10 +11,10 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 16> kBirdKeys = {
+constexpr std::array<std::string_view, 17> kBirdKeys = {
     "name",    "species",   "model",        "route", "waypoints",    "speed",
     "phase",   "frequency", "mass",         "span",  "aspect_ratio", "position",
-    "heading", "mode",      "freeze_phase", "mesh"};
+    "heading", "mode",      "freeze_phase", "mesh",  "flight_style"};
 
 // Flapping in place (turntables, line-ups): `position` instead of a route,
 // facing `heading`, in one `mode`, optionally frozen at `freeze_phase`.
@@ -142,6 +142,8 @@ void parse_birds(const std::string& file, const toml::node& node, SceneDesc& sce
     motion::FlightDesc bird;
     bird.species = read_custom(t, read_species(t, "species"));
     bird.model = read_model(t);
+    bird.flight_style = read_flight_style(t, bird.model);
+    bird.style_seed = i;  // with the phase and route: each bird its own bouts
     if (const auto mode = t.string("mode")) {
       const auto m = motion::parse_mode(*mode);
       constexpr std::array<std::string_view, 3> kModes = {"level", "ascent", "descent"};

@@ -15,10 +15,10 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 18> kFlockKeys = {
+constexpr std::array<std::string_view, 19> kFlockKeys = {
     "name",   "count",     "species",    "model",       "route",        "waypoints",
     "spread", "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
-    "phase",  "behaviour", "neighbours", "min_spacing", "formation", "mesh"};
+    "phase",  "behaviour", "neighbours", "min_spacing", "formation", "mesh", "flight_style"};
 
 // The routes reach this far past the clip's last frame: the shutter and the
 // follow camera look a little beyond it.
@@ -172,6 +172,7 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
     motion::FlightDesc bird;
     bird.species = pick(mix, u(kSpecies));
     bird.model = model;
+    bird.flight_style = read_flight_style(t, model);
     bird.route_kind = route.kind;
     const glm::dvec3 offset{spread.x * (2 * u(kOffsetX) - 1), spread.y * (2 * u(kOffsetY) - 1),
                             spread.z * (2 * u(kOffsetZ) - 1)};
