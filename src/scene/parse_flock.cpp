@@ -16,10 +16,11 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 18> kFlockKeys = {
-    "name",   "count",     "species",    "model",       "route",        "waypoints",
-    "spread", "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
-    "phase",  "behaviour", "neighbours", "min_spacing", "formation", "mesh"};
+constexpr std::array<std::string_view, 19> kFlockKeys = {
+    "name",        "count",     "species",    "model",       "route",        "waypoints",
+    "spread",      "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
+    "phase",       "behaviour", "neighbours", "min_spacing", "formation",    "mesh",
+    "flight_style"};
 
 // The routes reach this far past the clip's last frame: the shutter and the
 // follow camera look a little beyond it.
@@ -95,6 +96,7 @@ struct FlockKeys {
   std::int64_t count = 0;
   std::vector<WeightedSpecies> mix;
   motion::Model model = motion::Model::Natural;
+  motion::FlightStyle flight_style{};
   Behaviour behaviour = Behaviour::Flock;
   FlockBehaviourInput flocking;
   RouteInput route;
@@ -152,6 +154,7 @@ FlockKeys read_flock_keys(const TableReader& t, const SceneDesc& scene) {
   k.count = read_count(t, scene);
   k.mix = read_species_mix(t);
   k.model = read_model(t);
+  k.flight_style = read_flight_style(t, k.model);
   k.behaviour = read_behaviour(t, k.model, k.flocking);
   k.route = read_route(t);
   if (k.count * static_cast<std::int64_t>(k.route.points.size()) > kMaxFlockPoints) {
@@ -187,6 +190,7 @@ motion::FlightDesc flock_bird(const TableReader& t, const FlockKeys& k, std::uin
   motion::FlightDesc bird;
   bird.species = pick(k.mix, u(kSpecies));
   bird.model = k.model;
+  bird.flight_style = k.flight_style;
   bird.route_kind = k.route.kind;
   const glm::dvec3 offset{k.spread.x * (2 * u(kOffsetX) - 1), k.spread.y * (2 * u(kOffsetY) - 1),
                           k.spread.z * (2 * u(kOffsetZ) - 1)};
