@@ -41,6 +41,7 @@ name = "gull_a"
 species = "gull"
 model = "natural"
 speed = 10
+flight_style = "flap"  # the frames compared flap (a gull under "auto" may glide)
 route = [[0, 10, 0], [8, 10, 0], [12, 10, 6], [12, 10, 14]]
 
 [camera]
@@ -200,15 +201,21 @@ TEST(MotionVectors, CarryFrameNOntoFrameNPlusOne) {
   const image::FrameImage now = render(r, 12), next = render(r, 13);
   const int w = now.width, h = now.height;
   const std::vector<bool> mask_now = mask_of(now), mask_next = mask_of(next);
-  // Each bird pixel of frame N moved by its forward vector (u right, v up).
+  // Each bird pixel of frame N moved by its forward vector (u right, v up):
+  // its area as four points a quarter pixel from its centre, so a wing that
+  // turns towards the camera, and so grows, leaves fewer holes.
   std::vector<bool> moved(mask_now.size(), false);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y) * w + x;
       if (!mask_now[i]) continue;
-      const int tx = static_cast<int>(std::lround(double(x) + now.motion[4 * i])),
-                ty = static_cast<int>(std::lround(double(y) - now.motion[4 * i + 1]));
-      if (tx >= 0 && ty >= 0 && tx < w && ty < h) moved[static_cast<size_t>(ty) * w + tx] = true;
+      for (const double dx : {-0.25, 0.25})
+        for (const double dy : {-0.25, 0.25}) {
+          const int tx = static_cast<int>(std::lround(x + dx + now.motion[4 * i])),
+                    ty = static_cast<int>(std::lround(y + dy - now.motion[4 * i + 1]));
+          if (tx >= 0 && ty >= 0 && tx < w && ty < h)
+            moved[static_cast<size_t>(ty) * w + tx] = true;
+        }
     }
   // Close the one-pixel holes a forward splat leaves where the bird grows.
   std::vector<bool> closed = moved;
