@@ -62,9 +62,30 @@ bool write_nothing(std::string*, const std::string&, const std::vector<unsigned 
 
 // The encoded bytes as they are: the app decodes them with OpenImageIO
 // (this module has none), and only for the images a material uses.
-bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                        const unsigned char* bytes, int size, void*) {
+// `user_data` is the model being loaded: tinygltf hands an image stored in a
+// bufferView over as &buffer.data[byteOffset] with byteLength bytes without
+// checking that they lie inside the buffer (a fuzzed GLB read past it), so
+// that is checked here before a byte is read.
+bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* err, std::string*,
+                        int, int, const unsigned char* bytes, int size, void* user_data) {
   if (size < 0) return false;
+  if (image->bufferView >= 0) {
+    const auto& model = *static_cast<const tinygltf::Model*>(user_data);
+    const auto view = static_cast<std::size_t>(image->bufferView);
+    const bool inside = [&] {
+      if (view >= model.bufferViews.size()) return false;
+      const tinygltf::BufferView& v = model.bufferViews[view];
+      if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= model.buffers.size()) return false;
+      const std::size_t length = model.buffers[static_cast<std::size_t>(v.buffer)].data.size();
+      return v.byteOffset <= length && v.byteLength <= length - v.byteOffset &&
+             static_cast<std::size_t>(size) <= v.byteLength;
+    }();
+    if (!inside) {
+      if (err)
+        *err += "image " + std::to_string(index) + ": its bufferView lies outside its buffer\n";
+      return false;
+    }
+  }
   image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
@@ -109,8 +130,8 @@ tinygltf::Model parse_model(const unsigned char* data, std::size_t size,
   FileAccess access{base_dir};
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&file_exists, &keep_path, &read_whole_file, &write_nothing, &access});
-  loader.SetImageLoader(&keep_encoded_image, nullptr);
   tinygltf::Model model;
+  loader.SetImageLoader(&keep_encoded_image, &model);
   std::string err, warn;
   bool ok = false;
   if (size >= 4 && std::memcmp(data, "glTF", 4) == 0) {
