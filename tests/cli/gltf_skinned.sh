@@ -4,7 +4,7 @@
 # reports 0 errors and 0 warnings; Blender imports it headless as armatures
 # and, at 5 frames of two scenes, every joint's world position and rotation
 # match `wingbeat motion --parts` within 1e-4 m and 0.05°
-# (tests/gltf/blender_skin_check.py). Label real_tool: never skipped.
+# (tests/gltf/blender_pose_check.py … skinned). Label real_tool: never skipped.
 # Arguments: binary, source dir, scratch dir.
 set -uo pipefail
 bin=$1 src=$2 scratch=$3
@@ -38,7 +38,7 @@ PY
   "$bin" motion "$src/scenes/$scene.toml" --parts "$scene.csv" --frames "$frames" 2>/dev/null ||
     fail "$scene: motion --parts failed"
   timeout 600 blender -b --factory-startup -noaudio --python-exit-code 1 \
-    -P "$src/tests/gltf/blender_skin_check.py" -- "$scene.glb" "$scene.csv" 24 >"$scene.log" 2>&1 ||
+    -P "$src/tests/gltf/blender_pose_check.py" -- "$scene.glb" "$scene.csv" 24 skinned >"$scene.log" 2>&1 ||
     fail "$scene: Blender's joint check failed: $(grep -E 'agreement|differs|Error' "$scene.log" | head -n 3)"
   line=$(grep '^blender-agreement:' "$scene.log")
   report+="$scene: ${line#blender-agreement: }; "

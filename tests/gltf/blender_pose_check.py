@@ -1,9 +1,14 @@
-# Run by Blender headless (tests/cli/gltf_blender.sh):
+# Run by Blender headless (tests/cli/gltf_blender.sh, gltf_skinned.sh):
 #   blender -b --factory-startup -noaudio --python-exit-code 1 -P blender_pose_check.py -- \
-#       FILE.glb PARTS.csv FPS
+#       FILE.glb PARTS.csv FPS [skinned]
 # Imports wingbeat's glTF export with Blender's own glTF add-on and compares
 # every bird part's world transform at each frame of PARTS.csv (written by
-# `wingbeat motion SCENE --parts`) with Blender's. Prints one line
+# `wingbeat motion SCENE --parts`) with Blender's: the part's object, or with
+# `skinned` (`wingbeat export --skinned`) the part's joint. Blender turns
+# joints into bones of an armature and may turn each bone to point at its
+# child; the export's rest pose has every joint unrotated, so a bone's own
+# rest rotation is that turn, and pose · rest⁻¹ is the joint's rotation.
+# Prints one line
 #   blender-agreement: <n> transforms, max <m> m, max <deg> deg
 # and fails (exit 1) past 1e-4 m or 0.05°.
 import csv
@@ -22,8 +27,10 @@ from mathutils import Matrix, Quaternion, Vector  # noqa: E402
 MAX_M = 1e-4
 MAX_DEG = 0.05
 
-glb, parts_csv, fps = sys.argv[sys.argv.index("--") + 1:][:3]
+args = sys.argv[sys.argv.index("--") + 1:]
+glb, parts_csv, fps = args[:3]
 fps = float(fps)
+skinned = args[3:4] == ["skinned"]
 
 bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
@@ -36,6 +43,26 @@ bpy.ops.import_scene.gltf(filepath=glb)
 # vertices and transforms alike, so a world matrix M in Blender is C·M_gltf·C⁻¹.
 C = Matrix(((1, 0, 0), (0, 0, -1), (0, 1, 0)))
 C_inv = C.transposed()
+
+
+
+def world_transform(name):
+    """Part `name`'s world position and rotation in glTF axes, as Blender has it."""
+    if skinned:
+        arm = next((o for o in scene.objects if o.type == "ARMATURE" and name in o.pose.bones),
+                   None)
+        if arm is None:
+            sys.exit("Blender has no bone named " + name)
+        pose = arm.matrix_world @ arm.pose.bones[name].matrix
+        rest = arm.matrix_world @ arm.data.bones[name].matrix_local
+        turn = pose.to_3x3().normalized() @ rest.to_3x3().normalized().inverted()
+        return C_inv @ pose.to_translation(), (C_inv @ turn @ C).to_quaternion()
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        sys.exit("Blender has no object named " + name)
+    mw = obj.matrix_world
+    return C_inv @ mw.to_translation(), (C_inv @ mw.to_3x3().normalized() @ C).to_quaternion()
+
 
 rows = list(csv.DictReader(open(parts_csv)))
 if not rows:
@@ -55,12 +82,7 @@ for frame, frame_rows in sorted(by_frame.items()):
     scene.frame_set(whole, subframe=max(0.0, f - whole))
     for r in frame_rows:
         name = r["bird"] + "." + r["part"]
-        obj = bpy.data.objects.get(name)
-        if obj is None:
-            sys.exit("Blender has no object named " + name)
-        mw = obj.matrix_world
-        pos = C_inv @ mw.to_translation()
-        rot = (C_inv @ mw.to_3x3().normalized() @ C).to_quaternion()
+        pos, rot = world_transform(name)
         want_p = Vector((float(r["x"]), float(r["y"]), float(r["z"])))
         want_q = Quaternion((float(r["qw"]), float(r["qx"]), float(r["qy"]), float(r["qz"])))
         dm = (pos - want_p).length
