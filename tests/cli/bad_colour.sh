@@ -5,28 +5,10 @@
 # --ocio-config is used, with its own default view when --view is not given.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" in
-work=$scratch/out
+cli_test "$@" in
 good=$scratch/in/good.toml
 write_clip_scene "$good" 4 "48, 27" 1
-
-expect_bad() {
-  local expect=$1
-  shift
-  rm -rf "$work"
-  mkdir -p "$work"
-  timeout 60 "$@" >"$scratch/stdout" 2>"$scratch/stderr"
-  local rc=$?
-  local err
-  err=$(<"$scratch/stderr")
-  [[ $rc == 2 ]] || fail "$*: exit $rc, expected 2; stderr: $err"
-  [[ "$err" == *"$expect"* ]] || fail "$*: stderr lacks '$expect'; it was: $err"
-  local written
-  written=$(find "$work" -mindepth 1 | head -n 5)
-  [[ -z "$written" ]] || fail "$*: wrote $written"
-}
 
 out=(--out "$work/x/frame.####.png" --frames 1 --quiet)
 expect_bad '--view: view "log" is not in' "$bin" render "$good" "${out[@]}" --view log

@@ -4,10 +4,8 @@
 # ("# expect: <fragment>") in stderr, and nothing written at all.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
-work=$scratch/out
+cli_test "$@"
 checked=0
 
 for scene in "$src"/tests/bad_scenes/*.toml; do
@@ -18,23 +16,12 @@ for scene in "$src"/tests/bad_scenes/*.toml; do
     fail "$name: its first line must be '# expect: <message fragment>'"
     continue
   fi
-  for command in render motion; do
-    rm -rf "$work"
-    mkdir -p "$work"
-    if [[ $command == render ]]; then
-      args=(render "$scene" --out "$work/x/frame.####.png")
-    else
-      args=(motion "$scene" --csv "$work/x.csv")
-    fi
-    "$bin" "${args[@]}" >"$scratch/stdout" 2>"$scratch/stderr"
-    rc=$?
-    err=$(<"$scratch/stderr")
+  for args in "render --out $work/x/frame.####.png" "motion --csv $work/x.csv"; do
+    command=${args%% *}
+    # shellcheck disable=SC2086  # $args: the command and its flags, no spaces in a word
+    expect_bad "$expect" "$bin" $command "$scene" ${args#* }
     checked=$((checked + 1))
-    [[ $rc == 2 ]] || fail "$name ($command): exit $rc, expected 2; stderr: $err"
-    [[ "$err" == *"$expect"* ]] || fail "$name ($command): stderr lacks '$expect'; it was: $err"
     [[ "$err" == *"$scene"* ]] || fail "$name ($command): the message does not name the file: $err"
-    written=$(find "$work" -mindepth 1 | head -n 5)
-    [[ -z "$written" ]] || fail "$name ($command): wrote $written"
     [[ ! -s "$scratch/stdout" ]] || fail "$name ($command): wrote to stdout: $(head -c 200 "$scratch/stdout")"
   done
 done

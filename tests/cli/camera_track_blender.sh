@@ -5,11 +5,9 @@
 # 0.01°, vertical field of view within 0.01°, on an orbiting camera.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
-need_tool blender
-need_tool oiiotool
+cli_test "$@"
+need_tool blender oiiotool
 
 frames=1-40x13
 "$bin" render "$src/scenes/turntable_gull.toml" --out "$scratch/f.####.exr" --frames $frames \

@@ -6,9 +6,8 @@
 # wingbeat ignores so that the write fails with EFBIG) is tested always.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$(realpath "$1") scratch=$(realpath -m "$3")  # $2, the source dir, is not needed
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
+cli_test "$@"
 cd "$scratch" || exit 1
 
 # PNG frames of about 60-90 KB: a 200 KiB disk holds two or three of them.

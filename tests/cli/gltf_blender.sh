@@ -4,9 +4,8 @@
 # forward kinematics (`wingbeat motion --parts`) within 1e-4 m and 0.05°.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
+cli_test "$@"
 need_tool blender
 
 frames=1,9,17,25,31

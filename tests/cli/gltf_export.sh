@@ -3,35 +3,24 @@
 # a binary glTF (or JSON glTF) file, written whole, of the sizes a flock's
 # shared meshes imply. Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" out
-out=$scratch/out
+cli_test "$@" out
+out=$work
 scene=$src/scenes/fig5_2_natural.toml
 
-expect_bad() {
-  local expect=$1
-  shift
-  rm -rf "$out" && mkdir -p "$out"
-  timeout 60 "$bin" export "$@" >"$scratch/stdout" 2>"$scratch/stderr"
-  local rc=$? err
-  err=$(<"$scratch/stderr")
-  [[ $rc == 2 ]] || fail "wingbeat export $*: exit $rc, expected 2; stderr: $err"
-  [[ "$err" == *"$expect"* ]] || fail "wingbeat export $*: stderr lacks '$expect'; it was: $err"
-  [[ $(wc -l <"$scratch/stderr") -le 1 ]] || fail "wingbeat export $*: more than one line: $err"
-  [[ -z $(find "$out" -mindepth 1) ]] || fail "wingbeat export $*: wrote $(find "$out" -mindepth 1)"
-}
+# refused EXPECT export-arguments...: expect_bad_line on `wingbeat export`.
+refused() { expect_bad_line "$1" "$bin" export "${@:2}"; }
 
-expect_bad "expected a .glb or .gltf" "$scene" -o "$out/a.obj"
-expect_bad "give -o" "$scene"
-expect_bad "expected a .html" "$scene" --html "$out/a.txt"
-expect_bad "--samples-per-frame: expected 1..64, got 0" "$scene" -o "$out/a.glb" --samples-per-frame 0
-expect_bad "--samples-per-frame: expected 1..64, got 65" "$scene" -o "$out/a.glb" --samples-per-frame 65
-expect_bad "--bird: no bird named or numbered 'crow'" "$scene" -o "$out/a.glb" --bird crow
-expect_bad "--frames:" "$scene" -o "$out/a.glb" --frames 1-100000
-expect_bad "no such file" "$src/scenes/nope.toml" -o "$out/a.glb"
+refused "expected a .glb or .gltf" "$scene" -o "$out/a.obj"
+refused "give -o" "$scene"
+refused "expected a .html" "$scene" --html "$out/a.txt"
+refused "--samples-per-frame: expected 1..64, got 0" "$scene" -o "$out/a.glb" --samples-per-frame 0
+refused "--samples-per-frame: expected 1..64, got 65" "$scene" -o "$out/a.glb" --samples-per-frame 65
+refused "--bird: no bird named or numbered 'crow'" "$scene" -o "$out/a.glb" --bird crow
+refused "--frames:" "$scene" -o "$out/a.glb" --frames 1-100000
+refused "no such file" "$src/scenes/nope.toml" -o "$out/a.glb"
 printf '[[bird]]\nspecies = "dodo"\n' >"$scratch/bad.toml"
-expect_bad "bad.toml:2:" "$scratch/bad.toml" -o "$out/a.glb"
+refused "bad.toml:2:" "$scratch/bad.toml" -o "$out/a.glb"
 
 # A good export: GLB magic "glTF", version 2, the length field equal to the size.
 rm -rf "$out" && mkdir -p "$out"

@@ -5,9 +5,8 @@
 # scene:line:col, the key and the file, and write nothing.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" out
+cli_test "$@" out
 cd "$scratch" || exit 1
 
 cat >proc.toml <<'TOML'
@@ -123,28 +122,22 @@ printf 'solid bird\nendsolid\n' >notgltf.glb
 head -c 2000 gull.glb >truncated.glb
 truncate -s 70M big.glb
 
-expect_bad() {  # file, expected text
+refused() {  # file, expected text
   local file=$1 expect=$2
   sed "s/^species = \"gull\"/species = \"gull\"\nmesh = \"$file\"/" proc.toml >bad.toml
-  rm -rf out && mkdir out
-  timeout 60 "$bin" render bad.toml --frames 1 --out "$scratch/out/f.####.png" --quiet >stdout 2>stderr
-  local rc=$? err
-  err=$(<stderr)
-  [[ $rc == 2 ]] || fail "$file: exit $rc, expected 2; stderr: $err"
-  [[ "$err" == "bad.toml:7:8: error: bird[0].mesh: $file: "*"$expect"* ]] ||
+  expect_bad_line "$expect" "$bin" render bad.toml --frames 1 --out "$work/f.####.png" --quiet
+  [[ "$err" == "bad.toml:7:8: error: bird[0].mesh: $file: "* ]] ||
     fail "$file: expected 'bad.toml:7:8: error: bird[0].mesh: $file: ...$expect...', got: $err"
-  [[ $(wc -l <stderr) -le 1 ]] || fail "$file: more than one line: $err"
-  [[ -z $(find out -mindepth 1) ]] || fail "$file: wrote $(find out -mindepth 1)"
 }
-expect_bad nopart.gltf "no node or joint named LeftArm2 (found: gull, gull.Body, gull.Head,"
-expect_bad lines.gltf "only triangles (mode 4) are read"
-expect_bad nobuffer.gltf "missing.bin"
-expect_bad nan.gltf "lies at nan m"
-expect_bad huge.gltf "beyond the 1000 m a bird may span"
-expect_bad notgltf.glb "not a glTF file"
-expect_bad truncated.glb ""
-expect_bad big.glb "over the limit of 67108864"
-expect_bad nothere.glb "no such file"
-expect_bad badimage.gltf "texture 0: baseColorTexture image: neither PNG nor JPEG"
+refused nopart.gltf "no node or joint named LeftArm2 (found: gull, gull.Body, gull.Head,"
+refused lines.gltf "only triangles (mode 4) are read"
+refused nobuffer.gltf "missing.bin"
+refused nan.gltf "lies at nan m"
+refused huge.gltf "beyond the 1000 m a bird may span"
+refused notgltf.glb "not a glTF file"
+refused truncated.glb ""
+refused big.glb "over the limit of 67108864"
+refused nothere.glb "no such file"
+refused badimage.gltf "texture 0: baseColorTexture image: neither PNG nor JPEG"
 
 finish gltf_import "round trip: $roundtrip; stripes: $striped"

@@ -6,9 +6,8 @@
 # line naming scene:line:col, the key and the file, and write nothing.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" out
+cli_test "$@" out
 cd "$scratch" || exit 1
 python3 "$src/tools/props/make_tower.py" tower.glb || fail "make_tower.py failed"
 python3 "$src/tools/props/make_tower.py" plain.glb --no-texture || fail "make_tower.py failed"
@@ -109,30 +108,21 @@ d["buffers"][0]["uri"] = "tower.bin"
 open("tower.bin", "wb").write(b[20 + n + 8:])
 json.dump(d, open("lines.gltf", "w"))
 PY
-expect_bad() {  # file, expected text
+refused() {  # file, expected text
   local file=$1 expect=$2
   sed "s/^mesh = \"tower.glb\"/mesh = \"$file\"/" prop.toml >bad.toml
-  rm -rf out && mkdir out
-  for command in render export; do
-    if [[ $command == render ]]; then
-      args=(render bad.toml --frames 1 --out "$scratch/out/f.####.png" --quiet)
-    else
-      args=(export bad.toml -o "$scratch/out/f.glb")
-    fi
-    timeout 60 "$bin" "${args[@]}" >stdout 2>stderr
-    local rc=$? err
-    err=$(<stderr)
-    [[ $rc == 2 ]] || fail "$command $file: exit $rc, expected 2; stderr: $err"
-    [[ "$err" == "bad.toml:23:8: error: prop[0].mesh: $file: "*"$expect"* ]] ||
-      fail "$command $file: expected 'bad.toml:23:8: error: prop[0].mesh: $file: ...$expect...', got: $err"
-    [[ $(wc -l <stderr) -le 1 ]] || fail "$command $file: more than one line: $err"
-    [[ -z $(find out -mindepth 1) ]] || fail "$command $file: wrote $(find out -mindepth 1)"
+  local args
+  for args in "render bad.toml --frames 1 --out $work/f.####.png --quiet" "export bad.toml -o $work/f.glb"; do
+    # shellcheck disable=SC2086  # $args: the command's words, none with spaces
+    expect_bad_line "$expect" "$bin" $args
+    [[ "$err" == "bad.toml:23:8: error: prop[0].mesh: $file: "* ]] ||
+      fail "${args%% *} $file: expected 'bad.toml:23:8: error: prop[0].mesh: $file: ...$expect...', got: $err"
   done
 }
-expect_bad notgltf.glb "not a glTF file"
-expect_bad truncated.glb ""
-expect_bad big.glb "over the limit of 67108864"
-expect_bad lines.gltf "mesh 'tower' primitive 1: primitive mode 1; only triangles (mode 4) are read"
-expect_bad nothere.glb "no such file"
+refused notgltf.glb "not a glTF file"
+refused truncated.glb ""
+refused big.glb "over the limit of 67108864"
+refused lines.gltf "mesh 'tower' primitive 1: primitive mode 1; only triangles (mode 4) are read"
+refused nothere.glb "no such file"
 
 finish gltf_props "tower: $changed; bricks: $bricks"

@@ -7,12 +7,10 @@
 # (tests/gltf/blender_pose_check.py … skinned). Label real_tool: never skipped.
 # Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
+cli_test "$@"
 cd "$scratch" || exit 1
-need_tool blender
-need_tool node
+need_tool blender node
 report=""
 for scene in fig5_2_natural flock; do
   frames=$([[ $scene == flock ]] && echo 1,17,33,49,72 || echo 1,20,33,50,66)

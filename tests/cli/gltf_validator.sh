@@ -4,9 +4,8 @@
 # and --samples-per-frame for one scene. Label real_tool: never skipped.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
+cli_test "$@"
 validator=$src/tools/node/validate-gltf.mjs
 [[ -d $src/tools/node/node_modules/gltf-validator ]] ||
   fail "gltf-validator is not installed: run tools/install-deps.sh"

@@ -4,9 +4,8 @@
 # exported camera projects it, and nothing where it flew a second later.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
+cli_test "$@"
 need_tool chromium
 
 # A gull crossing a fixed camera's view left to right, 12 m/s.

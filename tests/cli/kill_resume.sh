@@ -6,9 +6,8 @@
 # missing or unreadable and finish a sequence identical to the uninterrupted one.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$(realpath "$1") scratch=$(realpath -m "$3")  # $2, the source dir, is not needed
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
+cli_test "$@"
 
 # 12 frames of about 0.1 s each (Release; several times that under ASan), so
 # there is time to stop the render between frames and inside one.

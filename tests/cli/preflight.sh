@@ -4,53 +4,31 @@
 # refused with exit 2 before anything is rendered or written.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
-bin=$1 scratch=$3  # $2, the source dir, is not needed
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" in
-work=$scratch/out
+cli_test "$@" in
 
 scene=$scratch/in/scene.toml
 write_clip_scene "$scene" 3 "32, 18" 1
 
-# run "name" env-and-wingbeat-arguments...: sets rc and err.
-run() {
-  rm -rf "$work"
-  mkdir -p "$work"
-  timeout 120 env "$@" >"$scratch/stdout" 2>"$scratch/stderr"
-  rc=$?
-  err=$(<"$scratch/stderr")
-}
-nothing_written() {
-  local written
-  written=$(find "$work" -mindepth 1 | head -n 5)
-  [[ -z "$written" ]] || fail "$1: wrote $written"
-}
-
 # Memory: the limit is pinned so the test does not depend on the machine. Two
 # films: the frame rendering and the one its writer thread encodes.
-run WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 16384x16384 \
-  --out "$work/x/frame.####.png"
-[[ $rc == 2 ]] || fail "16384x16384 under 200 MiB: exit $rc, expected 2: $err"
-for part in "not enough memory: rendering 16384x16384 frames needs about" "GiB" "film and AOVs 18.0 GiB" \
-  "PNG encoding" "scene" "but only 200 MiB is available (WINGBEAT_MEMORY_LIMIT_MB)"; do
+expect_bad "not enough memory: rendering 16384x16384 frames needs about" \
+  env WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 16384x16384 --out "$work/x/frame.####.png"
+for part in "GiB" "film and AOVs 18.0 GiB" "PNG encoding" "scene" \
+  "but only 200 MiB is available (WINGBEAT_MEMORY_LIMIT_MB)"; do
   [[ "$err" == *"$part"* ]] || fail "memory refusal lacks '$part': $err"
 done
-nothing_written "memory refusal"
 
 # EXR frames need more to encode than PNG, and the message says which.
-run WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 4096x4096 \
-  --out "$work/x/frame.####.exr"
-[[ $rc == 2 && "$err" == *"EXR encoding"* ]] || fail "EXR memory refusal: exit $rc: $err"
-nothing_written "EXR memory refusal"
+expect_bad "EXR encoding" \
+  env WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 4096x4096 --out "$work/x/frame.####.exr"
 
 # The same small render fits under a realistic limit.
-run WINGBEAT_MEMORY_LIMIT_MB=4096 "$bin" render "$scene" --quiet --out "$work/x/frame.####.png"
-[[ $rc == 0 ]] || fail "32x18 under 4 GiB: exit $rc: $err"
+WINGBEAT_MEMORY_LIMIT_MB=4096 timeout 120 "$bin" render "$scene" --quiet --out "$work/x/frame.####.png" ||
+  fail "32x18 under 4 GiB: exit $?"
 
-run WINGBEAT_MEMORY_LIMIT_MB=lots "$bin" render "$scene" --out "$work/x/frame.####.png"
-[[ $rc == 2 && "$err" == *"WINGBEAT_MEMORY_LIMIT_MB: expected a whole number of MiB, got 'lots'"* ]] ||
-  fail "bad WINGBEAT_MEMORY_LIMIT_MB: exit $rc: $err"
-nothing_written "bad WINGBEAT_MEMORY_LIMIT_MB"
+expect_bad "WINGBEAT_MEMORY_LIMIT_MB: expected a whole number of MiB, got 'lots'" \
+  env WINGBEAT_MEMORY_LIMIT_MB=lots "$bin" render "$scene" --out "$work/x/frame.####.png"
 
 # An output folder that cannot be created: a file is where a folder must go.
 rm -rf "$work" && mkdir -p "$work" && : >"$work/file"

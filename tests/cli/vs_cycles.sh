@@ -5,11 +5,9 @@
 # agree (IoU >= 0.95: both rendered the same posed frame). No time is
 # asserted. Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$(realpath "$1") src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
-need_tool blender
-need_tool oiiotool
+cli_test "$@"
+need_tool blender oiiotool
 
 WINGBEAT=$bin "$src/tools/bench-vs-cycles.sh" --resolution 240x135 --spp 4 --repeat 1 \
   --json "$scratch/bench.json" >"$scratch/bench.log" 2>&1 || fail "bench-vs-cycles: $(tail -n 5 "$scratch/bench.log")"

@@ -3,6 +3,17 @@
 lib_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$lib_dir/report.sh"
 
+# cli_test BIN SRC SCRATCH [SUB...]: a tests/cli script's three arguments (the
+# wingbeat binary, the source dir, a scratch dir) as absolute $bin, $src and
+# $scratch; $scratch emptied and made with its sub-folders; $work the folder
+# expect_bad watches.
+cli_test() {
+  bin=$(realpath "$1") src=$(realpath "$2") scratch=$(realpath -m "$3")
+  work=$scratch/out
+  shift 3
+  fresh_scratch "$scratch" "$@"
+}
+
 # fresh_scratch DIR [SUB...]: DIR emptied and made, with its sub-folders.
 fresh_scratch() {
   local dir=$1
@@ -13,9 +24,35 @@ fresh_scratch() {
   for sub in "$@"; do mkdir -p "$dir/$sub"; done
 }
 
-# need_tool NAME: a real-tool test fails without its tool, it never skips.
+# need_tool NAME...: a real-tool test fails without its tools, it never skips.
 need_tool() {
-  command -v "$1" >/dev/null || fail "$1 is not installed: run tools/install-deps.sh"
+  local name
+  for name in "$@"; do
+    command -v "$name" >/dev/null || fail "$name is not installed: run tools/install-deps.sh"
+  done
+}
+
+# expect_bad EXPECT COMMAND...: COMMAND, run with $work emptied, must exit 2
+# with EXPECT in its stderr and write nothing into $work. `timeout`: a scene
+# path such as a FIFO must be refused, not waited on. Leaves stderr in $err.
+expect_bad() {
+  local expect=$1
+  shift
+  rm -rf "$work"
+  mkdir -p "$work"
+  timeout 60 "$@" >"$scratch/stdout" 2>"$scratch/stderr"
+  local rc=$? written
+  err=$(<"$scratch/stderr")
+  [[ $rc == 2 ]] || fail "$*: exit $rc, expected 2; stderr: $err"
+  [[ "$err" == *"$expect"* ]] || fail "$*: stderr lacks '$expect'; it was: $err"
+  written=$(find "$work" -mindepth 1 | head -n 5)
+  [[ -z "$written" ]] || fail "$*: wrote $written"
+}
+
+# expect_bad_line EXPECT COMMAND...: expect_bad, and the message is one line.
+expect_bad_line() {
+  expect_bad "$@"
+  [[ $(wc -l <"$scratch/stderr") -le 1 ]] || fail "${*:2}: more than one line: $err"
 }
 
 # write_clip_scene FILE FRAMES "W, H" SPP [SPEED [CAMERA_POSITION CAMERA_LOOK_AT]]:
