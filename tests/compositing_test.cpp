@@ -29,42 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A gull on a climbing left turn past a fixed camera, no sky and no ground:
-// alpha is the bird's own coverage.
-const char* kTurn = R"(
-[clip]
-fps = 24
-duration = 1.0
-
-[[bird]]
-name = "gull_a"
-species = "gull"
-model = "natural"
-speed = 10
-flight_style = "flap"  # the frames compared flap (a gull under "auto" may glide)
-route = [[0, 10, 0], [8, 10, 0], [12, 10, 6], [12, 10, 14]]
-
-[camera]
-mode = "fixed"
-position = [4, 11, 3.5]
-look_at = [5.5, 10, 0.5]
-fov = 40
-
-[render]
-resolution = [160, 90]
-spp = 16
-isa = "avx2"
-passes = ["beauty", "depth", "normal", "id", "cryptomatte", "vector"]
-
-[sky]
-kind = "none"
-
-[ground]
-kind = "none"
-)";
-
 scene::SceneDesc turn_scene(int threads = 0, double shutter = 0.5) {
-  scene::SceneDesc sc = scene::parse_scene(kTurn, "turn.toml");
+  scene::SceneDesc sc = scene::load_scene(testing::source_path("tests/compositing/turn.toml"));
   sc.render.threads = threads;
   sc.render.shutter = shutter;
   return sc;

@@ -6,38 +6,13 @@
 # docs/compositing.md's Blender node setup runs on the frame as printed.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch"
-need_tool blender
-need_tool oiiotool
+cli_test "$@"
+need_tool blender oiiotool
 
 w=320 h=180
-cat >"$scratch/turn.toml" <<TOML
-[clip]
-fps = 24
-duration = 1.0
-[[bird]]
-name = "gull_a"
-species = "gull"
-speed = 10
-route = [[0, 10, 0], [8, 10, 0], [12, 10, 6], [12, 10, 14]]
-[camera]
-mode = "fixed"
-position = [4, 11, 3.5]
-look_at = [5.5, 10, 0.5]
-fov = 40
-[render]
-resolution = [$w, $h]
-spp = 16
-passes = ["beauty", "depth", "normal", "id", "cryptomatte", "vector"]
-[sky]
-kind = "none"
-[ground]
-kind = "none"
-TOML
 frame=$scratch/f.0012.exr
-"$bin" render "$scratch/turn.toml" --out "$scratch/f.####.exr" --frames 12 --quiet ||
+"$bin" render "$src/tests/compositing/turn.toml" --resolution ${w}x$h --out "$scratch/f.####.exr" --frames 12 --quiet ||
   fail "render failed"
 # wingbeat's own masks, as plain images Blender reads without its multilayer path.
 oiiotool "$frame" --ch R=A,G=A,B=A -d float -o "$scratch/alpha.exr" || fail "alpha"
