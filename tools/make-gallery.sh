@@ -33,20 +33,10 @@ run chromium --headless --no-sandbox --disable-gpu --disable-background-networki
   "file:///tmp/wingbeat-gallery/fig5_2.html#t=2.041667&noui"
 run blender -b --factory-startup -noaudio --python-exit-code 1 -P tests/gltf/make_blender_bird.py -- \
   /tmp/wingbeat-gallery/kite.glb >/dev/null
-cat >/tmp/wingbeat-gallery/kite.toml <<'TOML'
-[clip]
-fps = 24
-frames = 24
-[[bird]]
-name = "kite"
-species = "pigeon"
-mesh = "kite.glb"
-frequency = 4
-speed = 8
-route = [[0, 3, 0], [5, 4.5, 2], [10, 4.5, 2], [15, 3, 0]]
-[render]
-draw_route = true
-TOML
+{
+  cat tests/gltf/kite_bird.toml
+  printf 'speed = 8\nroute = [[0, 3, 0], [5, 4.5, 2], [10, 4.5, 2], [15, 3, 0]]\n[render]\ndraw_route = true\n'
+} >/tmp/wingbeat-gallery/kite.toml
 run $W still /tmp/wingbeat-gallery/kite.toml -o $G/blender_bird_strobe.png --layout strobe --count 7 --resolution 800x340
 # Props and Blender: scenes/pigeon_tower.toml's frame 71 by wingbeat beside its
 # export rendered by Blender (Cycles on the CPU, tools/gallery/blender_render.py)

@@ -6,9 +6,8 @@
 # (1e-4 m, 0.05°). Label real_tool: never skipped. Arguments: binary, source
 # dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" out
+cli_test "$@" out
 cd "$scratch" || exit 1
 need_tool blender
 timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
@@ -18,15 +17,9 @@ timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
 # Flapping in place at 4 Hz, 24 fps, facing a fixed camera: frames 1 and 4
 # are half a beat apart. Frozen at one phase, the same two frames match, so
 # what differs is the wing beat.
-cat >kite.toml <<'TOML'
-[clip]
-fps = 24
-frames = 24
-[[bird]]
-name = "kite"
-species = "pigeon"
-mesh = "kite.glb"
-frequency = 4
+{
+  cat "$src/tests/gltf/kite_bird.toml"
+  cat <<'TOML'
 position = [0, 3, 0]
 mode = "level"
 [camera]
@@ -41,6 +34,7 @@ resolution = [320, 180]
 spp = 4
 shutter = 0
 TOML
+} >kite.toml
 sed 's/^mode = "level"/mode = "level"\nfreeze_phase = 30/' kite.toml >frozen.toml
 "$bin" render kite.toml --frames 1,4 --out "$scratch/out/kite.####.png" --quiet 2>render.err ||
   fail "render of the Blender bird failed: $(cat render.err)"
