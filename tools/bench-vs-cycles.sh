@@ -11,23 +11,9 @@
 set -euo pipefail
 source "$(dirname "$0")/cycles/lib.sh"
 
-scene=$repo/scenes/fig5_2_natural.toml frame=33 res=960x540 spp=16 threads=2 repeat=2
+scene=$repo/scenes/fig5_2_natural.toml frame=33 resolution=960x540 spp=16 threads=2 repeat=2
 json=$repo/out/bench_vs_cycles.json
-while (($#)); do
-  case $1 in
-    --scene) scene=$2 ;;
-    --frame) frame=$2 ;;
-    --resolution) res=$2 ;;
-    --spp) spp=$2 ;;
-    --threads) threads=$2 ;;
-    --repeat) repeat=$2 ;;
-    --json) json=$2 ;;
-    *) die "unknown argument '$1' (see the comment at the top)" ;;
-  esac
-  shift 2 || die "$1 needs a value"
-done
-[[ $res =~ ^([0-9]+)x([0-9]+)$ ]] || die "--resolution: expected WxH, got '$res'"
-w=${BASH_REMATCH[1]} h=${BASH_REMATCH[2]}
+read_options "scene frame resolution spp threads repeat json" "$@"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/bench-vs-cycles.XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -60,9 +46,12 @@ cy_closed=$(cycles_run "$work/cycles.log" "${common[@]}" --shutter 0 --out "$wor
 cy_blur=$(cycles_run "$work/cycles_blur.log" "${common[@]}" --shutter "$shutter")
 
 mkdir -p "$(dirname "$json")"
-python3 - "$json" "$scene" "$frame" "$w" "$h" "$spp" "$threads" "$shutter" \
+CYCLES_DIR=$cycles_dir python3 - "$json" "$scene" "$frame" "$w" "$h" "$spp" "$threads" "$shutter" \
   "$wb_closed" "$wb_blur" "$cy_closed" "$cy_blur" "$wb_closed_cpu" "$wb_blur_cpu" <<'EOF'
-import json, math, os, sys
+import json, os, sys
+sys.dont_write_bytecode = True  # nothing written into tools/cycles
+sys.path.insert(0, os.environ["CYCLES_DIR"])
+from results import write_results
 (path, scene, frame, w, h, spp, threads, shutter, wb_c, wb_b, cy_c, cy_b, wb_c_cpu,
  wb_b_cpu) = sys.argv[1:]
 cy_c, cy_b = json.loads(cy_c), json.loads(cy_b)
@@ -82,13 +71,7 @@ r = {
     "silhouette_pixels": {"cycles": cy_c["mask_pixels"][0], "wingbeat": cy_c["mask_pixels"][1]},
     "load_average": os.getloadavg()[0],
 }
-for k in ("shutter_closed", "motion_blur"):
-    assert all(math.isfinite(v) and v > 0 for v in r[k].values()), r[k]
-tmp = path + ".tmp"
-with open(tmp, "w") as f:
-    json.dump(r, f, indent=2)
-    f.write("\n")
-os.replace(tmp, path)
+write_results(path, r, ("shutter_closed", "motion_blur"))
 c, b = r["shutter_closed"], r["motion_blur"]
 print(f"frame {frame} of {scene} at {w}x{h}, {spp} spp, {threads} threads, Blender {r['blender']}")
 print(f"shutter closed: wingbeat {c['wingbeat_s']:.3f} s, Cycles {c['cycles_s']:.3f} s: "

@@ -13,23 +13,9 @@
 set -euo pipefail
 source "$(dirname "$0")/cycles/lib.sh"
 
-scene=$repo/scenes/fig5_2_natural.toml frame=33 res=480x270 spp=16 ref_spp=1024 threads=2
+scene=$repo/scenes/fig5_2_natural.toml frame=33 resolution=480x270 spp=16 ref_spp=1024 threads=2
 json=$repo/out/quality_vs_cycles.json
-while (($#)); do
-  case $1 in
-    --scene) scene=$2 ;;
-    --frame) frame=$2 ;;
-    --resolution) res=$2 ;;
-    --spp) spp=$2 ;;
-    --ref-spp) ref_spp=$2 ;;
-    --threads) threads=$2 ;;
-    --json) json=$2 ;;
-    *) die "unknown argument '$1' (see the comment at the top)" ;;
-  esac
-  shift 2 || die "$1 needs a value"
-done
-[[ $res =~ ^([0-9]+)x([0-9]+)$ ]] || die "--resolution: expected WxH, got '$res'"
-w=${BASH_REMATCH[1]} h=${BASH_REMATCH[2]}
+read_options "scene frame resolution spp ref-spp threads json" "$@"
 command -v oiiotool >/dev/null || die "oiiotool is not installed (openimageio-tools)"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/quality-vs-cycles.XXXXXX")
@@ -83,9 +69,12 @@ wb_err=$(rel_rms "$work/wb.exr" "$work/wb_ref.exr")
 cy_err=$(rel_rms "$work/cycles.exr" "$work/cycles_ref.exr")
 
 mkdir -p "$(dirname "$json")"
-python3 - "$json" "$scene" "$frame" "$w" "$h" "$threads" "$ref_spp" "$cy" "$wb_spp" "$wb_s" \
+CYCLES_DIR=$cycles_dir python3 - "$json" "$scene" "$frame" "$w" "$h" "$threads" "$ref_spp" "$cy" "$wb_spp" "$wb_s" \
   "$wb_err" "$cy_err" "$wb_ref_spp" <<'EOF'
-import json, math, os, sys
+import json, os, sys
+sys.dont_write_bytecode = True  # nothing written into tools/cycles
+sys.path.insert(0, os.environ["CYCLES_DIR"])
+from results import write_results
 path, scene, frame, w, h, threads, ref_spp, cy, wb_spp, wb_s, wb_err, cy_err, wb_ref = sys.argv[1:]
 cy = json.loads(cy)
 r = {
@@ -98,13 +87,7 @@ r = {
     "load_average": os.getloadavg()[0],
 }
 r["error_ratio"] = r["wingbeat"]["relative_rms"] / r["cycles"]["relative_rms"]
-for k in ("cycles", "wingbeat"):
-    assert all(math.isfinite(v) and v > 0 for v in r[k].values()), r[k]
-tmp = path + ".tmp"
-with open(tmp, "w") as f:
-    json.dump(r, f, indent=2)
-    f.write("\n")
-os.replace(tmp, path)
+write_results(path, r, ("cycles", "wingbeat"))
 c, b = r["cycles"], r["wingbeat"]
 print(f"frame {frame} of {scene} at {w}x{h}, {threads} threads, "
       f"references at {ref_spp} (Cycles) and {wb_ref} (wingbeat) spp")

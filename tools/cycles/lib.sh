@@ -14,6 +14,24 @@ die() {
 [[ -x $bin ]] || die "no wingbeat binary at $bin (build first, or set WINGBEAT=...)"
 command -v blender >/dev/null || die "blender is not installed (tools/install-deps.sh)"
 
+# read_options "NAME..." ARGS...: each `--NAME VALUE` of ARGS sets the variable
+# NAME (a '-' in it read as '_'), defaults set before the call; an option not
+# in the list, or one without a value, ends the script. Then --resolution WxH
+# gives $w and $h.
+read_options() {
+  local names=" $1 " name
+  shift
+  while (($#)); do
+    name=${1#--}
+    [[ $1 == --* && $names == *" $name "* ]] || die "unknown argument '$1' (see the comment at the top)"
+    (($# >= 2)) || die "$1 needs a value"
+    printf -v "${name//-/_}" '%s' "$2"
+    shift 2
+  done
+  [[ $resolution =~ ^([0-9]+)x([0-9]+)$ ]] || die "--resolution: expected WxH, got '$resolution'"
+  w=${BASH_REMATCH[1]} h=${BASH_REMATCH[2]}
+}
+
 # scene_with SRC DST TABLE KEY VALUE...: DST is SRC with KEY = VALUE set in
 # [TABLE] (replacing the key where the table has it, adding the table if need be).
 scene_with() {
