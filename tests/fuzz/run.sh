@@ -21,64 +21,70 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_CO
   -DWINGBEAT_FUZZ=ON >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "$jobs" --target fuzz_scene fuzz_gltf
 
-fuzzer=$build/fuzz_scene
-seeds=$build/seeds
-corpus=$build/corpus
-artifacts=$build/artifacts
-rm -rf "$seeds" "$artifacts"
-mkdir -p "$seeds" "$corpus" "$artifacts" tests/fuzz/crashes
-cp scenes/*.toml tests/bad_scenes/* "$seeds"/
+# fuzz PREFIX FUZZER FLAGS...: replays the kept crashes tests/fuzz/crashes/PREFIX*
+# (each once: any failing again is a regression), then FUZZER for $seconds over
+# $build/PREFIXcorpus, seeded from $build/PREFIXseeds; fails on what it finds
+# (kept by keep_PREFIX FILE KIND SHA1). Its log is $build/PREFIXfuzz.log.
+fuzz() {
+  local prefix=$1 fuzzer=$2
+  shift 2
+  local log=$build/${prefix}fuzz.log corpus=$build/${prefix}corpus artifacts=$build/${prefix}artifacts
+  local regressions=(tests/fuzz/crashes/"${prefix//_/-}"*) rc=0
+  if ((${#regressions[@]})); then
+    echo "fuzz: replaying ${#regressions[@]} regression case(s) from tests/fuzz/crashes/"
+    "$fuzzer" "${regressions[@]}" >"$build/${prefix}replay.log" 2>&1 || {
+      cat "$build/${prefix}replay.log"
+      echo "fuzz: FAILED: a case in tests/fuzz/crashes/ crashes again" >&2
+      exit 1
+    }
+  fi
+  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 "$@" -artifact_prefix="$artifacts/" \
+    -print_final_stats=1 "$corpus" "$build/${prefix}seeds" >"$log" 2>&1 || rc=$?
+  stat() { sed -n "s/^stat::$1: *//p" "$log" | tail -n1; }
+  local found=("$artifacts"/*) f sum
+  echo "fuzz ${fuzzer##*_}: $(stat number_of_executed_units) executions in ${seconds} s" \
+    "($(stat average_exec_per_sec)/s), corpus $(ls "$corpus" | wc -l) inputs," \
+    "peak RSS $(stat peak_rss_mb) MB, ${#found[@]} failing input(s)"
+  if ((rc != 0 || ${#found[@]})); then
+    grep -E -A40 'ERROR|runtime error|SUMMARY|deadly|timeout|out-of-memory' "$log" | head -80 >&2
+    for f in "${found[@]}"; do
+      sum=$(sha1sum "$f" | cut -c1-40)
+      "keep_${prefix}" "$f" "$(basename "$f" | cut -d- -f1)" "$sum"
+    done
+    echo "fuzz: FAILED (libFuzzer exit $rc); log in $log" >&2
+    exit 1
+  fi
+}
+
+# A scene crash is also a bad scene, under an "# expect: error:" line.
+keep_() {
+  cp "$1" "tests/fuzz/crashes/$2-$3"
+  { printf '# expect: error:\n'; cat "$1"; } >"tests/bad_scenes/fuzz_${3:0:8}.toml"
+  echo "fuzz: kept $1 as tests/fuzz/crashes/$2-$3 and tests/bad_scenes/fuzz_${3:0:8}.toml" >&2
+}
+keep_gltf_() {
+  cp "$1" "tests/fuzz/crashes/gltf-$2-$3"
+  echo "fuzz: kept $1 as tests/fuzz/crashes/gltf-$2-$3" >&2
+}
+
+rm -rf "$build/seeds" "$build/artifacts"
+mkdir -p "$build/seeds" "$build/corpus" "$build/artifacts" tests/fuzz/crashes
+cp scenes/*.toml tests/bad_scenes/* "$build/seeds"/
 # The murmuration's 100 000 birds make every run of it slow, not new paths.
-rm -f "$seeds/murmuration.toml"
+rm -f "$build/seeds/murmuration.toml"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-
-# Old crashes first: each file is run once, and any of them failing again is
-# a regression.
 shopt -s nullglob
-regressions=(tests/fuzz/crashes/*)
-if ((${#regressions[@]})); then
-  echo "fuzz: replaying ${#regressions[@]} regression case(s) from tests/fuzz/crashes/"
-  "$fuzzer" "${regressions[@]}" >"$build/replay.log" 2>&1 || {
-    cat "$build/replay.log"
-    echo "fuzz: FAILED: a case in tests/fuzz/crashes/ crashes again" >&2
-    exit 1
-  }
-fi
-
-rc=0
-"$fuzzer" -max_total_time="$seconds" -dict=tests/fuzz/scene.dict -timeout=10 -rss_limit_mb=2048 \
-  -artifact_prefix="$artifacts/" -print_final_stats=1 "$corpus" "$seeds" >"$build/fuzz.log" 2>&1 ||
-  rc=$?
-
-stat() { sed -n "s/^stat::$1: *//p" "$build/fuzz.log" | tail -n1; }
-found=("$artifacts"/*)
-echo "fuzz: $(stat number_of_executed_units) executions in ${seconds} s" \
-  "($(stat average_exec_per_sec)/s), corpus $(ls "$corpus" | wc -l) inputs," \
-  "peak RSS $(stat peak_rss_mb) MB, ${#found[@]} failing input(s)"
-
-if ((rc != 0 || ${#found[@]})); then
-  grep -E -A40 'ERROR|runtime error|SUMMARY|deadly|timeout|out-of-memory' "$build/fuzz.log" | head -80 >&2
-  for f in "${found[@]}"; do
-    sum=$(sha1sum "$f" | cut -c1-40)
-    kind=$(basename "$f" | cut -d- -f1)
-    cp "$f" "tests/fuzz/crashes/$kind-$sum"
-    { printf '# expect: error:\n'; cat "$f"; } >"tests/bad_scenes/fuzz_${sum:0:8}.toml"
-    echo "fuzz: kept $f as tests/fuzz/crashes/$kind-$sum and tests/bad_scenes/fuzz_${sum:0:8}.toml" >&2
-  done
-  echo "fuzz: FAILED (libFuzzer exit $rc); log in $build/fuzz.log" >&2
-  exit 1
-fi
+# The scene fuzzer replays every kept crash, the glTF ones too.
+fuzz "" "$build/fuzz_scene" -dict=tests/fuzz/scene.dict
 
 # The glTF readers, bird and prop (tests/fuzz/fuzz_gltf.cpp), for as long
 # again, seeded with the tower prop and exported birds (one bird, one frame:
 # what a user file looks like) when the Release build is there. Crashes are kept as
 # tests/fuzz/crashes/gltf-<kind>-<sha1>, replayed first like the scene's.
 gseeds=$build/gltf_seeds
-gcorpus=$build/gltf_corpus
-gartifacts=$build/gltf_artifacts
-rm -rf "$gseeds" "$gartifacts"
-mkdir -p "$gseeds" "$gcorpus" "$gartifacts"
+rm -rf "$gseeds" "$build/gltf_artifacts"
+mkdir -p "$gseeds" "$build/gltf_corpus" "$build/gltf_artifacts"
 if [ -x build/wingbeat ]; then
   for species in 0 1 2; do
     build/wingbeat export scenes/lineup.toml --bird "$species" --no-route --no-camera --frames 1 \
@@ -89,31 +95,4 @@ if [ -x build/wingbeat ]; then
 fi
 # A prop as the build makes it: the tower (binary glTF with an embedded PNG).
 python3 tools/props/make_tower.py "$gseeds/tower.glb"
-gregressions=(tests/fuzz/crashes/gltf-*)
-if ((${#gregressions[@]})); then
-  "$build/fuzz_gltf" "${gregressions[@]}" >"$build/gltf_replay.log" 2>&1 || {
-    cat "$build/gltf_replay.log"
-    echo "fuzz: FAILED: a glTF case in tests/fuzz/crashes/ crashes again" >&2
-    exit 1
-  }
-fi
-rc=0
-"$build/fuzz_gltf" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=1048576 \
-  -artifact_prefix="$gartifacts/" -print_final_stats=1 "$gcorpus" "$gseeds" >"$build/gltf_fuzz.log" 2>&1 ||
-  rc=$?
-gstat() { sed -n "s/^stat::$1: *//p" "$build/gltf_fuzz.log" | tail -n1; }
-gfound=("$gartifacts"/*)
-echo "fuzz gltf: $(gstat number_of_executed_units) executions in ${seconds} s" \
-  "($(gstat average_exec_per_sec)/s), corpus $(ls "$gcorpus" | wc -l) inputs," \
-  "peak RSS $(gstat peak_rss_mb) MB, ${#gfound[@]} failing input(s)"
-if ((rc != 0 || ${#gfound[@]})); then
-  grep -E -A40 'ERROR|runtime error|SUMMARY|deadly|timeout|out-of-memory' "$build/gltf_fuzz.log" | head -80 >&2
-  for f in "${gfound[@]}"; do
-    sum=$(sha1sum "$f" | cut -c1-40)
-    kind=$(basename "$f" | cut -d- -f1)
-    cp "$f" "tests/fuzz/crashes/gltf-$kind-$sum"
-    echo "fuzz: kept $f as tests/fuzz/crashes/gltf-$kind-$sum" >&2
-  done
-  echo "fuzz: FAILED (libFuzzer exit $rc); log in $build/gltf_fuzz.log" >&2
-  exit 1
-fi
+fuzz gltf_ "$build/fuzz_gltf" -max_len=1048576
