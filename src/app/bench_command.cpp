@@ -2,7 +2,6 @@
 
 #include <tbb/task_arena.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -12,11 +11,13 @@
 #include <span>
 #include <string>
 
+#include "app/bench_clock.h"
 #include "app/bench_perf.h"
 #include "app/bench_probes.h"
 #include "app/bench_result.h"
 #include "app/cli_error.h"
 #include "app/scene_options.h"
+#include "app/subcommand.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
@@ -45,23 +46,15 @@ struct BenchArgs {
 };
 
 std::vector<int> parse_sizes(const std::string& text, int available) {
-  std::vector<int> sizes;
-  const char* p = text.data();
-  const char* end = p + text.size();
-  while (p < end) {
-    int n = 0;
-    const auto r = std::from_chars(p, end, n);
-    if (r.ec != std::errc() || n < 1 || (r.ptr != end && *r.ptr != ','))
-      throw UsageError("--flock-sizes: expected bird counts such as 1,100,1000, got '" + text +
-                       "'");
+  const std::optional<std::vector<int>> sizes = parse_bird_counts(text);
+  if (!sizes)
+    throw UsageError("--flock-sizes: expected bird counts such as 1,100,1000, got '" + text + "'");
+  for (int n : *sizes)
     if (n > available)
       throw UsageError("--flock-sizes: " + std::to_string(n) + " birds, but the flock scene has " +
                        std::to_string(available));
-    sizes.push_back(n);
-    p = r.ptr + (r.ptr != end);
-  }
-  if (sizes.empty()) throw UsageError("--flock-sizes: expected at least one bird count");
-  return sizes;
+  if (sizes->empty()) throw UsageError("--flock-sizes: expected at least one bird count");
+  return *sizes;
 }
 
 // A private folder for files the bench writes and removes again.
@@ -114,9 +107,9 @@ double time_write(const scene::SceneDesc& sc, const image::FrameImage& img, cons
       (dir.path / ("frame" + (ext.empty() ? std::string(".png") : ext))).string();
   image::WriteOptions options;
   options.alpha = sc.output.alpha;
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   image::write_frame(path, img, {}, options);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return seconds_since(start);
 }
 
 // What the bench measures, checked before anything runs (as pbrt's Create
@@ -336,7 +329,7 @@ std::function<int()> add_bench_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
-  return [args, cmd]() -> int { return cmd->parsed() ? run_bench(*args) : -1; };
+  return run_if_given(cmd, args, run_bench);
 }
 
 }  // namespace wingbeat::app

@@ -1,8 +1,9 @@
 #include "app/bench_flock.h"
 
-#include <charconv>
+#include <algorithm>
 #include <chrono>
 
+#include "app/bench_clock.h"
 #include "app/bench_probes.h"
 #include "app/cli_error.h"
 #include "app/scene_warnings.h"
@@ -15,27 +16,13 @@
 namespace wingbeat::app {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 std::vector<int> scale_sizes(const std::string& text, int available) {
-  std::vector<int> sizes;
-  const char* p = text.data();
-  const char* end = p + text.size();
-  while (p < end) {
-    int n = 0;
-    const auto r = std::from_chars(p, end, n);
-    if (r.ec != std::errc() || n < 1 || n > available || (r.ptr != end && *r.ptr != ','))
-      throw UsageError("--scale-sizes: expected bird counts from 1 to the scene's " +
-                       std::to_string(available) + " such as 1,100,1000, got '" + text + "'");
-    sizes.push_back(n);
-    p = r.ptr + (r.ptr != end);
-  }
-  if (sizes.empty()) throw UsageError("--scale-sizes: expected at least one bird count");
-  return sizes;
+  const std::optional<std::vector<int>> sizes = parse_bird_counts(text);
+  if (!sizes || std::any_of(sizes->begin(), sizes->end(), [&](int n) { return n > available; }))
+    throw UsageError("--scale-sizes: expected bird counts from 1 to the scene's " +
+                     std::to_string(available) + " such as 1,100,1000, got '" + text + "'");
+  if (sizes->empty()) throw UsageError("--scale-sizes: expected at least one bird count");
+  return *sizes;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "app/bench_clock.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
 #include "frames/write_queue.h"
@@ -12,12 +13,6 @@
 
 namespace wingbeat::app {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Embree's ISAs from the least to the most, as cpu_isa() names them.
 int isa_rank(const std::string& isa) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -13,18 +14,28 @@
 #include <fstream>
 #include <thread>
 
+#include "app/bench_clock.h"
 #include "app/cli_error.h"
 #include "motion/flight.h"
 #include "render/renderer.h"
 
 namespace wingbeat::app {
-namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+std::optional<std::vector<int>> parse_bird_counts(const std::string& text) {
+  std::vector<int> counts;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  while (p < end) {
+    int n = 0;
+    const auto r = std::from_chars(p, end, n);
+    if (r.ec != std::errc() || n < 1 || (r.ptr != end && *r.ptr != ',')) return std::nullopt;
+    counts.push_back(n);
+    p = r.ptr + (r.ptr != end);
+  }
+  return counts;
 }
+
+namespace {
 
 // The first n birds of a flock scene: a [flock] of n (the expansion adds and
 // removes birds at the end without changing the others).

@@ -2,6 +2,7 @@
 // flock updates, motion alone and a child process's peak memory.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,6 +11,10 @@
 #include "scene/scene_desc.h"
 
 namespace wingbeat::app {
+
+// "1,100,1000" as bird counts for a flock's --*-sizes flag; nullopt unless
+// each is a whole number of at least 1 and they are separated by commas.
+std::optional<std::vector<int>> parse_bird_counts(const std::string& text);
 
 // CPU model and hardware threads, compiler; load average now.
 BenchMachine describe_machine();

@@ -7,11 +7,12 @@
 #include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
+#include "app/subcommand.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_spec_format.h"
-#include "util/json_text.h"
 #include "frames/write_error.h"
+#include "util/json_text.h"
 
 namespace wingbeat::app {
 namespace {
@@ -122,7 +123,7 @@ std::function<int()> add_check_command(CLI::App& app) {
   args->quality.add_to(*cmd);
   cmd->add_option("--json", args->json, "also write the result as JSON to FILE");
   cmd->add_flag("--quiet", args->quiet, "print the summary line only");
-  return [args, cmd]() -> int { return cmd->parsed() ? run_check(*args) : -1; };
+  return run_if_given(cmd, args, run_check);
 }
 
 }  // namespace wingbeat::app

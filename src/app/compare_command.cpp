@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli_error.h"
+#include "app/subcommand.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_reader.h"
@@ -165,7 +166,7 @@ std::function<int()> add_compare_command(CLI::App& app) {
                   "write DIR/index.html: each frame that did not pass as reference, result and "
                   "difference, side by side");
   cmd->add_flag("-q,--quiet", args->quiet, "print only PASS, WARNING or FAILURE");
-  return [args, cmd]() -> int { return cmd->parsed() ? run_compare(*args) : -1; };
+  return run_if_given(cmd, args, run_compare);
 }
 
 }  // namespace wingbeat::app

@@ -7,13 +7,14 @@
 
 #include "app/cli_error.h"
 #include "app/scene_options.h"
+#include "app/subcommand.h"
 #include "app/user_birds.h"
 #include "app/user_props.h"
+#include "frames/atomic_file.h"
+#include "frames/write_error.h"
 #include "geometry/bird_mesh.h"
 #include "gltf/export_scene.h"
 #include "gltf/web_page.h"
-#include "frames/atomic_file.h"
-#include "frames/write_error.h"
 #include "render/camera.h"
 #include "scene/prop_transform.h"
 
@@ -191,20 +192,20 @@ int run_export(const ExportArgs& args) {
 
 std::function<int()> add_export_command(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* cmd = app.add_subcommand("export", "write the flight as glTF 2.0 (.glb or .gltf)");
-  cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
+  CLI::App* cmd =
+      add_scene_command(app, "export", "write the flight as glTF 2.0 (.glb or .gltf)", args->scene);
   cmd->add_option("-o,--out", args->out, "the glTF file: .glb (binary) or .gltf (JSON)");
   cmd->add_option("--html", args->html, "a self-contained page playing the flight (three.js)");
   cmd->add_option("--bird", args->birds,
                   "a bird to export, by name or index (repeatable; default all)");
-  cmd->add_option("--frames", args->frames, "frames to sample: 1-120, 1-120x4, 1,5,10-20");
+  add_frames_option(*cmd, args->frames, "frames to sample");
   cmd->add_option("--samples-per-frame", args->samples_per_frame,
                   "animation keys per frame interval (fast wing beats need more)");
   cmd->add_flag("--no-route", args->no_route, "leave the routes out");
   cmd->add_flag("--no-camera", args->no_camera, "leave the camera out");
   cmd->add_flag("--skinned", args->skinned,
                 "one skinned mesh per bird, the rig's parts its joints (weights 1.0 per part)");
-  return [args, cmd]() -> int { return cmd->parsed() ? run_export(*args) : -1; };
+  return run_if_given(cmd, args, run_export);
 }
 
 }  // namespace wingbeat::app

@@ -10,6 +10,7 @@
 #include "app/farm_slurm.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
+#include "app/subcommand.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_spec_format.h"
@@ -24,11 +25,11 @@ namespace fs = std::filesystem;
 struct FarmArgs {
   std::string scene;
   std::string out;
-  std::optional<int> tasks, chunk, max_running;
-  std::optional<std::string> frames, partition, time, mem, preview;
+  std::optional<int> tasks, chunk;
+  std::optional<std::string> frames, preview;
   QualityFlags quality;
-  int cpus_per_task = 1;
-  bool contiguous = false, submit = false, wait = false, print_chunks = false;
+  JobRequest job;
+  bool submit = false, wait = false, print_chunks = false;
 };
 
 std::string absolute(const std::string& path) {
@@ -44,10 +45,12 @@ void check_flags(const FarmArgs& a) {
     throw UsageError("--tasks: expected 1-100000, got " + std::to_string(*a.tasks));
   if (a.chunk && *a.chunk < 1)
     throw UsageError("--chunk: expected at least 1 frame, got " + std::to_string(*a.chunk));
-  if (a.max_running && *a.max_running < 1)
-    throw UsageError("--max-running: expected at least 1, got " + std::to_string(*a.max_running));
-  if (a.cpus_per_task < 1 || a.cpus_per_task > 1024)
-    throw UsageError("--cpus-per-task: expected 1-1024, got " + std::to_string(a.cpus_per_task));
+  if (a.job.max_running && *a.job.max_running < 1)
+    throw UsageError("--max-running: expected at least 1, got " +
+                     std::to_string(*a.job.max_running));
+  if (a.job.cpus_per_task < 1 || a.job.cpus_per_task > 1024)
+    throw UsageError("--cpus-per-task: expected 1-1024, got " +
+                     std::to_string(a.job.cpus_per_task));
   if (!image::output_format(a.out))
     throw UsageError("--out: unknown image format '" + a.out + "' (use .exr, .png, .tif or .jpg)");
   if (a.submit && !find_on_path("sbatch"))
@@ -70,7 +73,7 @@ FarmScript plan_farm(const FarmArgs& a, scene::SceneDesc& sc, const std::vector<
           ? *a.tasks
           : static_cast<int>((frames.size() + std::size_t(*a.chunk) - 1) / std::size_t(*a.chunk));
   FarmScript f;
-  for (const auto& share : share_frames(frames, tasks, a.contiguous))
+  for (const auto& share : share_frames(frames, tasks, a.job.contiguous))
     f.shares.push_back(image::format_frame_spec(share));
   f.clip = sc.name;
   f.wingbeat = fs::read_symlink("/proc/self/exe").string();
@@ -86,12 +89,7 @@ FarmScript plan_farm(const FarmArgs& a, scene::SceneDesc& sc, const std::vector<
       "--seed",       std::to_string(sc.render.seed),
       "--isa",        sc.render.isa};
   f.all_frames = image::format_frame_spec(frames);
-  f.contiguous = a.contiguous;
-  f.max_running = a.max_running;
-  f.partition = a.partition;
-  f.time = a.time;
-  f.mem = a.mem;
-  f.cpus_per_task = a.cpus_per_task;
+  f.job = a.job;
   if (a.preview) f.preview = absolute(*a.preview);
   return f;
 }
@@ -131,6 +129,7 @@ int submit(const FarmArgs& a, const FarmScript& f, const std::string& array_path
 }
 
 int run_farm(const FarmArgs& a) {
+  if (!a.tasks && !a.chunk) throw UsageError("farm: give --tasks N or --chunk K");
   check_flags(a);
   scene::SceneDesc sc = load_scene_or_throw(a.scene);
   a.quality.apply(sc);
@@ -155,31 +154,27 @@ int run_farm(const FarmArgs& a) {
 
 std::function<int()> add_farm_command(CLI::App& app) {
   auto a = std::make_shared<FarmArgs>();
-  CLI::App* cmd = app.add_subcommand("farm", "render the clip on a Slurm cluster as a job array");
-  cmd->add_option("scene", a->scene, "scene file (TOML)")->required();
+  CLI::App* cmd =
+      add_scene_command(app, "farm", "render the clip on a Slurm cluster as a job array", a->scene);
   cmd->add_option("--out", a->out, "output pattern on a folder every node shares")->required();
   auto* tasks = cmd->add_option("--tasks", a->tasks, "array tasks to share the frames among");
   auto* chunk = cmd->add_option("--chunk", a->chunk, "frames per task (tasks = frames / K)");
   tasks->excludes(chunk);
   chunk->excludes(tasks);
-  cmd->add_option("--frames", a->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
+  add_frames_option(*cmd, a->frames, "frames to render");
   a->quality.add_to(*cmd);
-  cmd->add_flag("--contiguous", a->contiguous, "blocks of frames per task, not interleaved");
-  cmd->add_option("--max-running", a->max_running, "at most M tasks at once (--array=1-N%M)");
-  cmd->add_option("--partition", a->partition, "Slurm partition");
-  cmd->add_option("--time", a->time, "Slurm time limit per task, e.g. 2:00:00");
-  cmd->add_option("--mem", a->mem, "Slurm memory per task, e.g. 4G");
-  cmd->add_option("--cpus-per-task", a->cpus_per_task, "CPUs (render threads) per task");
+  cmd->add_flag("--contiguous", a->job.contiguous, "blocks of frames per task, not interleaved");
+  cmd->add_option("--max-running", a->job.max_running, "at most M tasks at once (--array=1-N%M)");
+  cmd->add_option("--partition", a->job.partition, "Slurm partition");
+  cmd->add_option("--time", a->job.time, "Slurm time limit per task, e.g. 2:00:00");
+  cmd->add_option("--mem", a->job.mem, "Slurm memory per task, e.g. 4G");
+  cmd->add_option("--cpus-per-task", a->job.cpus_per_task, "CPUs (render threads) per task");
   cmd->add_option("--preview", a->preview, "the check job also writes this .gif or .mp4");
   cmd->add_flag("--submit", a->submit, "send the scripts to sbatch and print the job id");
   cmd->add_flag("--wait", a->wait, "with --submit: wait for every task, exit 0 when all is whole");
   cmd->add_flag("--print-chunks", a->print_chunks,
                 "print each task's --frames spec, one a line, for other schedulers; write nothing");
-  return [a, cmd]() -> int {
-    if (!cmd->parsed()) return -1;
-    if (!a->tasks && !a->chunk) throw UsageError("farm: give --tasks N or --chunk K");
-    return run_farm(*a);
-  };
+  return run_if_given(cmd, a, run_farm);
 }
 
 }  // namespace wingbeat::app

@@ -17,9 +17,9 @@ std::string common_header(const FarmScript& f, const std::string& job, const std
   std::string s = "#!/bin/bash\n";
   s += "#SBATCH --job-name=" + shell_quote(job) + "\n";
   s += "#SBATCH --output=" + shell_quote(log) + "\n";
-  if (f.partition) s += "#SBATCH --partition=" + shell_quote(*f.partition) + "\n";
-  if (f.time) s += "#SBATCH --time=" + shell_quote(*f.time) + "\n";
-  if (f.mem) s += "#SBATCH --mem=" + shell_quote(*f.mem) + "\n";
+  if (f.job.partition) s += "#SBATCH --partition=" + shell_quote(*f.job.partition) + "\n";
+  if (f.job.time) s += "#SBATCH --time=" + shell_quote(*f.job.time) + "\n";
+  if (f.job.mem) s += "#SBATCH --mem=" + shell_quote(*f.job.mem) + "\n";
   return s;
 }
 
@@ -55,10 +55,10 @@ std::string array_script(const FarmScript& f) {
   const std::size_t n = f.shares.size();
   std::string s = common_header(f, "wingbeat-" + f.clip, f.folder + "/" + f.clip + ".%A_%a.log");
   s += "#SBATCH --array=1-" + std::to_string(n) +
-       (f.max_running ? "%" + std::to_string(*f.max_running) : "") + "\n";
-  s += "#SBATCH --cpus-per-task=" + std::to_string(f.cpus_per_task) + "\n";
+       (f.job.max_running ? "%" + std::to_string(*f.job.max_running) : "") + "\n";
+  s += "#SBATCH --cpus-per-task=" + std::to_string(f.job.cpus_per_task) + "\n";
   s += "#\n# Written by `wingbeat farm`: frames " + f.all_frames + " of " + f.scene + " in " +
-       std::to_string(n) + (f.contiguous ? " contiguous" : " interleaved") + " shares.\n";
+       std::to_string(n) + (f.job.contiguous ? " contiguous" : " interleaved") + " shares.\n";
   s += "# Submit with the check after it:\n";
   s += "#   id=$(sbatch --parsable " + shell_quote(f.folder + "/" + f.clip + ".sbatch") +
        ") && sbatch --dependency=afterok:$id " +

@@ -19,6 +19,14 @@ std::vector<std::vector<int>> share_frames(const std::vector<int>& frames, int t
 // A word for a POSIX shell: single-quoted unless it is plainly safe.
 std::string shell_quote(const std::string& word);
 
+// What the job array is asked for, from the farm command's flags as given.
+struct JobRequest {
+  bool contiguous = false;  // blocks of frames per task, not interleaved
+  std::optional<int> max_running;
+  std::optional<std::string> partition, time, mem;
+  int cpus_per_task = 1;
+};
+
 struct FarmScript {
   std::string clip;                       // job names and log names
   std::string wingbeat;                   // absolute path of the binary every node runs
@@ -28,10 +36,7 @@ struct FarmScript {
   std::vector<std::string> render_flags;  // passed through: --spp 4 --isa avx2 ...
   std::vector<std::string> shares;        // one --frames spec per task
   std::string all_frames;                 // the spec of every frame (the check's)
-  bool contiguous = false;
-  std::optional<int> max_running;
-  std::optional<std::string> partition, time, mem;
-  int cpus_per_task = 1;
+  JobRequest job;
   std::optional<std::string> preview;  // absolute
 };
 

@@ -12,11 +12,12 @@
 #include "app/cli_error.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
+#include "app/subcommand.h"
+#include "app/user_birds.h"
 #include "figure/plot.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/write_error.h"
-#include "app/user_birds.h"
 #include "motion/part_record.h"
 #include "motion/record.h"
 #include "util/angles.h"
@@ -31,7 +32,7 @@ struct MotionArgs {
   std::string csv;
   std::string plot;
   std::string parts;  // every part's world transform per frame
-  std::string bird;  // name or index for the plot
+  std::string bird;   // name or index for the plot
   std::optional<std::string> frames;
   std::optional<int> threads;
 };
@@ -77,8 +78,8 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
             std::string(motion::model_name(f.model())) + " model)";
   const double duration = sc.clip.duration();
   const int n = std::clamp(static_cast<int>(duration * 240), 200, 20000);
-  image::PlotPanel arm1{"inner wing (arm1)", "degrees", {}}, arm2{"hand wing (arm2)", "degrees", {}},
-      body{"body attitude", "degrees", {}};
+  image::PlotPanel arm1{"inner wing (arm1)", "degrees", {}},
+      arm2{"hand wing (arm2)", "degrees", {}}, body{"body attitude", "degrees", {}};
   arm1.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
   arm2.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
   body.series = {{"bank", {0.55f, 0.2f, 0.7f}, {}}, {"climb", {0.1f, 0.6f, 0.3f}, {}}};
@@ -159,15 +160,16 @@ int run_motion(const MotionArgs& args) {
 
 std::function<int()> add_motion_command(CLI::App& app) {
   auto args = std::make_shared<MotionArgs>();
-  CLI::App* cmd = app.add_subcommand("motion", "write the per-frame motion record and plot");
-  cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
-  cmd->add_option("--csv", args->csv, "per-frame record (spec §10 columns); stdout without --csv/--plot");
+  CLI::App* cmd =
+      add_scene_command(app, "motion", "write the per-frame motion record and plot", args->scene);
+  cmd->add_option("--csv", args->csv,
+                  "per-frame record (spec §10 columns); stdout without --csv/--plot");
   cmd->add_option("--parts", args->parts, "every rig part's world transform per frame (CSV)");
   cmd->add_option("--plot", args->plot, "function curves of one bird as PNG");
   cmd->add_option("--bird", args->bird, "the bird to plot, by name or index (default the first)");
-  cmd->add_option("--frames", args->frames, "frames of the record: 1-120, 1-120x4, 1,5,10-20");
+  add_frames_option(*cmd, args->frames, "frames of the record");
   cmd->add_option("--threads", args->threads, "threads for a flock's simulation (0 = all cores)");
-  return [args, cmd]() -> int { return cmd->parsed() ? run_motion(*args) : -1; };
+  return run_if_given(cmd, args, run_motion);
 }
 
 }  // namespace wingbeat::app

@@ -14,6 +14,7 @@
 #include "app/scene_options.h"
 #include "app/signals.h"
 #include "app/stale_temps.h"
+#include "app/subcommand.h"
 #include "app/user_birds.h"
 #include "app/user_props.h"
 #include "frames/atomic_file.h"
@@ -330,10 +331,10 @@ int run_render(const RenderArgs& args) {
 
 std::function<int()> add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "render the clip as numbered EXR/PNG frames");
-  cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
+  CLI::App* cmd =
+      add_scene_command(app, "render", "render the clip as numbered EXR/PNG frames", args->scene);
   cmd->add_option("--out", args->out, "output pattern, e.g. out/clip/frame.####.exr");
-  cmd->add_option("--frames", args->frames, "frames to render: 1-120, 1-120x4, 1,5,10-20");
+  add_frames_option(*cmd, args->frames, "frames to render");
   args->quality.add_to(*cmd);
   args->colour.add_to(*cmd);
   cmd->add_flag("--resume", args->resume,
@@ -350,7 +351,7 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option(
       "--preview", args->preview,
       "also write the clip as an animated .gif (or .mp4 with ffmpeg), at most 360 px wide");
-  return [args, cmd]() -> int { return cmd->parsed() ? run_render(*args) : -1; };
+  return run_if_given(cmd, args, run_render);
 }
 
 }  // namespace wingbeat::app
