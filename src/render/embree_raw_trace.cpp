@@ -31,51 +31,36 @@ struct Packet<1> {
     rtcOccluded1(s, c, p);
   }
 };
-template <>
-struct Packet<4> {
-  using Hit = RTCRayHit4;
-  using Shadow = RTCRay4;
+// The 4-, 8- and 16-wide calls: the same shape, the valid mask first.
+template <class HitPacket, class ShadowPacket, auto kIntersect, auto kOccluded>
+struct WidePacket {
+  using Hit = HitPacket;
+  using Shadow = ShadowPacket;
   static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect4(v, s, c, p);
+    kIntersect(v, s, c, p);
   }
   static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded4(v, s, c, p);
+    kOccluded(v, s, c, p);
   }
 };
 template <>
-struct Packet<8> {
-  using Hit = RTCRayHit8;
-  using Shadow = RTCRay8;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect8(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded8(v, s, c, p);
-  }
-};
+struct Packet<4> : WidePacket<RTCRayHit4, RTCRay4, &rtcIntersect4, &rtcOccluded4> {};
 template <>
-struct Packet<16> {
-  using Hit = RTCRayHit16;
-  using Shadow = RTCRay16;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect16(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded16(v, s, c, p);
-  }
-};
+struct Packet<8> : WidePacket<RTCRayHit8, RTCRay8, &rtcIntersect8, &rtcOccluded8> {};
+template <>
+struct Packet<16> : WidePacket<RTCRayHit16, RTCRay16, &rtcIntersect16, &rtcOccluded16> {};
 
 // Rays in groups of K (the last group partly valid): ray i is lane i % K of
-// group i / K.
+// group i / K; a ray-and-hit item starts with no hit.
 template <int K, class Item>
-std::vector<Item> lay_out(const std::vector<Ray>& rays, bool with_hit) {
+std::vector<Item> lay_out(const std::vector<Ray>& rays) {
   std::vector<Item> items((rays.size() + K - 1) / K);
   for (size_t g = 0; g < items.size(); ++g)
     for (int i = 0; i < K; ++i) {
       const size_t r = std::min(g * K + i, rays.size() - 1);  // pad with a valid ray
       if constexpr (requires(Item it) { it.ray; }) {
         copy_ray(items[g].ray, i, rays[r]);
-        if (with_hit) clear_hit(items[g].hit, i);
+        clear_hit(items[g].hit, i);
       } else {
         copy_ray(items[g], i, rays[r]);
       }
@@ -83,12 +68,14 @@ std::vector<Item> lay_out(const std::vector<Ray>& rays, bool with_hit) {
   return items;
 }
 
-// Passes over `items`, each from a fresh copy of `pristine`, each traced by
-// `trace(context, unit)` for units [0, units) in parallel; the fastest pass
-// in seconds.
-template <class Item, class Trace>
-double best_pass(const std::vector<Item>& pristine, std::vector<Item>& items, size_t units,
-                 bool coherent, size_t grain, int threads, double min_seconds, Trace trace) {
+// Passes over the rays laid out as K-wide Items, each pass from a fresh copy,
+// each traced by `trace(context, items, unit)` for units [0, units) in
+// parallel; the fastest pass in seconds.
+template <int K, class Item, class Trace>
+double best_pass(const std::vector<Ray>& rays, size_t units, bool coherent, size_t grain,
+                 int threads, double min_seconds, Trace trace) {
+  const std::vector<Item> pristine = lay_out<K, Item>(rays);
+  std::vector<Item> items(pristine.size());
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   double best = std::numeric_limits<double>::infinity(), total = 0;
   for (int pass = 0; pass < 2 || (total < min_seconds && pass < 100); ++pass) {
@@ -101,7 +88,7 @@ double best_pass(const std::vector<Item>& pristine, std::vector<Item>& items, si
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        for (size_t i = range.begin(); i != range.end(); ++i) trace(ctx, i);
+        for (size_t i = range.begin(); i != range.end(); ++i) trace(ctx, items.data(), i);
       });
     });
     const double dt =
@@ -126,22 +113,17 @@ double time_packets(RTCScene scene, const std::vector<Ray>& rays, const RawTrace
     last[i] = size_t(i) < in_last ? -1 : 0;
   }
   const size_t grain = std::max<size_t>(1, kRaysPerTask / K);
-  if (how.query == RawTrace::Query::Intersect) {
-    using Hit = typename Packet<K>::Hit;
-    const std::vector<Hit> pristine = lay_out<K, Hit>(rays, true);
-    std::vector<Hit> items(pristine.size());
-    return best_pass(pristine, items, groups, how.coherent, grain, threads, min_seconds,
-                     [&](RTCIntersectContext& ctx, size_t i) {
-                       Packet<K>::intersect(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
-                     });
-  }
-  using Shadow = typename Packet<K>::Shadow;
-  const std::vector<Shadow> pristine = lay_out<K, Shadow>(rays, false);
-  std::vector<Shadow> items(pristine.size());
-  return best_pass(pristine, items, groups, how.coherent, grain, threads, min_seconds,
-                   [&](RTCIntersectContext& ctx, size_t i) {
-                     Packet<K>::occluded(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
-                   });
+  if (how.query == RawTrace::Query::Intersect)
+    return best_pass<K, typename Packet<K>::Hit>(
+        rays, groups, how.coherent, grain, threads, min_seconds,
+        [&](RTCIntersectContext& ctx, auto* items, size_t i) {
+          Packet<K>::intersect(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
+        });
+  return best_pass<K, typename Packet<K>::Shadow>(
+      rays, groups, how.coherent, grain, threads, min_seconds,
+      [&](RTCIntersectContext& ctx, auto* items, size_t i) {
+        Packet<K>::occluded(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
+      });
 }
 
 double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace& how, int threads,
@@ -151,22 +133,17 @@ double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace&
   auto length = [&](size_t run) {
     return static_cast<unsigned>(std::min<size_t>(kStreamRun, rays.size() - run * kStreamRun));
   };
-  if (how.query == RawTrace::Query::Intersect) {
-    const std::vector<RTCRayHit> pristine = lay_out<1, RTCRayHit>(rays, true);
-    std::vector<RTCRayHit> items(pristine.size());
-    return best_pass(pristine, items, runs, how.coherent, grain, threads, min_seconds,
-                     [&](RTCIntersectContext& ctx, size_t run) {
-                       rtcIntersect1M(scene, &ctx, &items[run * kStreamRun], length(run),
-                                      sizeof(RTCRayHit));
-                     });
-  }
-  const std::vector<RTCRay> pristine = lay_out<1, RTCRay>(rays, false);
-  std::vector<RTCRay> items(pristine.size());
-  return best_pass(pristine, items, runs, how.coherent, grain, threads, min_seconds,
-                   [&](RTCIntersectContext& ctx, size_t run) {
-                     rtcOccluded1M(scene, &ctx, &items[run * kStreamRun], length(run),
-                                   sizeof(RTCRay));
-                   });
+  if (how.query == RawTrace::Query::Intersect)
+    return best_pass<1, RTCRayHit>(rays, runs, how.coherent, grain, threads, min_seconds,
+                                   [&](RTCIntersectContext& ctx, RTCRayHit* items, size_t run) {
+                                     rtcIntersect1M(scene, &ctx, &items[run * kStreamRun],
+                                                    length(run), sizeof(RTCRayHit));
+                                   });
+  return best_pass<1, RTCRay>(rays, runs, how.coherent, grain, threads, min_seconds,
+                              [&](RTCIntersectContext& ctx, RTCRay* items, size_t run) {
+                                rtcOccluded1M(scene, &ctx, &items[run * kStreamRun], length(run),
+                                              sizeof(RTCRay));
+                              });
 }
 
 }  // namespace
