@@ -5,53 +5,49 @@
 namespace wingbeat::geometry {
 namespace {
 
+// Each preset as the fields where it departs from BirdLook's defaults.
 BirdLook sparrow() {
-  BirdLook l;
-  l.plumage = PlumageKind::Sparrow;
-  l.group = motion::WingGroup::Elliptical;
-  l.root_thickness = 0.05f;
-  l.head_radius = 0.72f;  // small birds have big heads
-  l.beak_length = 0.06f;
-  l.beak_depth = 0.42f;  // a seed-eater's stout cone
-  l.tail_length = 0.26f;
-  l.tail_root_width = 0.45f;
-  l.tail_tip_width = 0.85f;
-  l.tail_round = -0.05f;  // slightly notched
-  return l;
+  return {.plumage = PlumageKind::Sparrow,
+          .group = motion::WingGroup::Elliptical,
+          .root_thickness = 0.05f,
+          .head_radius = 0.72f,  // small birds have big heads
+          .beak_length = 0.06f,
+          .beak_depth = 0.42f,  // a seed-eater's stout cone
+          .tail_length = 0.26f,
+          .tail_root_width = 0.45f,
+          .tail_tip_width = 0.85f,
+          .tail_round = -0.05f};  // slightly notched
 }
 
 BirdLook pigeon() {
-  BirdLook l;
-  l.plumage = PlumageKind::Pigeon;
-  l.group = motion::WingGroup::Elliptical;
-  l.head_radius = 0.52f;
-  l.beak_length = 0.055f;
-  l.beak_depth = 0.22f;
-  l.tail_length = 0.26f;
-  l.tail_root_width = 0.45f;
-  l.tail_tip_width = 0.85f;
-  l.tail_round = 0.06f;
-  return l;
+  return {.plumage = PlumageKind::Pigeon,
+          .group = motion::WingGroup::Elliptical,
+          .head_radius = 0.52f,
+          .beak_length = 0.055f,
+          .beak_depth = 0.22f,
+          .tail_length = 0.26f,
+          .tail_root_width = 0.45f,
+          .tail_tip_width = 0.85f,
+          .tail_round = 0.06f};
 }
 
 BirdLook gull() {
-  BirdLook l;
-  l.plumage = PlumageKind::Gull;
-  l.group = motion::WingGroup::LongNarrow;
-  l.root_thickness = 0.05f;
-  l.wrist_thickness = 0.045f;
-  l.hand_sweep_deg = 14;
-  l.head_radius = 0.52f;
-  l.beak_length = 0.09f;
-  l.beak_depth = 0.32f;
-  l.beak_hook = 0.08f;
-  l.tail_length = 0.2f;
-  l.tail_root_width = 0.5f;
-  l.tail_tip_width = 0.9f;
-  l.tail_round = 0.02f;  // square
-  return l;
+  return {.plumage = PlumageKind::Gull,
+          .group = motion::WingGroup::LongNarrow,
+          .root_thickness = 0.05f,
+          .wrist_thickness = 0.045f,
+          .hand_sweep_deg = 14,
+          .head_radius = 0.52f,
+          .beak_length = 0.09f,
+          .beak_depth = 0.32f,
+          .beak_hook = 0.08f,
+          .tail_length = 0.2f,
+          .tail_root_width = 0.5f,
+          .tail_tip_width = 0.9f,
+          .tail_round = 0.02f};  // square
 }
 
+// The gull's wing section, with its own head, beak and tail.
 BirdLook albatross() {
   BirdLook l = gull();
   l.plumage = PlumageKind::Albatross;
@@ -68,23 +64,21 @@ BirdLook albatross() {
 }
 
 BirdLook buzzard() {
-  BirdLook l;
-  l.plumage = PlumageKind::Buzzard;
-  l.group = motion::WingGroup::BroadSlotted;
-  l.root_thickness = 0.045f;
-  l.wrist_thickness = 0.04f;
-  l.arm_camber = 0.055f;
-  l.hand_camber = 0.04f;
-  l.fingers = 6;
-  l.head_radius = 0.68f;
-  l.beak_length = 0.045f;
-  l.beak_depth = 0.34f;
-  l.beak_hook = 0.3f;  // raptor's hook
-  l.tail_length = 0.24f;
-  l.tail_root_width = 0.45f;
-  l.tail_tip_width = 1.05f;  // broad fan
-  l.tail_round = 0.16f;      // rounded end
-  return l;
+  return {.plumage = PlumageKind::Buzzard,
+          .group = motion::WingGroup::BroadSlotted,
+          .root_thickness = 0.045f,
+          .wrist_thickness = 0.04f,
+          .arm_camber = 0.055f,
+          .hand_camber = 0.04f,
+          .fingers = 6,
+          .head_radius = 0.68f,
+          .beak_length = 0.045f,
+          .beak_depth = 0.34f,
+          .beak_hook = 0.3f,  // raptor's hook
+          .tail_length = 0.24f,
+          .tail_root_width = 0.45f,
+          .tail_tip_width = 1.05f,  // broad fan
+          .tail_round = 0.16f};     // rounded end
 }
 
 }  // namespace
