@@ -205,11 +205,7 @@ void draw_vertical_text(OIIO::ImageBuf& dst, int x, int y, std::string_view text
       turned.getpixel(turned.xbegin() + i, turned.ybegin() + j, src.data(), 4);
       const float coverage = src[3];
       if (coverage <= 0.0f) continue;
-      dst.getpixel(dx, dy, px.data(), nc);
-      for (int c = 0; c < std::min(nc, 3); ++c)
-        px[std::size_t(c)] = color[std::size_t(c)] * coverage + px[std::size_t(c)] * (1 - coverage);
-      if (nc > 3) px[3] = coverage + px[3] * (1 - coverage);
-      dst.setpixel(dx, dy, px.data(), nc);
+      blend_over(dst, dx, dy, color, coverage, px);
     }
 }
 

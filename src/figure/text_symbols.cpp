@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace wingbeat::image {
 namespace {
@@ -48,24 +49,23 @@ double snapped_y(double y, int size) {
 }  // namespace
 
 const SymbolGlyph* symbol_glyph(char32_t c) {
-  switch (c) {
-    case U'\u00b0':
-      return &kDegree;
-    case U'\u2212':
-      return &kMinus;
-    case U'\u2192':
-      return &kArrow;
-    case U'\u2014':
-      return &kEmDash;
-    case U'\u2013':
-      return &kEnDash;
-    case U'\u00d7':
-      return &kTimes;
-    case U'\u2026':
-      return &kEllipsis;
-    default:
-      return nullptr;
-  }
+  // ° − → — – × …
+  static const std::pair<char32_t, const SymbolGlyph*> kDrawn[] = {
+      {U'\u00b0', &kDegree}, {U'\u2212', &kMinus}, {U'\u2192', &kArrow},   {U'\u2014', &kEmDash},
+      {U'\u2013', &kEnDash}, {U'\u00d7', &kTimes}, {U'\u2026', &kEllipsis}};
+  for (const auto& [code_point, glyph] : kDrawn)
+    if (code_point == c) return glyph;
+  return nullptr;
+}
+
+void blend_over(OIIO::ImageBuf& dst, int x, int y, const Rgb& color, float coverage,
+                std::vector<float>& px) {
+  const int nc = dst.nchannels();
+  dst.getpixel(x, y, px.data(), nc);
+  for (int c = 0; c < std::min(nc, 3); ++c)
+    px[std::size_t(c)] = color[std::size_t(c)] * coverage + px[std::size_t(c)] * (1 - coverage);
+  if (nc > 3) px[3] = coverage + px[3] * (1 - coverage);
+  dst.setpixel(x, y, px.data(), nc);
 }
 
 int symbol_advance(const SymbolGlyph& glyph, int size) {
@@ -120,11 +120,7 @@ void draw_symbol(OIIO::ImageBuf& dst, const SymbolGlyph& glyph, int pen_x, int b
       // Box-filtered coverage of an edge: a one-pixel ramp.
       const float coverage = float(std::clamp(half + 0.5 - d, 0.0, 1.0));
       if (coverage <= 0) continue;
-      dst.getpixel(x, y, px.data(), nc);
-      for (int c = 0; c < std::min(nc, 3); ++c)
-        px[std::size_t(c)] = color[std::size_t(c)] * coverage + px[std::size_t(c)] * (1 - coverage);
-      if (nc > 3) px[3] = coverage + px[3] * (1 - coverage);
-      dst.setpixel(x, y, px.data(), nc);
+      blend_over(dst, x, y, color, coverage, px);
     }
 }
 

@@ -33,6 +33,11 @@ const SymbolGlyph* symbol_glyph(char32_t code_point);
 TextExtent symbol_extent(const SymbolGlyph& glyph, int size);
 int symbol_advance(const SymbolGlyph& glyph, int size);
 
+// `color` over dst's pixel (x, y) by `coverage` (0-1), its alpha too when it
+// has one; `px` is scratch space of dst's channel count.
+void blend_over(OIIO::ImageBuf& dst, int x, int y, const Rgb& color, float coverage,
+                std::vector<float>& px);
+
 // Anti-aliased, "over" whatever `dst` holds (RGB or RGBA).
 void draw_symbol(OIIO::ImageBuf& dst, const SymbolGlyph& glyph, int pen_x, int baseline, int size,
                  const Rgb& color);
