@@ -240,20 +240,27 @@ std::optional<glm::dvec3> TableReader::color(std::string_view key) const {
   return read_vec3(file_, *node, key_path(key), Range::at_least(0), "[r, g, b]");
 }
 
-const toml::table* TableReader::subtable(std::string_view key) const {
-  const auto* node = find(key);
+namespace {
+
+// The value at `key` as a T (a table, an array), nullptr without one; a scene
+// error "expected WHAT, found ..." when it is something else.
+template <class T>
+const T* value_as(const TableReader& r, std::string_view key, const std::string& what) {
+  const toml::node* node = r.find(key);
   if (!node) return nullptr;
-  const auto* t = node->as_table();
-  if (!t) fail(key, "expected a table, found " + describe(*node));
-  return t;
+  const T* value = node->as<T>();
+  if (!value) r.fail(key, "expected " + what + ", found " + describe(*node));
+  return value;
+}
+
+}  // namespace
+
+const toml::table* TableReader::subtable(std::string_view key) const {
+  return value_as<toml::table>(*this, key, "a table");
 }
 
 const toml::array* TableReader::array(std::string_view key) const {
-  const auto* node = find(key);
-  if (!node) return nullptr;
-  const auto* a = node->as_array();
-  if (!a) fail(key, "expected an array, found " + describe(*node));
-  return a;
+  return value_as<toml::array>(*this, key, "an array");
 }
 
 }  // namespace wingbeat::scene
