@@ -46,6 +46,15 @@ fs::path write_scene(const fs::path& dir, const std::string& text = kScene) {
   return p;
 }
 
+// The test scene written in `dir`, its frames 1-3 rendered into dir/o: the
+// render command, to run again with --resume.
+std::string render_three_frames(const fs::path& dir) {
+  const std::string render = "render " + write_scene(dir).string() + " --out " +
+                             (dir / "o/f.####.png").string() + " --frames 1-3";
+  EXPECT_EQ(run_wingbeat(render + " --quiet").exit_code, 0);
+  return render;
+}
+
 std::string bytes_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -286,13 +295,10 @@ TEST(CheckCommand, NamesEachFrameThatIsNotWholeAndExitsOne) {
 // old scene. The frames now carry the scene's hash.
 TEST(ResumeScene, FramesOfAnEditedSceneAreStaleAndRenderedAgain) {
   const fs::path dir = test_case_dir("farm");
-  const fs::path scene = write_scene(dir);
-  const std::string render =
-      "render " + scene.string() + " --out " + (dir / "o/f.####.png").string() + " --frames 1-3";
-  ASSERT_EQ(run_wingbeat(render + " --quiet").exit_code, 0);
+  const std::string render = render_three_frames(dir);
   const std::string before = bytes_of(dir / "o/f.0002.png");
   // Comments, spacing and the thread count change no pixel: still whole.
-  write_text(scene, std::string("# a comment\n") + kScene + "threads = 1\n");
+  write_scene(dir, std::string("# a comment\n") + kScene + "threads = 1\n");
   const CommandRun same = run_wingbeat(render + " --resume");
   EXPECT_NE(same.output.find("0 frames rendered, 3 already complete"), std::string::npos)
       << same.output;
@@ -313,10 +319,7 @@ TEST(ResumeScene, FramesOfAnEditedSceneAreStaleAndRenderedAgain) {
 // own "libpng error: IDAT: ..." line; the reason is now wingbeat's one line.
 TEST(ResumeScene, ADamagedPngIsReportedInOneLineOfOurOwn) {
   const fs::path dir = test_case_dir("farm");
-  const fs::path scene = write_scene(dir);
-  const std::string render =
-      "render " + scene.string() + " --out " + (dir / "o/f.####.png").string() + " --frames 1-3";
-  ASSERT_EQ(run_wingbeat(render + " --quiet").exit_code, 0);
+  const std::string render = render_three_frames(dir);
   const std::string f2 = bytes_of(dir / "o/f.0002.png");
   write_text(dir / "o/f.0002.png", f2.substr(0, f2.size() * 2 / 3));
   const CommandRun r = run_wingbeat(render + " --resume");

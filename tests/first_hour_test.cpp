@@ -9,9 +9,9 @@
 #include <numeric>
 #include <string>
 
+#include "figure/panel_grid.h"
 #include "frames/frame_reader.h"
 #include "frames/gif_delays.h"
-#include "figure/panel_grid.h"
 #include "test_support.h"
 
 using namespace wingbeat;
@@ -24,6 +24,13 @@ int count_of(const std::string& text, const std::string& part) {
   int n = 0;
   for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
   return n;
+}
+
+// The run succeeded and warned once, with `warning` (the whole line or a part).
+void expect_one_warning(const CommandRun& r, const std::string& warning) {
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(count_of(r.output, "warning:"), 1) << r.output;
+  EXPECT_NE(r.output.find(warning), std::string::npos) << r.output;
 }
 
 bool empty_folder(const fs::path& dir) {
@@ -51,12 +58,9 @@ TEST(FirstHour, ABirdThatLeavesItsRouteEarlyIsWarnedOnce) {
              "route = [[0, 5, 0], [10, 5, 0], [20, 5, 0], [35, 5, 0]]\n");
   const CommandRun r =
       run_wingbeat("motion " + (dir / "s.toml").string() + " --csv " + (dir / "m.csv").string());
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(count_of(r.output, "warning:"), 1) << r.output;
-  EXPECT_NE(r.output.find("s.toml:3:1: warning: bird \"natural\": reaches the end of its route "
-                          "at 3.50 s and flies straight on for 1.46 s (14.6 m past the end)"),
-            std::string::npos)
-      << r.output;
+  expect_one_warning(r,
+                     "s.toml:3:1: warning: bird \"natural\": reaches the end of its route at "
+                     "3.50 s and flies straight on for 1.46 s (14.6 m past the end)");
 }
 
 // Point 8: a 6 m circle at 12 m/s needs atan(12² / (9.81 · 6)) = 68° of bank,
@@ -247,10 +251,7 @@ TEST(FirstHour, AFlockIsWarnedInOneLine) {
              "route = [[0, 6, 0], [10, 8, 0], [20, 8, -4], [30, 6, -8]]\n"
              "spread = [4, 2, 5]\nseed = 7\nspeed_jitter = 0.1\n");
   const CommandRun r = run_wingbeat("motion " + (dir / "f.toml").string() + " --frames 1");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(count_of(r.output, "warning:"), 1) << r.output;
-  EXPECT_NE(r.output.find("f.toml:3:1: warning: flock \"flock0\" to \"flock11\": 12 of the "
-                          "flock's 12 birds reach the end of their routes"),
-            std::string::npos)
-      << r.output;
+  expect_one_warning(r,
+                     "f.toml:3:1: warning: flock \"flock0\" to \"flock11\": 12 of the "
+                     "flock's 12 birds reach the end of their routes");
 }

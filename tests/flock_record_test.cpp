@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "record_table.h"
 #include "test_support.h"
 
 using namespace wingbeat::testing;
@@ -34,15 +35,6 @@ struct Record {
   std::string text;
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
 // Runs `wingbeat motion` and reads the record by column name.
 Record record_of(const std::string& scene, const std::string& extra = "") {
   const fs::path csv = test_case_dir("flock_record") /
@@ -55,13 +47,13 @@ Record record_of(const std::string& scene, const std::string& extra = "") {
   std::stringstream in(rec.text);
   std::string line;
   std::getline(in, line);
-  const auto header = split(line);
+  const auto header = split_csv_line(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
   for (const char* name : {"species", "span_m", "x", "heading_deg", "bank_deg"})
     EXPECT_TRUE(col.count(name)) << name;
   while (std::getline(in, line)) {
-    const auto c = split(line);
+    const auto c = split_csv_line(line);
     const auto num = [&](const char* name) { return std::stod(c.at(col.at(name))); };
     rec.rows.push_back({std::stoi(c[col["frame"]]), num("time_s"), num("x"), num("y"), num("z"),
                         num("speed"), num("heading_deg") * kDeg, num("climb_deg") * kDeg,

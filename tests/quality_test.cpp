@@ -12,9 +12,11 @@
 #include "render/ground_texture.h"
 #include "render/pixel_filter.h"
 #include "render/renderer.h"
+#include "render_support.h"
 #include "scene/scene.h"
 
 using namespace wingbeat;
+using wingbeat::testing::expect_same_with_1_and_2_threads;
 
 namespace {
 
@@ -207,14 +209,8 @@ TEST(PixelFilter, ThreadCountDoesNotChangeABit) {
     sc.render.width = 160;
     sc.render.height = 90;
     sc.render.filter = f;
-    sc.render.threads = 1;
-    render::Renderer one(sc);
-    sc.render.threads = 2;
-    render::Renderer two(sc);
-    render::FrameTiming t;
-    const image::FrameImage a = one.render_frame(kFrame, t), b = two.render_frame(kFrame, t);
-    EXPECT_EQ(a.rgba, b.rgba) << "filter " << int(f);
-    EXPECT_EQ(a.id, b.id);
+    SCOPED_TRACE("filter " + std::to_string(int(f)));
+    expect_same_with_1_and_2_threads(sc, kFrame);
   }
 }
 
@@ -308,14 +304,5 @@ TEST(Adaptive, ReachesTheFixedSppErrorWithFewerSamples) {
 // Each pixel's stopping depends on its own samples only: 1 and 2 threads
 // give the same bytes.
 TEST(Adaptive, ThreadCountDoesNotChangeABit) {
-  scene::SceneDesc sc = adaptive_scene(64, 0.02);
-  sc.render.threads = 1;
-  render::Renderer one(sc);
-  sc.render.threads = 2;
-  render::Renderer two(sc);
-  render::FrameTiming t;
-  const image::FrameImage a = one.render_frame(kFrame, t), b = two.render_frame(kFrame, t);
-  EXPECT_EQ(a.rgba, b.rgba);
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.depth, b.depth);
+  expect_same_with_1_and_2_threads(adaptive_scene(64, 0.02), kFrame);
 }

@@ -13,8 +13,10 @@
 #include "render/part_ids.h"
 #include "render/renderer.h"
 #include "render/sample_rays.h"
+#include "render_support.h"
 
 using namespace wingbeat;
+using wingbeat::testing::expect_same_with_1_and_2_threads;
 
 namespace {
 
@@ -128,16 +130,7 @@ TEST(Render, ShadowFallsOnTheGroundAwayFromTheSun) {
 TEST(Render, ThreadCountDoesNotChangeABit) {
   scene::SceneDesc sc = side_view();
   sc.render.shutter = 0.5;
-  sc.render.threads = 1;
-  render::Renderer one(sc);
-  sc.render.threads = 2;
-  render::Renderer two(sc);
-  render::FrameTiming t;
-  const int frame = centre_frame(sc);
-  const image::FrameImage a = one.render_frame(frame, t), b = two.render_frame(frame, t);
-  EXPECT_EQ(a.rgba, b.rgba);
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.depth, b.depth);
+  expect_same_with_1_and_2_threads(sc, centre_frame(sc));
 }
 
 TEST(Render, ExrCarriesNamedAovsWithPlausibleValues) {

@@ -599,33 +599,21 @@ TEST(Scene, FlockIsChecked) {
 TEST(Scene, FileProblemsNameTheFileWithoutAPosition) {
   const fs::path dir = temp_dir();
   const std::string missing = (dir / "missing.toml").string();
-  try {
-    load_scene(missing);
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), missing + ": error: no such file");
-  }
-  try {
-    load_scene(dir.string());
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), dir.string() + ": error: is a directory, not a scene file");
-  }
   const fs::path big = write_file("big.toml", std::string(kMaxSceneBytes + 1, '#'));
-  try {
-    load_scene(big.string());
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              big.string() + ": error: larger than 4 MiB (4194305 bytes); not a scene");
-  }
   const fs::path nul = write_file("nul.toml", kBird + std::string("\0x", 2));
-  try {
-    load_scene(nul.string());
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              nul.string() + ": error: not a text file: contains a NUL byte at offset 54 (line 3)");
+  const std::pair<std::string, std::string> cases[] = {
+      {missing, "no such file"},
+      {dir.string(), "is a directory, not a scene file"},
+      {big.string(), "larger than 4 MiB (4194305 bytes); not a scene"},
+      {nul.string(), "not a text file: contains a NUL byte at offset 54 (line 3)"},
+  };
+  for (const auto& [path, message] : cases) {
+    try {
+      load_scene(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": error: " + message);
+    }
   }
 }
 

@@ -53,25 +53,27 @@ double mean_abs_diff(const image::FrameImage& a, const image::FrameImage& b) {
   return sum / double(a.rgba.size());
 }
 
+// `wingbeat still scenes/SCENE -o OUT FLAGS`, OUT in a fresh folder: the image it wrote.
+image::FrameImage still_of(const std::string& scene, const std::string& out,
+                           const std::string& flags) {
+  const std::string path = (temp_dir(fs::path(out).stem().string()) / out).string();
+  const CommandRun r =
+      run_wingbeat("still " + source_path("scenes/" + scene) + " -o " + path + " " + flags);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return image::read_frame(path);
+}
+
 }  // namespace
 
 TEST(Strobe, ShowsKSeparateBirdSilhouettes) {
-  const fs::path dir = temp_dir("strobe");
-  const std::string out = (dir / "strobe.exr").string();
-  const CommandRun r = run_wingbeat("still " + source_path("scenes/fig5_1_natural.toml") + " -o " + out +
-                                    " --layout strobe --count 5 --resolution 480x270 --spp 2");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const image::FrameImage img = image::read_frame(out);
+  const image::FrameImage img = still_of("fig5_1_natural.toml", "strobe.exr",
+                                         "--layout strobe --count 5 --resolution 480x270 --spp 2");
   EXPECT_EQ(silhouettes(img, 4), 5);
 }
 
 TEST(Sheet, HasKPanelsEachWithItsLabels) {
-  const fs::path dir = temp_dir("sheet");
-  const std::string out = (dir / "sheet.png").string();
-  const CommandRun r = run_wingbeat("still " + source_path("scenes/fig5_2_natural.toml") + " -o " + out +
-                                    " --layout sheet --count 6 --resolution 160x90 --spp 2");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const image::FrameImage img = image::read_frame(out);
+  const image::FrameImage img = still_of("fig5_2_natural.toml", "sheet.png",
+                                         "--layout sheet --count 6 --resolution 160x90 --spp 2");
   const image::GridLayout g = image::grid_layout(6, 160, 90, 2, 0, true);
   ASSERT_EQ(img.width, g.width);
   ASSERT_EQ(img.height, g.height);
@@ -81,7 +83,8 @@ TEST(Sheet, HasKPanelsEachWithItsLabels) {
     int ink = 0;
     const image::PanelRect& b = g.label_boxes[p];
     for (int y = b.y; y < b.y + b.height; ++y)
-      for (int x = b.x; x < b.x + b.width; ++x) ink += img.rgba[4 * (size_t(y) * img.width + x)] > 0.5f;
+      for (int x = b.x; x < b.x + b.width; ++x)
+        ink += img.rgba[4 * (size_t(y) * img.width + x)] > 0.5f;
     EXPECT_GT(ink, 60) << "panel " << p;
     // The panel holds a render, not the background.
     const image::PanelRect& q = g.panels[p];
@@ -92,8 +95,8 @@ TEST(Sheet, HasKPanelsEachWithItsLabels) {
 
 TEST(Flock, BirdsBeatInDifferentPhases) {
   const fs::path dir = temp_dir("flock");
-  const CommandRun r = run_wingbeat("motion " + source_path("scenes/flock.toml") + " --frames 1 --csv " +
-                                    (dir / "f.csv").string());
+  const CommandRun r = run_wingbeat("motion " + source_path("scenes/flock.toml") +
+                                    " --frames 1 --csv " + (dir / "f.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::stringstream in(read_text(dir / "f.csv"));
   std::string line;
@@ -119,10 +122,14 @@ TEST(Flock, BirdsBeatInDifferentPhases) {
 TEST(Turntable, FirstAndLastFramesMatchUpToOneOrbitStep) {
   const fs::path dir = temp_dir("turntable");
   const std::string pattern = (dir / "t.####.exr").string();
-  const CommandRun r = run_wingbeat("render " + source_path("scenes/turntable_gull.toml") +
-                                    " --frames 1,2,24,48 --resolution 160x90 --spp 4 --quiet --out " + pattern);
+  const CommandRun r =
+      run_wingbeat("render " + source_path("scenes/turntable_gull.toml") +
+                   " --frames 1,2,24,48 --resolution 160x90 --spp 4 --quiet --out " + pattern);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  auto frame = [&](int k) { return image::read_frame((dir / ("t." + std::string(k < 10 ? "000" : "00") + std::to_string(k) + ".exr")).string()); };
+  auto frame = [&](int k) {
+    return image::read_frame(
+        (dir / ("t." + std::string(k < 10 ? "000" : "00") + std::to_string(k) + ".exr")).string());
+  };
   const image::FrameImage f1 = frame(1), f2 = frame(2), f24 = frame(24), f48 = frame(48);
   const double step = mean_abs_diff(f1, f2), loop = mean_abs_diff(f48, f1);
   EXPECT_LT(loop, 1.5 * step) << "one step " << step << ", last vs first " << loop;
