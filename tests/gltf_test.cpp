@@ -8,9 +8,12 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <map>
+#include <sstream>
 
 #include "geometry/bird_mesh.h"
+#include "geometry/skin.h"
 #include "gltf/export_scene.h"
+#include "gltf/gltf_file.h"
 #include "gltf/import_bird.h"
 #include "motion/species.h"
 #include "scene/scene.h"
@@ -416,6 +419,305 @@ TEST(GltfImport, RescaleScalesMeshesPivotsAndSpanTogether) {
   EXPECT_NEAR(bird.rig.pivot[wrist].x, 2 * before.rig.pivot[wrist].x, 1e-12);
   EXPECT_NEAR(bird.model.parts[wrist].positions[5].z, 2 * before.model.parts[wrist].positions[5].z,
               1e-6);
+}
+
+// --- the skinned form ------------------------------------------------------------
+
+// A procedural bird exported --skinned in its zero pose (joints = parts in
+// part order, smooth weights at the joints), parsed for editing.
+tinygltf::Model smooth_bird(const motion::Species& species, const geometry::BirdModel& model,
+                            motion::Flight& flight) {
+  scene::SceneDesc sc =
+      scene::parse_scene("[clip]\nframes = 2\n[[bird]]\nposition = [0, 2, 0]\n", "b.toml");
+  sc.birds[0].species = species;
+  flight = motion::plan(sc.birds[0], sc.clip);
+  gltf::ExportDesc desc;
+  desc.clip_name = "b";
+  desc.times = {0.0};
+  desc.routes = false;
+  desc.skinned = true;
+  desc.birds.push_back({"b", &flight, &model, species.name});
+  const auto bytes = gltf::export_gltf(desc, gltf::Container::Glb);
+  return gltf::parse_model(bytes.data(), bytes.size(), "");
+}
+
+gltf::ImportedBird import_model(const tinygltf::Model& m) {
+  tinygltf::TinyGLTF writer;
+  std::ostringstream out;
+  writer.WriteGltfSceneToStream(&m, out, false, true);
+  const std::string s = out.str();
+  return gltf::import_bird_from_memory(reinterpret_cast<const unsigned char*>(s.data()), s.size(),
+                                       "");
+}
+
+// The bytes of a primitive's attribute element `i` (tightly packed, as the exporter writes).
+template <class T>
+T* element(tinygltf::Model& m, int accessor, size_t i) {
+  const tinygltf::Accessor& a = m.accessors[static_cast<size_t>(accessor)];
+  const tinygltf::BufferView& v = m.bufferViews[static_cast<size_t>(a.bufferView)];
+  return reinterpret_cast<T*>(m.buffers[0].data.data() + v.byteOffset + a.byteOffset) + 4 * i;
+}
+
+// A new VEC4 accessor of `values` (4 per vertex) at the buffer's end.
+int add_vec4(tinygltf::Model& m, const std::vector<float>& values) {
+  std::vector<unsigned char>& data = m.buffers[0].data;
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = values.size() * sizeof(float);
+  data.resize(data.size() + view.byteLength);
+  std::memcpy(data.data() + view.byteOffset, values.data(), view.byteLength);
+  m.bufferViews.push_back(view);
+  tinygltf::Accessor a;
+  a.bufferView = static_cast<int>(m.bufferViews.size() - 1);
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.type = TINYGLTF_TYPE_VEC4;
+  a.count = values.size() / 4;
+  m.accessors.push_back(a);
+  return static_cast<int>(m.accessors.size() - 1);
+}
+
+// The skinned mesh's primitive holding part `part`'s vertices.
+tinygltf::Primitive& primitive_of(tinygltf::Model& m, motion::Part part) {
+  for (tinygltf::Mesh& mesh : m.meshes)
+    for (tinygltf::Primitive& p : mesh.primitives)
+      if (m.materials[static_cast<size_t>(p.material)].name.ends_with(
+              "." + std::string(motion::part_name(part))))
+        return p;
+  throw std::runtime_error("no primitive for the part");
+}
+
+// The same with every vertex weighted 1.0 to its own part (JOINTS_0's first).
+tinygltf::Model skinned_bird(const motion::Species& species, const geometry::BirdModel& model,
+                             motion::Flight& flight) {
+  tinygltf::Model m = smooth_bird(species, model, flight);
+  for (tinygltf::Primitive& p : m.meshes[0].primitives) {
+    const int wa = p.attributes["WEIGHTS_0"], ja = p.attributes["JOINTS_0"];
+    for (size_t v = 0; v < m.accessors[static_cast<size_t>(wa)].count; ++v) {
+      float* w = element<float>(m, wa, v);
+      unsigned char* j = element<unsigned char>(m, ja, v);
+      w[0] = 1, w[1] = w[2] = w[3] = 0;
+      j[1] = j[2] = j[3] = 0;
+    }
+  }
+  return m;
+}
+
+geometry::PartTransforms pose_at(const motion::Flight& f, double t) {
+  const motion::Pose p = motion::pose(f, t);
+  geometry::PartTransforms out;
+  for (int k = 0; k < motion::kPartCount; ++k) out[static_cast<size_t>(k)] = p.part_to_world[k];
+  return out;
+}
+
+TEST(GltfSkin, ASkinnedExportReadsBackAsASkinThatPosesLikeTheRigidParts) {
+  const motion::Species& sp = *motion::find_species("pigeon");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  const gltf::ImportedBird bird = import_model(skinned_bird(sp, model, flight));
+  ASSERT_TRUE(bird.model.skin);
+  const geometry::Skin& skin = *bird.model.skin;
+  size_t triangles = 0;
+  for (motion::Part part : motion::kParts) {
+    const size_t i = static_cast<size_t>(motion::index(part));
+    triangles += model.parts[i].triangles.size();
+    EXPECT_EQ(bird.model.parts[i].triangles.size(), model.parts[i].triangles.size())
+        << motion::part_name(part);
+    EXPECT_LT(glm::length(bird.rig.pivot[i] - sp.rig.pivot[i]), 1e-6) << motion::part_name(part);
+  }
+  EXPECT_EQ(skin.mesh.triangles.size(), triangles);
+  // Weighted 1.0 each, the skin posed mid-downstroke puts every vertex where
+  // its part's rigid transform puts it.
+  const geometry::PartTransforms m = pose_at(flight, 0.3);
+  std::vector<float> posed(3 * skin.mesh.positions.size());
+  std::vector<glm::vec3> normals(skin.mesh.positions.size());
+  geometry::pose_skin(skin, m, posed.data(), normals.data());
+  double worst = 0;
+  for (size_t v = 0; v < skin.mesh.positions.size(); ++v) {
+    const size_t k = skin.part[v][0];
+    EXPECT_EQ(skin.weight[v][0], 1.0f);
+    const glm::dvec3 rigid = m[k].apply(glm::dvec3(skin.mesh.positions[v]) - skin.pivot[k]);
+    worst = std::max(
+        worst, glm::length(rigid - glm::dvec3(posed[3 * v], posed[3 * v + 1], posed[3 * v + 2])));
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(GltfSkin, WristVerticesMoveByABlendOfTheTwoJointsTransforms) {
+  const motion::Species& sp = *motion::find_species("pigeon");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  tinygltf::Model m = skinned_bird(sp, model, flight);
+  // Every hand vertex: 0.6 to LeftArm2 (joint 4), 0.4 to LeftArm1 (joint 3).
+  tinygltf::Primitive& hand = primitive_of(m, motion::Part::LeftArm2);
+  const size_t n = m.accessors[static_cast<size_t>(hand.attributes["WEIGHTS_0"])].count;
+  for (size_t v = 0; v < n; ++v) {
+    unsigned char* j = element<unsigned char>(m, hand.attributes["JOINTS_0"], v);
+    float* w = element<float>(m, hand.attributes["WEIGHTS_0"], v);
+    j[0] = 4, j[1] = 3, w[0] = 0.6f, w[1] = 0.4f;
+  }
+  const gltf::ImportedBird bird = import_model(m);
+  const geometry::Skin& skin = *bird.model.skin;
+  const geometry::PartTransforms pose = pose_at(flight, 0.3);
+  std::vector<float> posed(3 * skin.mesh.positions.size());
+  std::vector<glm::vec3> normals(skin.mesh.positions.size());
+  geometry::pose_skin(skin, pose, posed.data(), normals.data());
+  size_t blended = 0;
+  double worst = 0, most_bend = 0;
+  for (size_t v = 0; v < skin.mesh.positions.size(); ++v) {
+    if (skin.weight[v][0] == 1.0f) continue;
+    ++blended;
+    ASSERT_EQ(skin.part[v][0], 4);
+    ASSERT_EQ(skin.part[v][1], 3);
+    EXPECT_NEAR(skin.weight[v][0], 0.6f, 1e-6);
+    const glm::dvec3 p(skin.mesh.positions[v]);
+    const glm::dvec3 by_hand = pose[4].apply(p - skin.pivot[4]);
+    const glm::dvec3 by_arm = pose[3].apply(p - skin.pivot[3]);
+    const glm::dvec3 got(posed[3 * v], posed[3 * v + 1], posed[3 * v + 2]);
+    worst = std::max(worst, glm::length(got - (0.6 * by_hand + 0.4 * by_arm)));
+    most_bend = std::max(most_bend, glm::length(by_hand - by_arm));
+  }
+  EXPECT_EQ(blended, n);
+  EXPECT_LT(worst, 1e-5);
+  // Mid-downstroke the hand is turned against the arm: away from the wrist
+  // the two rigid places of a hand vertex lie centimetres apart, and the
+  // blend is neither of them.
+  EXPECT_GT(most_bend, 0.01);
+}
+
+TEST(GltfSkin, MoreThanFourInfluencesKeepTheHeaviestFourRenormalised) {
+  const motion::Species& sp = *motion::find_species("pigeon");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  tinygltf::Model m = skinned_bird(sp, model, flight);
+  tinygltf::Primitive& hand = primitive_of(m, motion::Part::LeftArm2);
+  const size_t n = m.accessors[static_cast<size_t>(hand.attributes["WEIGHTS_0"])].count;
+  std::vector<float> weights1(4 * n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    unsigned char* j = element<unsigned char>(m, hand.attributes["JOINTS_0"], v);
+    float* w = element<float>(m, hand.attributes["WEIGHTS_0"], v);
+    j[0] = 4, j[1] = 3, j[2] = 0, j[3] = 1;
+    w[0] = 0.3f, w[1] = 0.2f, w[2] = 0.2f, w[3] = 0.1f;
+    weights1[4 * v] = 0.2f;  // a fifth, to joint 5 in the second set
+  }
+  // JOINTS_1 as unsigned bytes: reuse a copy of JOINTS_0's layout.
+  tinygltf::Accessor j1 = m.accessors[static_cast<size_t>(hand.attributes["JOINTS_0"])];
+  std::vector<unsigned char>& data = m.buffers[0].data;
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = 4 * n;
+  for (size_t v = 0; v < n; ++v) data.insert(data.end(), {5, 0, 0, 0});
+  m.bufferViews.push_back(view);
+  j1.bufferView = static_cast<int>(m.bufferViews.size() - 1);
+  j1.byteOffset = 0;
+  m.accessors.push_back(j1);
+  hand.attributes["JOINTS_1"] = static_cast<int>(m.accessors.size() - 1);
+  hand.attributes["WEIGHTS_1"] = add_vec4(m, weights1);
+  const gltf::ImportedBird bird = import_model(m);
+  const geometry::Skin& skin = *bird.model.skin;
+  size_t checked = 0;
+  for (size_t v = 0; v < skin.mesh.positions.size(); ++v) {
+    if (skin.weight[v][0] == 1.0f) continue;
+    ++checked;
+    // 0.3 LeftArm2, then 0.2 each of LeftArm1, Body, RightArm1 (ties: the
+    // lower part first); Head's 0.1 is dropped, the rest renormalised.
+    EXPECT_EQ(skin.part[v][0], 4);
+    EXPECT_EQ(skin.part[v][1], 0);
+    EXPECT_EQ(skin.part[v][2], 3);
+    EXPECT_EQ(skin.part[v][3], 5);
+    EXPECT_NEAR(skin.weight[v][0], 0.3 / 0.9, 1e-6);
+    EXPECT_NEAR(skin.weight[v][3], 0.2 / 0.9, 1e-6);
+  }
+  EXPECT_EQ(checked, n);
+}
+
+// `export --skinned`: across each joint the wing blends its two parts, ½
+// and ½ at the joint and rigid 15 % of the Arm1 length away.
+TEST(GltfSkin, TheSkinnedExportBlendsTheWingsAtShoulderAndWrist) {
+  const motion::Species& sp = *motion::find_species("gull");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  const gltf::ImportedBird bird = import_model(smooth_bird(sp, model, flight));
+  const geometry::Skin& skin = *bird.model.skin;
+  const double reach = 0.15 * sp.rig.arm1_length;
+  auto weight_of = [&](size_t v, int part) {
+    double w = 0;
+    for (int k = 0; k < geometry::kMaxInfluences; ++k)
+      if (skin.part[v][static_cast<size_t>(k)] == part) w += skin.weight[v][k];
+    return w;
+  };
+  double body_at_shoulder = 0, arm_at_wrist = 0, far_from_joints = 0;
+  size_t blended = 0;
+  for (size_t v = 0; v < skin.mesh.positions.size(); ++v) {
+    const glm::dvec3 p(skin.mesh.positions[v]);
+    float sum = 0;
+    int parts = 0;
+    for (int k = 0; k < geometry::kMaxInfluences; ++k) {
+      sum += skin.weight[v][k];
+      parts += skin.weight[v][k] > 0;
+    }
+    ASSERT_NEAR(sum, 1.0f, 1e-6f);
+    // Along the wing (x) from each joint: the blend runs across the span.
+    const double shoulder = std::abs(p.x - skin.pivot[3].x),
+                 wrist = std::abs(p.x - skin.pivot[4].x);
+    if (weight_of(v, 3) > 0 && shoulder < 0.2 * reach)
+      body_at_shoulder = std::max(body_at_shoulder, weight_of(v, 0));
+    if (weight_of(v, 4) > 0 && wrist < 0.2 * reach)
+      arm_at_wrist = std::max(arm_at_wrist, weight_of(v, 3));
+    if (parts > 1) ++blended;
+    if (parts > 1 && shoulder > 1.01 * reach && wrist > 1.01 * reach &&
+        std::abs(p.x - skin.pivot[5].x) > 1.01 * reach &&
+        std::abs(p.x - skin.pivot[6].x) > 1.01 * reach)
+      far_from_joints = std::max(far_from_joints, double(skin.weight[v][1]));
+  }
+  EXPECT_GT(blended, 0u);
+  EXPECT_GT(body_at_shoulder, 0.4);
+  EXPECT_LE(body_at_shoulder, 0.5);
+  EXPECT_GT(arm_at_wrist, 0.4);
+  EXPECT_LE(arm_at_wrist, 0.5);
+  EXPECT_EQ(far_from_joints, 0.0);
+}
+
+std::string import_error(const tinygltf::Model& m) {
+  try {
+    import_model(m);
+  } catch (const gltf::ImportError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(GltfSkin, BadSkinsAreOneLineErrors) {
+  const motion::Species& sp = *motion::find_species("pigeon");
+  const geometry::BirdModel model = geometry::build_bird(sp);
+  motion::Flight flight;
+  const tinygltf::Model good = skinned_bird(sp, model, flight);
+  auto with_weight = [&](float w0, float w1, unsigned char joint) {
+    tinygltf::Model m = good;
+    tinygltf::Primitive& hand = primitive_of(m, motion::Part::LeftArm2);
+    element<float>(m, hand.attributes["WEIGHTS_0"], 2)[0] = w0;
+    element<float>(m, hand.attributes["WEIGHTS_0"], 2)[1] = w1;
+    element<unsigned char>(m, hand.attributes["JOINTS_0"], 2)[0] = joint;
+    return import_error(m);
+  };
+  EXPECT_NE(with_weight(0.5f, 0, 4).find("vertex 2's weights sum to 0.5, not 1"), std::string::npos)
+      << with_weight(0.5f, 0, 4);
+  EXPECT_NE(with_weight(1.5f, -0.5f, 4).find("vertex 2 WEIGHTS_0[1] is -0.5; weights must be"),
+            std::string::npos)
+      << with_weight(1.5f, -0.5f, 4);
+  EXPECT_NE(with_weight(1, 0, 9).find("weighs joint 9; the skin has 7 joints"), std::string::npos)
+      << with_weight(1, 0, 9);
+  tinygltf::Model renamed = good;
+  for (tinygltf::Node& node : renamed.nodes)
+    if (node.name == "b.LeftArm2") node.name = "LWing";
+  EXPECT_NE(import_error(renamed).find("no node or joint named LeftArm2 (found: b, b.Body"),
+            std::string::npos)
+      << import_error(renamed);
+  tinygltf::Model lonely = good;
+  primitive_of(lonely, motion::Part::Head).attributes.erase("WEIGHTS_0");
+  EXPECT_NE(import_error(lonely).find("JOINTS_0 without WEIGHTS_0"), std::string::npos)
+      << import_error(lonely);
 }
 
 }  // namespace

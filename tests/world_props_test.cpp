@@ -9,7 +9,9 @@
 #include "geometry/bird_mesh.h"
 #include "geometry/prop_model.h"
 #include "motion/species.h"
+#include "render/renderer.h"
 #include "render/world.h"
+#include "scene/scene.h"
 
 using namespace wingbeat;
 
@@ -95,4 +97,37 @@ TEST(WorldProps, PropsAndBirdPartsKeepTheirIdentities) {
   ASSERT_TRUE(world.intersect(ray({6, 0, 0}, {0, 0, -1}), hit));
   EXPECT_EQ(hit.kind, render::SurfaceHit::Kind::Bird);
   EXPECT_EQ(hit.bird, 1);
+}
+
+// A prop is scenery the birds fly about: the auto-framed camera (fixed, no
+// position given) keeps it in view with the birds.
+TEST(WorldProps, AutoFramedCameraKeepsThePropsInView) {
+  const scene::SceneDesc sc = scene::parse_scene(R"(
+[clip]
+frames = 2
+[[bird]]
+position = [0, 3, 0]
+[[prop]]
+mesh = "square.glb"
+position = [40, 12, 0]
+scale = 10
+[camera]
+mode = "fixed"
+[render]
+resolution = [320, 180]
+)",
+                                                 "props.toml");
+  const auto model = std::make_shared<const geometry::PropModel>(square({0.5f, 0.5f, 0.5f}));
+  glm::dvec2 px;
+  auto in_view = [&](const render::Camera& cam, const glm::dvec3& p) {
+    return cam.project(p, 320, 180, px) && px.x >= 0 && px.x <= 320 && px.y >= 0 && px.y <= 180;
+  };
+  const glm::dvec3 far_corner(40, 17, 0);  // the square's top, 10 m wide at (40, 12, 0)
+  // Without the prop's model the camera frames the bird alone; with it, both.
+  const render::Camera alone = render::Renderer(sc).camera_for_frame(1);
+  EXPECT_FALSE(in_view(alone, far_corner));
+  const render::Camera both = render::Renderer(sc, {}, {}, {model}).camera_for_frame(1);
+  EXPECT_TRUE(in_view(both, far_corner)) << px.x << ", " << px.y;
+  EXPECT_TRUE(in_view(both, glm::dvec3(0, 3, 0)));
+  EXPECT_TRUE(in_view(both, glm::dvec3(35, 7, 0)));
 }

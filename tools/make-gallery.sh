@@ -58,3 +58,35 @@ run blender -b --factory-startup -noaudio --python-exit-code 1 -P tools/gallery/
   /tmp/wingbeat-gallery/pigeon_tower.glb 2.9166667 24 480 270 32 /tmp/wingbeat-gallery/pt_blender.png >/dev/null
 run oiiotool /tmp/wingbeat-gallery/pt.0071.png /tmp/wingbeat-gallery/pt_blender.png --mosaic 2x1 \
   -o $G/pigeon_tower_blender.png
+# A skinned bird made in Blender (tests/gltf/make_blender_skinned_bird.py: one
+# mesh, an armature named by the rig, smooth weights at shoulders and wrists)
+# flying in wingbeat at a downstroke (left), beside wingbeat's export of that
+# flight (the bird written back as a skin with the file's weights) rendered
+# by Blender's Cycles, whose armature deforms the mesh itself (right).
+run blender -b --factory-startup -noaudio --python-exit-code 1 -P tests/gltf/make_blender_skinned_bird.py -- \
+  /tmp/wingbeat-gallery/hawk.glb >/dev/null
+cat >/tmp/wingbeat-gallery/hawk.toml <<'TOML'
+[clip]
+fps = 24
+frames = 24
+[[bird]]
+name = "hawk"
+species = "pigeon"
+mesh = "hawk.glb"
+frequency = 4
+position = [0, 3, 0]
+heading = 30
+mode = "level"
+[camera]
+mode = "fixed"
+position = [1.6, 3.9, 2.2]
+look_at = [0, 3, 0]
+fov = 40
+TOML
+run $W render /tmp/wingbeat-gallery/hawk.toml --frames 3 --resolution 480x270 --spp 32 \
+  --out /tmp/wingbeat-gallery/hawk.####.png --quiet
+run $W export /tmp/wingbeat-gallery/hawk.toml -o /tmp/wingbeat-gallery/hawk_flight.glb
+run blender -b --factory-startup -noaudio --python-exit-code 1 -P tools/gallery/blender_render.py -- \
+  /tmp/wingbeat-gallery/hawk_flight.glb 0.0833333 24 480 270 32 /tmp/wingbeat-gallery/hawk_blender.png >/dev/null
+run oiiotool /tmp/wingbeat-gallery/hawk.0003.png /tmp/wingbeat-gallery/hawk_blender.png --mosaic 2x1 \
+  -o $G/blender_skinned_bird.png

@@ -1,11 +1,13 @@
 #include "app/scene_options.h"
 
+#include "app/mesh_hash.h"
 #include <unistd.h>
 
 #include <charconv>
 #include <cstdio>
 
 #include "app/cli_error.h"
+#include "app/mesh_hash.h"
 #include "app/scene_warnings.h"
 #include "frames/frame_pattern.h"
 #include "scene/scene.h"
@@ -126,6 +128,7 @@ scene::SceneDesc load_scene_or_throw(const std::string& path) {
     throw UsageError(e.what());
   }
   print_scene_warnings(scene);
+  hash_mesh_files(scene);
   return scene;
 }
 

@@ -32,9 +32,16 @@ struct Material {
   float roughness = 0.5f;
 };
 
+struct Skin;  // geometry/skin.h
+
 struct BirdModel {
   std::array<Mesh, motion::kPartCount> parts;
   std::array<Material, motion::kPartCount> materials;
+  // A skinned user bird: the renderer poses this one mesh by linear blend
+  // skinning instead of instancing `parts`, which then hold the same
+  // triangles, each on the part its corners weigh most (for framing, the
+  // export and the counts). Null for rigid birds.
+  std::shared_ptr<const Skin> skin;
 };
 
 // Deterministic: the same species always gives the same meshes, bit for bit.

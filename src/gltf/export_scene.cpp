@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/skin.h"
 #include "gltf/buffer_builder.h"
 
 namespace wingbeat::gltf {
@@ -270,6 +271,37 @@ size_t at(Part part) {
   return static_cast<size_t>(motion::index(part));
 }
 
+// The skinned form's weights for a vertex at `p` in `part`'s frame: the
+// wings bend at the shoulder and the wrist instead of breaking there. Within
+// kBlend of the Arm1 length on either side of a joint, the vertex follows
+// the joint's other part by a weight falling linearly from 1/2 at the joint
+// to 0 (so the two sides of a joint meet at half and half); elsewhere, and
+// on Body, Head and Tail, it is weighted 1.0 to its own part.
+constexpr double kBlend = 0.15;
+
+void smooth_weights(Part part, const glm::vec3& p, const motion::Rig& rig, unsigned char* joints,
+                    float* weights) {
+  const double arm1 = rig.arm1_length, reach = kBlend * arm1, x = std::abs(double(p.x));
+  auto share = [&](double from_joint) {
+    return static_cast<float>(0.5 * std::clamp(1 - from_joint / reach, 0.0, 1.0));
+  };
+  joints[0] = static_cast<unsigned char>(at(part));
+  weights[0] = 1.0f;
+  int n = 1;
+  auto add = [&](Part other, float w) {
+    if (w <= 0) return;
+    joints[n] = static_cast<unsigned char>(at(other));
+    weights[n++] = w;
+    weights[0] -= w;
+  };
+  if (part == Part::LeftArm1 || part == Part::RightArm1) {
+    add(Part::Body, share(x));
+    add(part == Part::LeftArm1 ? Part::LeftArm2 : Part::RightArm2, share(std::max(0.0, arm1 - x)));
+  } else if (part == Part::LeftArm2 || part == Part::RightArm2) {
+    add(motion::part_parent(part), share(x));
+  }
+}
+
 // One glTF model being filled: the scene's root nodes, the one animation
 // and its shared time accessor, the meshes already written per model key.
 class Exporter {
@@ -294,6 +326,11 @@ class Exporter {
   // The bird's skinned form: one mesh (a primitive per part) in the bind
   // pose, shared per model, and a skin over the part nodes.
   void add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints);
+  void add_part_primitives(tinygltf::Mesh& gm, const ExportBird& bird,
+                           const std::array<glm::dvec3, motion::kPartCount>& bind);
+  tinygltf::Primitive user_skin_primitive(const std::string& name, const geometry::Skin& skin);
+  void add_influences(tinygltf::Primitive& prim, const std::vector<unsigned char>& joints,
+                      const std::vector<float>& weights);
   struct SkinnedMesh {
     int mesh = -1, inverse_binds = -1;
   };
@@ -395,9 +432,12 @@ void Exporter::add_route(const ExportBird& bird) {
 void Exporter::add_bird(const ExportBird& bird) {
   PartMeshes none;
   none.fill(-1);
-  const auto nodes = add_rig_nodes(bird, desc_.skinned ? none : part_meshes(bird));
+  // A user's skinned bird is always written skinned: its rigid split would
+  // tear at the shoulders and wrists.
+  const bool skinned = desc_.skinned || bird.model->skin;
+  const auto nodes = add_rig_nodes(bird, skinned ? none : part_meshes(bird));
   animate_rig(bird, nodes);
-  if (desc_.skinned) add_skin(bird, nodes);
+  if (skinned) add_skin(bird, nodes);
   if (desc_.routes) add_route(bird);
 }
 
@@ -414,30 +454,19 @@ void Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kP
       if (part != Part::Body)
         bind[at(part)] =
             bind[at(motion::part_parent(part))] + bird.flight->desc.species.rig.pivot[at(part)];
-    tinygltf::Mesh gm;
-    gm.name = bird.flight->desc.species.name + ".skinned";
     std::vector<float> inverse;
     for (Part part : motion::kParts) {
       const size_t i = at(part);
       // Column-major 4×4: identity with translation −bind.
       inverse.insert(inverse.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(-bind[i].x),
                                      float(-bind[i].y), float(-bind[i].z), 1});
-      const geometry::Mesh& mesh = bird.model->parts[i];
-      if (!mesh_is_usable(mesh)) continue;
-      geometry::Mesh placed = mesh;
-      for (glm::vec3& v : placed.positions) v = glm::vec3(glm::dvec3(v) + bind[i]);
-      tinygltf::Primitive prim =
-          part_primitive(m_, buf_, gm.name + "." + std::string(motion::part_name(part)), placed,
-                         bird.model->materials[i]);
-      std::vector<unsigned char> j(placed.positions.size() * 4, 0);
-      for (size_t v = 0; v < placed.positions.size(); ++v) j[v * 4] = static_cast<unsigned char>(i);
-      prim.attributes["JOINTS_0"] = buf_.add_joints(j);
-      std::vector<float> w(placed.positions.size() * 4, 0.0f);
-      for (size_t v = 0; v < placed.positions.size(); ++v) w[v * 4] = 1.0f;
-      prim.attributes["WEIGHTS_0"] =
-          buf_.add_floats(w, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-      gm.primitives.push_back(std::move(prim));
     }
+    tinygltf::Mesh gm;
+    gm.name = bird.flight->desc.species.name + ".skinned";
+    if (bird.model->skin)
+      gm.primitives.push_back(user_skin_primitive(gm.name, *bird.model->skin));
+    else
+      add_part_primitives(gm, bird, bind);
     m_.meshes.push_back(std::move(gm));
     it->second.mesh = static_cast<int>(m_.meshes.size() - 1);
     it->second.inverse_binds = buf_.add_floats(inverse, TINYGLTF_TYPE_MAT4, 0, false);
@@ -454,6 +483,53 @@ void Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kP
   m_.nodes[static_cast<size_t>(n)].mesh = it->second.mesh;
   m_.nodes[static_cast<size_t>(n)].skin = static_cast<int>(m_.skins.size() - 1);
   scene_.nodes.push_back(n);
+}
+
+// JOINTS_0 (bytes) and WEIGHTS_0 (floats) of `n` vertices, four a vertex.
+void Exporter::add_influences(tinygltf::Primitive& prim, const std::vector<unsigned char>& joints,
+                              const std::vector<float>& weights) {
+  prim.attributes["JOINTS_0"] = buf_.add_joints(joints);
+  prim.attributes["WEIGHTS_0"] =
+      buf_.add_floats(weights, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+}
+
+// A procedural bird: a primitive per part, moved into the bind pose, its
+// vertices weighted by smooth_weights.
+void Exporter::add_part_primitives(tinygltf::Mesh& gm, const ExportBird& bird,
+                                   const std::array<glm::dvec3, motion::kPartCount>& bind) {
+  const motion::Rig& rig = bird.flight->desc.species.rig;
+  for (Part part : motion::kParts) {
+    const size_t i = at(part);
+    const geometry::Mesh& mesh = bird.model->parts[i];
+    if (!mesh_is_usable(mesh)) continue;
+    geometry::Mesh placed = mesh;
+    for (glm::vec3& v : placed.positions) v = glm::vec3(glm::dvec3(v) + bind[i]);
+    tinygltf::Primitive prim =
+        part_primitive(m_, buf_, gm.name + "." + std::string(motion::part_name(part)), placed,
+                       bird.model->materials[i]);
+    std::vector<unsigned char> j(placed.positions.size() * 4, 0);
+    std::vector<float> w(placed.positions.size() * 4, 0.0f);
+    for (size_t v = 0; v < placed.positions.size(); ++v)
+      smooth_weights(part, mesh.positions[v], rig, &j[v * 4], &w[v * 4]);
+    add_influences(prim, j, w);
+    gm.primitives.push_back(std::move(prim));
+  }
+}
+
+// A user's skinned bird: its own mesh (already in the bind pose: the bird's
+// frame at rest) and its own weights, as imported.
+tinygltf::Primitive Exporter::user_skin_primitive(const std::string& name,
+                                                  const geometry::Skin& skin) {
+  tinygltf::Primitive prim = part_primitive(m_, buf_, name, skin.mesh, skin.material);
+  std::vector<unsigned char> j;
+  std::vector<float> w;
+  for (size_t v = 0; v < skin.part.size(); ++v)
+    for (int k = 0; k < geometry::kMaxInfluences; ++k) {
+      j.push_back(skin.weight[v][k] > 0 ? skin.part[v][static_cast<size_t>(k)] : 0);
+      w.push_back(skin.weight[v][k]);
+    }
+  add_influences(prim, j, w);
+  return prim;
 }
 
 void Exporter::add_prop(const ExportProp& prop) {

@@ -169,4 +169,46 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int accessor,
   return out;
 }
 
+std::vector<glm::uvec4> read_joints(const tinygltf::Model& m, int accessor,
+                                    const std::string& what) {
+  const tinygltf::Accessor& a = accessor_at(m, accessor, what);
+  std::size_t bytes = 0;
+  if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) bytes = 1;
+  if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) bytes = 2;
+  if (bytes == 0) throw ImportError(what + ": expected UNSIGNED_BYTE or UNSIGNED_SHORT joints");
+  const Layout l = layout(m, accessor, what, TINYGLTF_TYPE_VEC4, bytes, 4);
+  std::vector<glm::uvec4> out(l.count);
+  for (std::size_t i = 0; i < l.count; ++i)
+    for (int c = 0; c < 4; ++c) {
+      const unsigned char* p = l.base + i * l.stride + static_cast<std::size_t>(c) * bytes;
+      out[i][c] = bytes == 1 ? p[0] : static_cast<unsigned>(p[0] | p[1] << 8);
+    }
+  return out;
+}
+
+std::vector<glm::vec4> read_weights(const tinygltf::Model& m, int accessor,
+                                    const std::string& what) {
+  const tinygltf::Accessor& a = accessor_at(m, accessor, what);
+  double scale = 1;
+  const std::size_t bytes = normalized_bytes(a, what, scale);
+  const Layout l = layout(m, accessor, what, TINYGLTF_TYPE_VEC4, bytes, 4);
+  std::vector<glm::vec4> out(l.count);
+  for (std::size_t i = 0; i < l.count; ++i)
+    for (int c = 0; c < 4; ++c)
+      out[i][c] = static_cast<float>(load_normalized(
+          l.base + i * l.stride + static_cast<std::size_t>(c) * bytes, bytes, scale));
+  return out;
+}
+
+std::vector<glm::dmat4> read_mat4(const tinygltf::Model& m, int accessor, const std::string& what) {
+  if (accessor_at(m, accessor, what).componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    throw ImportError(what + ": expected FLOAT components");
+  const Layout l = layout(m, accessor, what, TINYGLTF_TYPE_MAT4, 4, 16);
+  std::vector<glm::dmat4> out(l.count);
+  for (std::size_t i = 0; i < l.count; ++i)
+    for (int c = 0; c < 16; ++c)
+      out[i][c / 4][c % 4] = load_float(l.base + i * l.stride + static_cast<std::size_t>(c) * 4);
+  return out;
+}
+
 }  // namespace wingbeat::gltf

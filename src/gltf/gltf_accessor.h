@@ -6,8 +6,10 @@
 #include <tiny_gltf.h>
 
 #include <cstdint>
+#include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #include <string>
 #include <vector>
 
@@ -23,5 +25,15 @@ std::vector<glm::vec2> read_uv(const tinygltf::Model& m, int accessor, const std
 // Indices: SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT.
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int accessor,
                                         const std::string& what);
+
+// JOINTS_n: VEC4 UNSIGNED_BYTE or UNSIGNED_SHORT (glTF §3.7.3.3).
+std::vector<glm::uvec4> read_joints(const tinygltf::Model& m, int accessor,
+                                    const std::string& what);
+// WEIGHTS_n: VEC4, FLOAT or normalized UNSIGNED_BYTE/SHORT, as stored (the
+// caller checks them).
+std::vector<glm::vec4> read_weights(const tinygltf::Model& m, int accessor,
+                                    const std::string& what);
+// A skin's inverseBindMatrices: MAT4 FLOAT, column-major.
+std::vector<glm::dmat4> read_mat4(const tinygltf::Model& m, int accessor, const std::string& what);
 
 }  // namespace wingbeat::gltf

@@ -11,7 +11,8 @@ namespace {
 
 // --- tinygltf's file access, narrowed -------------------------------------
 struct FileAccess {
-  std::string base_dir;  // "" = no external files at all
+  std::string base_dir;                      // "" = no external files at all
+  std::vector<std::string>* read = nullptr;  // every external file read, when set
 };
 
 std::string keep_path(const std::string& path, void*) {
@@ -41,6 +42,7 @@ bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const st
     if (err) *err += "refused to read " + path + " (outside the model's folder)";
     return false;
   }
+  if (access.read) access.read->push_back(path);
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec || size > kMaxBirdFileBytes) {
@@ -124,10 +126,12 @@ std::string model_folder(const std::string& path) {
   return dir.empty() ? "." : dir;
 }
 
-tinygltf::Model parse_model(const unsigned char* data, std::size_t size,
-                            const std::string& base_dir) {
+namespace {
+
+tinygltf::Model parse_model_reading(const unsigned char* data, std::size_t size,
+                                    const std::string& base_dir, std::vector<std::string>* read) {
   if (size > kMaxBirdFileBytes) throw ImportError(too_big(size));
-  FileAccess access{base_dir};
+  FileAccess access{base_dir, read};
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&file_exists, &keep_path, &read_whole_file, &write_nothing, &access});
   tinygltf::Model model;
@@ -148,6 +152,29 @@ tinygltf::Model parse_model(const unsigned char* data, std::size_t size,
   }
   if (!ok) throw ImportError(first_line(err.empty() ? warn : err));
   return model;
+}
+
+}  // namespace
+
+tinygltf::Model parse_model(const unsigned char* data, std::size_t size,
+                            const std::string& base_dir) {
+  return parse_model_reading(data, size, base_dir, nullptr);
+}
+
+tinygltf::Model load_model(const std::string& path) {
+  const std::vector<unsigned char> bytes = read_model_bytes(path);
+  return parse_model(bytes.data(), bytes.size(), model_folder(path));
+}
+
+std::vector<std::string> model_files(const std::string& path) {
+  std::vector<std::string> files{path};
+  try {
+    const std::vector<unsigned char> bytes = read_model_bytes(path);
+    parse_model_reading(bytes.data(), bytes.size(), model_folder(path), &files);
+  } catch (const ImportError&) {
+    // The import says what is wrong; the file's own bytes are what there is.
+  }
+  return files;
 }
 
 }  // namespace wingbeat::gltf

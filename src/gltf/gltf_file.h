@@ -32,4 +32,12 @@ std::string model_folder(const std::string& path);
 tinygltf::Model parse_model(const unsigned char* data, std::size_t size,
                             const std::string& base_dir);
 
+// The file at `path` read (read_model_bytes) and parsed with its own
+// folder as the base of its relative URIs.
+tinygltf::Model load_model(const std::string& path);
+
+// The file and every external file it names that the reader loads (a
+// .gltf's buffers and images beside it): what its pixels depend on.
+std::vector<std::string> model_files(const std::string& path);
+
 }  // namespace wingbeat::gltf

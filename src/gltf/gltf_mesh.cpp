@@ -157,6 +157,20 @@ const std::set<std::string>& known_extensions() {
   return known;
 }
 
+void warn_unknown_extensions(const tinygltf::Model& m, std::vector<std::string>& warnings) {
+  for (const std::string& ext : m.extensionsUsed)
+    if (!known_extensions().count(ext)) warnings.push_back("extension " + ext + " is not read");
+}
+
+const tinygltf::Mesh* node_mesh(const tinygltf::Model& m, size_t node) {
+  const tinygltf::Node& n = m.nodes[node];
+  if (n.mesh < 0) return nullptr;
+  if (static_cast<size_t>(n.mesh) >= m.meshes.size())
+    throw ImportError("node '" + n.name + "' names mesh " + std::to_string(n.mesh) +
+                      ", which does not exist");
+  return &m.meshes[static_cast<size_t>(n.mesh)];
+}
+
 std::shared_ptr<const geometry::Texture> TextureCache::get(int index) {
   if (const auto it = done_.find(index); it != done_.end()) return it->second;
   const std::string what = "texture " + std::to_string(index);

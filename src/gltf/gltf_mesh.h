@@ -21,6 +21,10 @@ namespace wingbeat::gltf {
 
 // Extensions the reader knows how to use; any other is named in a warning.
 const std::set<std::string>& known_extensions();
+// A warning for each extension in extensionsUsed that is not known.
+void warn_unknown_extensions(const tinygltf::Model& m, std::vector<std::string>& warnings);
+// Node `node`'s mesh, checked to exist; null for a node without one.
+const tinygltf::Mesh* node_mesh(const tinygltf::Model& m, size_t node);
 
 // Where a primitive goes and what bounds its coordinates.
 struct PrimitivePlacement {

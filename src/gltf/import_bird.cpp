@@ -10,6 +10,7 @@
 
 #include "gltf/gltf_mesh.h"
 #include "gltf/gltf_nodes.h"
+#include "gltf/import_skin.h"
 
 namespace wingbeat::gltf {
 
@@ -122,14 +123,10 @@ void read_part_meshes(const tinygltf::Model& m, const Hierarchy& h, const PartNo
                       const Pivots& pivot_world, TextureCache& textures, ImportedBird& bird) {
   std::array<float, motion::kPartCount> roughness;
   roughness.fill(0.5f);
-  bool any_skin = false;
   for (size_t i = 0; i < m.nodes.size(); ++i) {
+    const tinygltf::Mesh* mesh = node_mesh(m, i);
+    if (!mesh) continue;
     const tinygltf::Node& n = m.nodes[i];
-    if (n.mesh < 0) continue;
-    if (static_cast<size_t>(n.mesh) >= m.meshes.size())
-      throw ImportError("node '" + n.name + "' names mesh " + std::to_string(n.mesh) +
-                        ", which does not exist");
-    if (n.skin >= 0) any_skin = true;
     const int part = owning_part(h, part_node, static_cast<int>(i));
     if (part < 0) {
       bird.warnings.push_back("mesh on node '" + n.name + "' is outside the rig; ignored");
@@ -138,16 +135,14 @@ void read_part_meshes(const tinygltf::Model& m, const Hierarchy& h, const PartNo
     const size_t p = static_cast<size_t>(part);
     const PrimitivePlacement place{h.world[i], pivot_world[p], kMaxBirdCoordinate,
                                    "a bird may span"};
-    const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(n.mesh)];
-    for (size_t k = 0; k < mesh.primitives.size(); ++k) {
-      const std::string what = "mesh '" + mesh.name + "' primitive " + std::to_string(k);
-      const PrimitiveLook look = add_primitive(m, mesh.primitives[k], what, place, textures,
+    for (size_t k = 0; k < mesh->primitives.size(); ++k) {
+      const std::string what = "mesh '" + mesh->name + "' primitive " + std::to_string(k);
+      const PrimitiveLook look = add_primitive(m, mesh->primitives[k], what, place, textures,
                                                bird.model.parts[p], bird.warnings);
       roughness[p] = look.roughness;
       keep_texture(look, what, bird.model.parts[p], bird.warnings);
     }
   }
-  if (any_skin) throw ImportError("skinned meshes are not read yet; give each part its own node");
   for (int p = 0; p < motion::kPartCount; ++p) {
     fill_missing_normals(bird.model.parts[static_cast<size_t>(p)]);
     bird.model.materials[static_cast<size_t>(p)].roughness = roughness[static_cast<size_t>(p)];
@@ -190,15 +185,20 @@ void fit_rig(const Pivots& pivot_world, ImportedBird& bird) {
 
 ImportedBird build(const tinygltf::Model& m, const ImageDecoder& decoder) {
   ImportedBird bird;
-  for (const std::string& ext : m.extensionsUsed)
-    if (!known_extensions().count(ext))
-      bird.warnings.push_back("extension " + ext + " is not read");
+  warn_unknown_extensions(m, bird.warnings);
   const Hierarchy h = walk(m);
   const PartNodes part_node = find_parts(m);
   check_parenting(m, h, part_node);
   const Pivots pivot_world = pivots(h, part_node);
   TextureCache textures(m, decoder);
-  read_part_meshes(m, h, part_node, pivot_world, textures, bird);
+  if (has_skin(m)) {
+    const SkinSource src{m, h, [&](int node) { return owning_part(h, part_node, node); },
+                         pivot_world, kMaxBirdCoordinate};
+    bird.model.skin = read_skin(src, textures, bird.warnings);
+    split_skin(*bird.model.skin, bird.model);
+  } else {
+    read_part_meshes(m, h, part_node, pivot_world, textures, bird);
+  }
   fit_rig(pivot_world, bird);
   return bird;
 }
@@ -211,8 +211,7 @@ ImportedBird import_bird_from_memory(const unsigned char* data, std::size_t size
 }
 
 ImportedBird import_bird(const std::string& path, const ImageDecoder& decoder) {
-  const std::vector<unsigned char> bytes = read_model_bytes(path);
-  return import_bird_from_memory(bytes.data(), bytes.size(), model_folder(path), decoder);
+  return build(load_model(path), decoder);
 }
 
 void rescale(ImportedBird& bird, double span_m) {
@@ -226,6 +225,12 @@ void rescale(ImportedBird& bird, double span_m) {
   bird.rig.body_length *= s;
   bird.rig.body_radius *= s;
   bird.span_m = span_m;
+  if (bird.model.skin) {
+    auto skin = std::make_shared<geometry::Skin>(*bird.model.skin);
+    for (glm::vec3& v : skin->mesh.positions) v = glm::vec3(glm::dvec3(v) * s);
+    for (glm::dvec3& p : skin->pivot) p *= s;
+    bird.model.skin = std::move(skin);
+  }
 }
 
 }  // namespace wingbeat::gltf

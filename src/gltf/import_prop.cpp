@@ -9,26 +9,21 @@ namespace {
 
 ImportedProp build(const tinygltf::Model& m, const ImageDecoder& decoder) {
   ImportedProp prop;
-  for (const std::string& ext : m.extensionsUsed)
-    if (!known_extensions().count(ext))
-      prop.warnings.push_back("extension " + ext + " is not read");
+  warn_unknown_extensions(m, prop.warnings);
   const Hierarchy h = walk(m);
   TextureCache textures(m, decoder);
   size_t triangles = 0;
   for (size_t i = 0; i < m.nodes.size(); ++i) {
+    const tinygltf::Mesh* mesh = node_mesh(m, i);
+    if (!mesh) continue;
     const tinygltf::Node& n = m.nodes[i];
-    if (n.mesh < 0) continue;
-    if (static_cast<size_t>(n.mesh) >= m.meshes.size())
-      throw ImportError("node '" + n.name + "' names mesh " + std::to_string(n.mesh) +
-                        ", which does not exist");
     if (n.skin >= 0) prop.warnings.push_back("node '" + n.name + "': skin ignored (rest pose)");
     const PrimitivePlacement place{h.world[i], glm::dvec3(0), kMaxPropCoordinate,
                                    "a prop may reach"};
-    const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(n.mesh)];
-    for (size_t k = 0; k < mesh.primitives.size(); ++k) {
+    for (size_t k = 0; k < mesh->primitives.size(); ++k) {
       geometry::PropPiece piece;
       const PrimitiveLook look = add_primitive(
-          m, mesh.primitives[k], "mesh '" + mesh.name + "' primitive " + std::to_string(k), place,
+          m, mesh->primitives[k], "mesh '" + mesh->name + "' primitive " + std::to_string(k), place,
           textures, piece.mesh, prop.warnings);
       if (piece.mesh.triangles.empty()) continue;
       fill_missing_normals(piece.mesh);
@@ -50,8 +45,7 @@ ImportedProp import_prop_from_memory(const unsigned char* data, std::size_t size
 }
 
 ImportedProp import_prop(const std::string& path, const ImageDecoder& decoder) {
-  const std::vector<unsigned char> bytes = read_model_bytes(path);
-  return import_prop_from_memory(bytes.data(), bytes.size(), model_folder(path), decoder);
+  return build(load_model(path), decoder);
 }
 
 }  // namespace wingbeat::gltf

@@ -44,7 +44,7 @@ void World::Impl::part_intersect(const RTCIntersectFunctionNArguments* args) {
   RTCIntersectContext* ctx = args->context;
   const unsigned outer = ctx->instID[0];
   ctx->instID[0] = inst;  // as an instance would push its ID
-  for (unsigned i = 0; i < n; ++i) {
+  for (unsigned i = 0; i < n && w.instances[inst].prototype >= 0; ++i) {
     if (args->valid[i] != -1) continue;
     RTCRayHit local;
     const Prototype& p = w.local_ray(inst, rays, n, i, local.ray);
@@ -70,7 +70,7 @@ void World::Impl::part_occluded(const RTCOccludedFunctionNArguments* args) {
   RTCIntersectContext* ctx = args->context;
   const unsigned outer = ctx->instID[0];
   ctx->instID[0] = inst;
-  for (unsigned i = 0; i < n; ++i) {
+  for (unsigned i = 0; i < n && w.instances[inst].prototype >= 0; ++i) {
     if (args->valid[i] != -1) continue;
     RTCRay local;
     const Prototype& p = w.local_ray(inst, args->ray, n, i, local);
@@ -93,7 +93,12 @@ void World::Impl::set_motion(unsigned inst, const PartSteps& steps) {
     rotation[base + s] = q;
     translation[base + s] = glm::vec3(r.translation);
   }
-  const Prototype& p = prototypes[instances[inst].prototype];
+  if (instances[inst].prototype < 0) {  // a skinned bird's part: drawn as a skin, not here
+    const glm::vec3& t = translation[base];
+    bounds[inst] = {t.x, t.y, t.z, 0, t.x, t.y, t.z, 0};
+    return;
+  }
+  const Prototype& p = prototypes[static_cast<size_t>(instances[inst].prototype)];
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (int s = 0; s < time_steps; ++s)
     for (int c = 0; c < 8; ++c) {

@@ -168,6 +168,8 @@ void World::Impl::resolve(unsigned geom, unsigned inst, unsigned prim, float u, 
     hit.kind = SurfaceHit::Kind::Bird;
     hit.bird = in.bird;
     hit.part = in.part;
+  } else if (geom >= skin_first_id && geom - skin_first_id < skinned.size()) {
+    resolve_skin(geom, prim, u, v, ray.time, ns, hit);  // a skinned bird (embree_skins.cpp)
   } else {
     const auto it = curves.find(geom);
     hit.kind = it != curves.end() ? it->second.kind : SurfaceHit::Kind::Route;
@@ -199,18 +201,21 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   rtcSetSceneBuildQuality(w.top, RTC_BUILD_QUALITY_LOW);
 
   // Prototypes are shared: birds of one species point at one model.
+  // A skinned model has no part prototypes: its birds are posed meshes
+  // (embree_skins.cpp), their part instances empty (prototype −1).
   std::map<const geometry::BirdModel*, int> first_prototype;
   for (const geometry::BirdModel* model : desc.birds) {
     if (first_prototype.count(model)) continue;
-    first_prototype[model] = static_cast<int>(w.prototypes.size());
+    first_prototype[model] = model->skin ? -1 : static_cast<int>(w.prototypes.size());
+    if (model->skin) continue;
     for (int part = 0; part < motion::kPartCount; ++part)
       w.prototypes.push_back(w.build_prototype(model->parts[part], model->materials[part]));
   }
   w.instances.resize(desc.birds.size() * motion::kPartCount);
   for (size_t b = 0; b < desc.birds.size(); ++b)
     for (int part = 0; part < motion::kPartCount; ++part) {
-      const int bird = static_cast<int>(b);
-      w.instances[part_primitive(bird, part)] = {bird, part, first_prototype[desc.birds[b]] + part};
+      const int bird = static_cast<int>(b), first = first_prototype[desc.birds[b]];
+      w.instances[part_primitive(bird, part)] = {bird, part, first < 0 ? -1 : first + part};
     }
   const size_t n = w.instances.size();
   const size_t steps = static_cast<size_t>(w.time_steps);
@@ -234,6 +239,7 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
     route_id += 3;
   }
   w.add_props(desc.props, route_id);
+  w.add_skins(desc.birds, route_id + 1);
   check(w.device, "creating the scene");
 }
 
@@ -257,6 +263,7 @@ void World::update(const std::vector<std::array<PartSteps, motion::kPartCount>>&
                           w.set_motion(static_cast<unsigned>(i), poses[in.bird][in.part]);
                         }
                       });
+    w.pose_skins(poses);
   });
   rtcCommitGeometry(w.parts);
   rtcCommitScene(w.top);

@@ -109,7 +109,24 @@ struct World::Impl {
   RTCScene props = nullptr;
   unsigned prop_first_id = 0;
 
+  // Skinned user birds (embree_skins.cpp): each bird one triangle geometry
+  // in the top level with a vertex buffer per shutter step (Embree's
+  // multi-time-step triangles, interpolated linearly in time), posed by
+  // linear blend skinning at every step of every frame. The rest mesh and
+  // the index buffer are the model's, shared by every bird that flies it;
+  // the posed vertices are each bird's own. Such a bird's parts stay in the
+  // user geometry as empty instances (prototype −1), so part indices hold.
+  struct SkinnedBird {
+    const geometry::Skin* skin = nullptr;
+    int bird = 0;
+    RTCGeometry geometry = nullptr;
+    std::vector<glm::vec3> normals;  // per step, per vertex: the posed normals
+  };
+  std::vector<SkinnedBird> skinned;  // index = geometry ID − skin_first_id
+  unsigned skin_first_id = 0;
+
   ~Impl() {
+    for (SkinnedBird& s : skinned) rtcReleaseGeometry(s.geometry);
     if (props) rtcReleaseScene(props);
     if (parts) rtcReleaseGeometry(parts);
     for (Prototype& p : prototypes) rtcReleaseScene(p.scene);
@@ -165,6 +182,14 @@ struct World::Impl {
   void add_props(const std::vector<PropPlacement>& placements, unsigned id);
   // A hit on a prop: shading normal (world), albedo and material.
   void resolve_prop(unsigned geom, unsigned prim, float u, float v, glm::vec3& ns,
+                    SurfaceHit& hit) const;
+
+  // One triangle geometry per skinned bird of `birds`, IDs from `first_id`.
+  void add_skins(const std::vector<const geometry::BirdModel*>& birds, unsigned first_id);
+  // Every skinned bird posed at every step (the frame's poses), committed.
+  void pose_skins(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses);
+  // A hit on a skinned bird: shading normal (world) at the ray's time, albedo.
+  void resolve_skin(unsigned geom, unsigned prim, float u, float v, float time, glm::vec3& ns,
                     SurfaceHit& hit) const;
 
   void resolve(unsigned geom, unsigned inst, unsigned prim, float u, float v, glm::vec3 ng,

@@ -13,6 +13,13 @@ Bounds framing_bounds(const scene::SceneDesc& scene) {
   return b;
 }
 
+void add_prop_bounds(Bounds& bounds, const std::vector<PropPlacement>& props) {
+  for (const PropPlacement& place : props)
+    for (const geometry::PropPiece& piece : place.model->pieces)
+      for (const glm::vec3& v : piece.mesh.positions)
+        bounds.add(glm::dvec3(place.to_world * glm::dvec4(glm::dvec3(v), 1.0)));
+}
+
 scene::CameraDesc fixed_camera_for(const scene::CameraDesc& desc, const Bounds& bounds,
                                    double aspect) {
   const Camera view = auto_frame(desc, bounds, aspect);

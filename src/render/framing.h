@@ -3,7 +3,10 @@
 // birds fly through with one fixed camera, instead of each its own.
 #pragma once
 
+#include <vector>
+
 #include "render/camera.h"
+#include "render/world.h"
 #include "scene/scene_desc.h"
 
 namespace wingbeat::render {
@@ -11,6 +14,10 @@ namespace wingbeat::render {
 // What the renderer's auto framing of this scene frames: every bird over the
 // clip, and the control polygon when it is drawn.
 Bounds framing_bounds(const scene::SceneDesc& scene);
+
+// Every placed prop's vertices in the world: scenery the birds fly about
+// (a tower to circle) is in the auto-framed view with them.
+void add_prop_bounds(Bounds& bounds, const std::vector<PropPlacement>& props);
 
 // The auto-framed view of `bounds`, written down as an explicit fixed camera
 // (position and look_at), with the field of view and up of `desc`.

@@ -6,6 +6,7 @@
 
 #include <chrono>
 
+#include "render/framing.h"
 #include "scene/prop_transform.h"
 
 namespace wingbeat::render {
@@ -68,6 +69,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
   world_ = std::make_unique<World>(wd);
   env_ = Environment::from(scene_);
   bounds_ = flight_bounds(flights_);
+  add_prop_bounds(bounds_, wd.props);
   // A drawn control polygon must fit in an auto-framed view too.
   if (scene_.render.draw_route && scene_.render.draw_control_points)
     for (const motion::Flight& f : flights_)

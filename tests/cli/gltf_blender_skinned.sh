@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# A skinned bird made in Blender (tests/gltf/make_blender_skinned_bird.py,
+# headless: one mesh, an armature with bones named by the rig, smooth weights
+# across shoulders and wrists) flies in a scene as `mesh = "hawk.glb"`:
+# - the render shows it flapping: the bird's silhouette (the EXR's ID pass)
+#   at frames half a beat apart overlaps by IoU < 0.85, frozen at one phase
+#   by > 0.93 (the edge pixels' sampling noise: 0.96); motion-blurred (3 shutter steps on Embree's multi-time-step
+#   triangles) the same bytes with 1 and 2 threads and no NaN;
+# - the export of that scene writes the bird as a skin with the file's own
+#   weights (vertices bound to two joints), validated with 0 errors and 0
+#   warnings, and Blender, importing that export and deforming the mesh
+#   with its own armature, renders the bird where wingbeat does: silhouette
+#   IoU >= 0.9 at an upstroke and a downstroke frame.
+# Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
+set -uo pipefail
+bin=$1 src=$2 scratch=$3
+source "$(dirname "$0")/lib/setup.sh"
+fresh_scratch "$scratch" out
+cd "$scratch" || exit 1
+need_tool blender
+need_tool node
+need_tool oiiotool
+blend() { timeout 600 blender -b --factory-startup -noaudio --python-exit-code 1 "$@"; }
+blend -P "$src/tests/gltf/make_blender_skinned_bird.py" -- "$scratch/hawk.glb" >make.log 2>&1 ||
+  fail "Blender could not make the skinned bird: $(tail -n 3 make.log)"
+
+# Flapping in place at 4 Hz, 24 fps, seen from above and ahead (the wings'
+# planform, foreshortened as they beat): frames 1 and 4 are half a beat apart.
+cat >hawk.toml <<'TOML'
+[clip]
+fps = 24
+frames = 24
+[[bird]]
+name = "hawk"
+species = "pigeon"
+mesh = "hawk.glb"
+frequency = 4
+position = [0, 3, 0]
+mode = "level"
+[camera]
+mode = "fixed"
+position = [0, 5, 1.6]
+look_at = [0, 3, 0]
+fov = 40
+[ground]
+kind = "none"
+[render]
+resolution = [320, 180]
+spp = 8
+shutter = 0
+TOML
+sed 's/^mode = "level"/mode = "level"\nfreeze_phase = 30/' hawk.toml >frozen.toml
+sed 's/^shutter = 0/shutter = 0.5\ntime_steps = 3/' hawk.toml >blurred.toml
+"$bin" render hawk.toml --frames 1,4 --out "$scratch/out/hawk.####.exr" --quiet 2>render.err ||
+  fail "render of the skinned bird failed: $(cat render.err)"
+[[ -s render.err ]] && fail "warnings for a clean Blender bird: $(cat render.err)"
+"$bin" render frozen.toml --frames 1,4 --out "$scratch/out/frozen.####.exr" --quiet ||
+  fail "render of the frozen bird failed"
+# A wingbeat silhouette: the ID pass as alpha (the bird's ID where a sample hit it).
+mask() { oiiotool "$1" --ch R=id,G=id,B=id,A=id -o "$2" || fail "oiiotool could not read $1"; }
+iou() { blend -P "$src/tests/gltf/silhouette_iou.py" -- "$@" 2>&1 | grep -E '^silhouette-iou|IoU|NaN|Error'; }
+for f in hawk.0001 hawk.0004 frozen.0001 frozen.0004; do mask out/$f.exr out/$f.mask.exr; done
+flap=$(iou out/hawk.0001.mask.exr out/hawk.0004.mask.exr) || fail "silhouette check failed: $flap"
+awk '{exit !($2 < 0.85)}' <<<"${flap#silhouette-iou: }" ||
+  fail "half a beat apart the silhouettes agree ($flap): the wings do not beat?"
+frozen=$(iou out/frozen.0001.mask.exr out/frozen.0004.mask.exr 0.93) || fail "frozen, the bird moves: $frozen"
+# (PNGs: an EXR's header carries the time it was written.)
+for t in 1 2; do
+  "$bin" render blurred.toml --frames 4 --threads $t --out "$scratch/out/blur$t.####.png" --quiet ||
+    fail "motion-blurred render with $t threads failed"
+done
+cmp -s out/blur1.0004.png out/blur2.0004.png || fail "1 and 2 threads give different bytes"
+"$bin" render blurred.toml --frames 4 --out "$scratch/out/blur1.####.exr" --quiet ||
+  fail "motion-blurred EXR render failed"
+oiiotool --stats out/blur1.0004.exr | grep NanCount | grep -qvE 'NanCount:( 0)+ *$' &&
+  fail "NaN in the blurred frame: $(oiiotool --stats out/blur1.0004.exr | grep NanCount)"
+mask out/blur1.0004.exr out/blur.mask.exr
+blur=$(iou out/hawk.0004.mask.exr out/blur.mask.exr 0.8) || fail "the blurred bird is elsewhere: $blur"
+
+"$bin" export hawk.toml -o flight.glb || fail "export of the skinned bird's flight failed"
+node "$src/tools/node/validate-gltf.mjs" flight.glb >validate.txt 2>&1 || fail "validator: $(cat validate.txt)"
+grep -q ': 0 errors, 0 warnings' validate.txt || fail "validator: $(cat validate.txt)"
+blended=$(python3 - flight.glb <<'PY'
+import json, struct, sys
+b = open(sys.argv[1], "rb").read()
+n = struct.unpack_from("<I", b, 12)[0]
+d = json.loads(b[20:20 + n])
+binary = b[20 + n + 8:]
+assert len(d["skins"]) == 1 and len(d["skins"][0]["joints"]) == 7, d["skins"]
+prim = d["meshes"][[x for x in d["nodes"] if "skin" in x][0]["mesh"]]["primitives"][0]
+acc = d["accessors"][prim["attributes"]["WEIGHTS_0"]]
+view = d["bufferViews"][acc["bufferView"]]
+w = struct.unpack_from("<%df" % (4 * acc["count"]), binary, view.get("byteOffset", 0) + acc.get("byteOffset", 0))
+two = sum(1 for i in range(acc["count"]) if w[4 * i + 1] > 0.01)
+assert two > 0, "no vertex is bound to two joints"
+print(two, "of", acc["count"])
+PY
+) || fail "the export does not carry the file's smooth weights: $blended"
+report="flapping: $flap; frozen: $frozen; blurred vs sharp: $blur; export: $blended vertices on two joints"
+# Blender's silhouette is its film's alpha above 0.01, as wingbeat's is any
+# sample's hit: both count a pixel the wing crosses at all.
+for frame in 1 4; do
+  time=$(awk -v f=$frame 'BEGIN { printf "%.7f", (f - 1) / 24 }')
+  blend -P "$src/tools/gallery/blender_render.py" -- flight.glb "$time" 24 320 180 16 \
+    "$scratch/out/blender.$frame.png" alpha >blender.$frame.log 2>&1 ||
+    fail "Blender could not render the export: $(tail -n 3 blender.$frame.log)"
+  agree=$(iou "out/hawk.000$frame.mask.exr" "out/blender.$frame.png" 0.9 0.5 0.01) ||
+    fail "frame $frame: Blender deforms the bird elsewhere than wingbeat: $agree"
+  report+="; frame $frame wingbeat vs Blender's armature: $agree"
+done
+finish gltf_blender_skinned "$report"
