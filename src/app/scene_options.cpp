@@ -1,6 +1,5 @@
 #include "app/scene_options.h"
 
-#include "app/mesh_hash.h"
 #include <unistd.h>
 
 #include <charconv>
