@@ -79,9 +79,11 @@ heading = 30
 mode = "level"
 [camera]
 mode = "fixed"
-position = [1.6, 3.9, 2.2]
-look_at = [0, 3, 0]
+position = [1.0, 3.55, 1.5]
+look_at = [0, 3.05, 0]
 fov = 40
+[render]
+shutter = 0   # Blender's render of the export is not motion-blurred
 TOML
 run $W render /tmp/wingbeat-gallery/hawk.toml --frames 3 --resolution 480x270 --spp 32 \
   --out /tmp/wingbeat-gallery/hawk.####.png --quiet

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `wingbeat export --skinned`: one skinned mesh per bird, the rig's part nodes
-# its joints, each vertex weighted 1.0 to its part. The Khronos validator
+# its joints, the wings weighted smoothly across shoulder and wrist (the
+# rest 1.0 to its part; docs/gltf.md). The Khronos validator
 # reports 0 errors and 0 warnings; Blender imports it headless as armatures
 # and, at 5 frames of two scenes, every joint's world position and rotation
 # match `wingbeat motion --parts` within 1e-4 m and 0.05°

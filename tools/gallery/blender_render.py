@@ -68,7 +68,8 @@ scene.render.resolution_percentage = 100
 # Plain sRGB out, as wingbeat writes PNGs (Blender's default Filmic greys the sky).
 scene.view_settings.view_transform = "Standard"
 scene.render.image_settings.file_format = "PNG"
-scene.render.image_settings.color_mode = "RGBA" if alpha else "RGB"
+if alpha:
+    scene.render.image_settings.color_mode = "RGBA"
 scene.render.filepath = out
 bpy.ops.render.render(write_still=True)
 print("rendered", out)
