@@ -503,6 +503,19 @@ tinygltf::Model skinned_bird(const motion::Species& species, const geometry::Bir
   return m;
 }
 
+// Every LeftArm2 vertex's JOINTS_0 and WEIGHTS_0 set; returns their count.
+size_t set_hand_influences(tinygltf::Model& m, const glm::uvec4& joints, const glm::vec4& weights) {
+  tinygltf::Primitive& hand = primitive_of(m, motion::Part::LeftArm2);
+  const size_t n = m.accessors[static_cast<size_t>(hand.attributes["WEIGHTS_0"])].count;
+  for (size_t v = 0; v < n; ++v)
+    for (int k = 0; k < 4; ++k) {
+      element<unsigned char>(m, hand.attributes["JOINTS_0"], v)[k] =
+          static_cast<unsigned char>(joints[k]);
+      element<float>(m, hand.attributes["WEIGHTS_0"], v)[k] = weights[k];
+    }
+  return n;
+}
+
 geometry::PartTransforms pose_at(const motion::Flight& f, double t) {
   const motion::Pose p = motion::pose(f, t);
   geometry::PartTransforms out;
@@ -549,13 +562,7 @@ TEST(GltfSkin, WristVerticesMoveByABlendOfTheTwoJointsTransforms) {
   motion::Flight flight;
   tinygltf::Model m = skinned_bird(sp, model, flight);
   // Every hand vertex: 0.6 to LeftArm2 (joint 4), 0.4 to LeftArm1 (joint 3).
-  tinygltf::Primitive& hand = primitive_of(m, motion::Part::LeftArm2);
-  const size_t n = m.accessors[static_cast<size_t>(hand.attributes["WEIGHTS_0"])].count;
-  for (size_t v = 0; v < n; ++v) {
-    unsigned char* j = element<unsigned char>(m, hand.attributes["JOINTS_0"], v);
-    float* w = element<float>(m, hand.attributes["WEIGHTS_0"], v);
-    j[0] = 4, j[1] = 3, w[0] = 0.6f, w[1] = 0.4f;
-  }
+  const size_t n = set_hand_influences(m, {4, 3, 0, 0}, {0.6f, 0.4f, 0, 0});
   const gltf::ImportedBird bird = import_model(m);
   const geometry::Skin& skin = *bird.model.skin;
   const geometry::PartTransforms pose = pose_at(flight, 0.3);
@@ -590,16 +597,10 @@ TEST(GltfSkin, MoreThanFourInfluencesKeepTheHeaviestFourRenormalised) {
   const geometry::BirdModel model = geometry::build_bird(sp);
   motion::Flight flight;
   tinygltf::Model m = skinned_bird(sp, model, flight);
+  const size_t n = set_hand_influences(m, {4, 3, 0, 1}, {0.3f, 0.2f, 0.2f, 0.1f});
   tinygltf::Primitive& hand = primitive_of(m, motion::Part::LeftArm2);
-  const size_t n = m.accessors[static_cast<size_t>(hand.attributes["WEIGHTS_0"])].count;
   std::vector<float> weights1(4 * n, 0);
-  for (size_t v = 0; v < n; ++v) {
-    unsigned char* j = element<unsigned char>(m, hand.attributes["JOINTS_0"], v);
-    float* w = element<float>(m, hand.attributes["WEIGHTS_0"], v);
-    j[0] = 4, j[1] = 3, j[2] = 0, j[3] = 1;
-    w[0] = 0.3f, w[1] = 0.2f, w[2] = 0.2f, w[3] = 0.1f;
-    weights1[4 * v] = 0.2f;  // a fifth, to joint 5 in the second set
-  }
+  for (size_t v = 0; v < n; ++v) weights1[4 * v] = 0.2f;  // a fifth, to joint 5 in the second set
   // JOINTS_1 as unsigned bytes: reuse a copy of JOINTS_0's layout.
   tinygltf::Accessor j1 = m.accessors[static_cast<size_t>(hand.attributes["JOINTS_0"])];
   std::vector<unsigned char>& data = m.buffers[0].data;

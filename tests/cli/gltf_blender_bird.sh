@@ -15,32 +15,10 @@ timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \
   -P "$src/tests/gltf/make_blender_bird.py" -- "$scratch/kite.glb" >make.log 2>&1 ||
   fail "Blender could not make the bird: $(tail -n 3 make.log)"
 
-# Flapping in place at 4 Hz, 24 fps, facing a fixed camera: frames 1 and 4
-# are half a beat apart. Frozen at one phase, the same two frames match, so
-# what differs is the wing beat.
-cat >kite.toml <<'TOML'
-[clip]
-fps = 24
-frames = 24
-[[bird]]
-name = "kite"
-species = "pigeon"
-mesh = "kite.glb"
-frequency = 4
-position = [0, 3, 0]
-mode = "level"
-[camera]
-mode = "fixed"
-position = [0, 3.4, 3]
-look_at = [0, 3, 0]
-fov = 40
-[ground]
-kind = "none"   # only the bird's own pixels carry sampling noise
-[render]
-resolution = [320, 180]
-spp = 4
-shutter = 0
-TOML
+# Flapping in place, facing a fixed camera: frames 1 and 4 are half a beat
+# apart. Frozen at one phase, the same two frames match, so what differs is
+# the wing beat.
+write_flapping_scene kite.toml kite "0, 3.4, 3" 4
 sed 's/^mode = "level"/mode = "level"\nfreeze_phase = 30/' kite.toml >frozen.toml
 "$bin" render kite.toml --frames 1,4 --out "$scratch/out/kite.####.png" --quiet 2>render.err ||
   fail "render of the Blender bird failed: $(cat render.err)"

@@ -24,31 +24,9 @@ blend() { timeout 600 blender -b --factory-startup -noaudio --python-exit-code 1
 blend -P "$src/tests/gltf/make_blender_skinned_bird.py" -- "$scratch/hawk.glb" >make.log 2>&1 ||
   fail "Blender could not make the skinned bird: $(tail -n 3 make.log)"
 
-# Flapping in place at 4 Hz, 24 fps, seen from above and ahead (the wings'
-# planform, foreshortened as they beat): frames 1 and 4 are half a beat apart.
-cat >hawk.toml <<'TOML'
-[clip]
-fps = 24
-frames = 24
-[[bird]]
-name = "hawk"
-species = "pigeon"
-mesh = "hawk.glb"
-frequency = 4
-position = [0, 3, 0]
-mode = "level"
-[camera]
-mode = "fixed"
-position = [0, 5, 1.6]
-look_at = [0, 3, 0]
-fov = 40
-[ground]
-kind = "none"
-[render]
-resolution = [320, 180]
-spp = 8
-shutter = 0
-TOML
+# Flapping in place, seen from above and ahead (the wings' planform,
+# foreshortened as they beat): frames 1 and 4 are half a beat apart.
+write_flapping_scene hawk.toml hawk "0, 5, 1.6" 8
 sed 's/^mode = "level"/mode = "level"\nfreeze_phase = 30/' hawk.toml >frozen.toml
 sed 's/^shutter = 0/shutter = 0.5\ntime_steps = 3/' hawk.toml >blurred.toml
 "$bin" render hawk.toml --frames 1,4 --out "$scratch/out/hawk.####.exr" --quiet 2>render.err ||

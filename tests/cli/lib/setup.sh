@@ -32,6 +32,37 @@ write_clip_scene() {
   } >"$file"
 }
 
+# write_flapping_scene FILE NAME CAMERA_POSITION SPP: the user's bird NAME
+# (mesh NAME.glb, a pigeon's flight) flapping in place at 4 Hz at [0, 3, 0],
+# 24 fps, so frames 1 and 4 are half a beat apart; a fixed camera at
+# CAMERA_POSITION looking at it; no ground (only the bird's pixels carry
+# sampling noise), 320×180, no motion blur. The Blender bird tests use it.
+write_flapping_scene() {
+  cat >"$1" <<TOML
+[clip]
+fps = 24
+frames = 24
+[[bird]]
+name = "$2"
+species = "pigeon"
+mesh = "$2.glb"
+frequency = 4
+position = [0, 3, 0]
+mode = "level"
+[camera]
+mode = "fixed"
+position = [$3]
+look_at = [0, 3, 0]
+fov = 40
+[ground]
+kind = "none"
+[render]
+resolution = [320, 180]
+spp = $4
+shutter = 0
+TOML
+}
+
 # start_cluster DIR CPUS: this machine's one-node Slurm (tools/slurm/cluster.sh)
 # in DIR, stopped on exit and on INT/TERM/HUP; its environment exported here.
 start_cluster() {
