@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "app/cli_error.h"
+#include "app/mesh_hash.h"
 #include "app/scene_warnings.h"
 #include "frames/frame_pattern.h"
 #include "scene/scene.h"
@@ -126,6 +127,7 @@ scene::SceneDesc load_scene_or_throw(const std::string& path) {
     throw UsageError(e.what());
   }
   print_scene_warnings(scene);
+  hash_mesh_files(scene);
   return scene;
 }
 
