@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "record_table.h"
+#include "motion_checks.h"
 
 using namespace wingbeat::testing;
 namespace fs = std::filesystem;
@@ -135,24 +135,12 @@ TEST(Limits, ATurnTooTightIsFlownClampedWarnedOnceAndMarked) {
   const fs::path csv = dir / "tight.csv";
   const CommandRun r = run_wingbeat("motion " + scene.string() + " --csv " + csv.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string needle = "bird \"tight\": its turn in route segment 2 of 3";
-  const std::size_t at = r.output.find(needle);
-  ASSERT_NE(at, std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find(needle, at + 1), std::string::npos) << "warned twice: " << r.output;
   double from = 0, to = 0;
-  ASSERT_EQ(std::sscanf(r.output.c_str() + r.output.find(" from ", at), " from %lf s to %lf s",
-                        &from, &to),
-            2)
-      << r.output;
+  ASSERT_TRUE(warned_once(r.output, "bird \"tight\": its turn in route segment 2 of 3", from, to));
   const RecordTable rec = parse_record(read_text(csv));
-  int marked = 0;
-  for (std::size_t i = 0; i < rec.rows.size(); ++i) {
-    const double t = rec.num(i, "time_s");
-    const bool inside = t >= from - 0.005 && t <= to + 0.005;  // the warning's 2 decimals
-    EXPECT_EQ(rec.num(i, "limited") == 1, inside) << "t = " << t;
-    EXPECT_LE(std::abs(rec.num(i, "bank_deg")), 50.0 + 1e-9) << "t = " << t;
-    marked += rec.num(i, "limited") == 1;
-  }
+  const int marked = expect_limited_exactly(rec, from, to);
+  for (std::size_t i = 0; i < rec.rows.size(); ++i)
+    EXPECT_LE(std::abs(rec.num(i, "bank_deg")), 50.0 + 1e-9) << "row " << i;
   std::printf("limited from %.2f s to %.2f s: %d of %zu frames\n", from, to, marked,
               rec.rows.size());
   EXPECT_GT(marked, 5);
@@ -190,24 +178,6 @@ bool in_glide_pose(const RecordTable& rec, std::size_t i) {
          std::abs(rec.num(i, "arm2_flap_deg")) <= 1.0 &&
          std::abs(rec.num(i, "arm1_sweep_deg") - arm1_sweep) <= 1.0 &&
          std::abs(rec.num(i, "arm2_sweep_deg") - arm2_sweep) <= 1.0;
-}
-
-// The rows of one bird.
-std::vector<std::size_t> rows_of(const RecordTable& rec, const std::string& bird) {
-  std::vector<std::size_t> rows;
-  for (std::size_t i = 0; i < rec.rows.size(); ++i)
-    if (rec.text(i, "bird") == bird) rows.push_back(i);
-  return rows;
-}
-
-// A joint's span direction from its flap and sweep (spec §3: q_sweep·q_flap
-// turns +X to (cos f cos s, sin f, cos f sin s)); the angle between two.
-double joint_change_deg(double f0, double s0, double f1, double s1) {
-  f0 *= kDeg, s0 *= kDeg, f1 *= kDeg, s1 *= kDeg;
-  const double dot = std::cos(f0) * std::cos(s0) * std::cos(f1) * std::cos(s1) +
-                     std::sin(f0) * std::sin(f1) +
-                     std::cos(f0) * std::sin(s0) * std::cos(f1) * std::sin(s1);
-  return std::acos(std::clamp(dot, -1.0, 1.0)) / kDeg;
 }
 
 }  // namespace
@@ -263,18 +233,9 @@ TEST(FlapGlide, SwitchingMovesNoJointFasterThanFlapping) {
   std::string text = read_text(glide);
   text.insert(text.find("route"), "flight_style = \"flap\"\n");
   write_text(flap, text);
-  const auto largest = [](const RecordTable& rec, int joint) {
-    const std::string f = joint == 1 ? "arm1_flap_deg" : "arm2_flap_deg";
-    const std::string s = joint == 1 ? "arm1_sweep_deg" : "arm2_sweep_deg";
-    double most = 0;
-    for (std::size_t i = 1; i < rec.rows.size(); ++i)
-      most = std::max(most, joint_change_deg(rec.num(i - 1, f), rec.num(i - 1, s), rec.num(i, f),
-                                             rec.num(i, s)));
-    return most;
-  };
   const RecordTable gliding = motion_record(glide, dir), flapping = motion_record(flap, dir);
   for (int joint : {1, 2}) {
-    const double g = largest(gliding, joint), f = largest(flapping, joint);
+    const double g = largest_joint_step(gliding, joint), f = largest_joint_step(flapping, joint);
     std::printf("arm%d: largest step %.2f deg flap-gliding, %.2f deg flapping\n", joint, g, f);
     EXPECT_LE(g, f) << "arm" << joint;
   }

@@ -12,11 +12,11 @@
 #include "app/cli_error.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
+#include "app/user_birds.h"
 #include "figure/plot.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/write_error.h"
-#include "app/user_birds.h"
 #include "motion/part_record.h"
 #include "motion/record.h"
 #include "util/angles.h"
@@ -31,7 +31,7 @@ struct MotionArgs {
   std::string csv;
   std::string plot;
   std::string parts;  // every part's world transform per frame
-  std::string bird;  // name or index for the plot
+  std::string bird;   // name or index for the plot
   std::optional<std::string> frames;
   std::optional<int> threads;
 };
@@ -77,14 +77,19 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
             std::string(motion::model_name(f.model())) + " model)";
   const double duration = sc.clip.duration();
   const int n = std::clamp(static_cast<int>(duration * 240), 200, 20000);
-  image::PlotPanel arm1{"inner wing (arm1)", "degrees", {}}, arm2{"hand wing (arm2)", "degrees", {}},
-      body{"body attitude", "degrees", {}};
+  image::PlotPanel arm1{"inner wing (arm1)", "degrees", {}},
+      arm2{"hand wing (arm2)", "degrees", {}}, body{"body attitude", "degrees", {}};
   arm1.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
   arm2.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
   body.series = {{"bank", {0.55f, 0.2f, 0.7f}, {}}, {"climb", {0.1f, 0.6f, 0.3f}, {}}};
-  std::string current;
   for (int i = 0; i < n; ++i) {
     const double t = duration * i / (n - 1);
+    // A new band where the name changes (modes, styles).
+    const auto extend = [&](std::vector<image::ModeSpan>& spans, const std::string& name) {
+      if (!spans.empty() && spans.back().mode == name) return;
+      if (!spans.empty()) spans.back().t1 = t;
+      spans.push_back({t, duration, name});
+    };
     const motion::BirdState s = motion::pose(f, t).state;
     d.time_s.push_back(t);
     arm1.series[0].values.push_back(s.left_wing.arm1_flap * kDeg);
@@ -95,11 +100,8 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
     body.series[1].values.push_back(s.climb * kDeg);
     std::string mode(motion::mode_name(s.mode));
     if (s.from_mode) mode = std::string(motion::mode_name(*s.from_mode)) + "→" + mode;
-    if (mode != current) {
-      if (!d.modes.empty()) d.modes.back().t1 = t;
-      d.modes.push_back({t, duration, mode});
-      current = mode;
-    }
+    extend(d.modes, mode);
+    extend(d.styles, std::string(motion::style_name(s.style)));
   }
   d.panels = {arm1, arm2, body};
   return d;
@@ -161,7 +163,8 @@ std::function<int()> add_motion_command(CLI::App& app) {
   auto args = std::make_shared<MotionArgs>();
   CLI::App* cmd = app.add_subcommand("motion", "write the per-frame motion record and plot");
   cmd->add_option("scene", args->scene, "scene file (TOML)")->required();
-  cmd->add_option("--csv", args->csv, "per-frame record (spec §10 columns); stdout without --csv/--plot");
+  cmd->add_option("--csv", args->csv,
+                  "per-frame record (spec §10 columns); stdout without --csv/--plot");
   cmd->add_option("--parts", args->parts, "every rig part's world transform per frame (CSV)");
   cmd->add_option("--plot", args->plot, "function curves of one bird as PNG");
   cmd->add_option("--bird", args->bird, "the bird to plot, by name or index (default the first)");

@@ -56,13 +56,36 @@ std::string overrun_line(const scene::SceneDesc& sc, std::size_t b, const motion
          "; set clip.duration or the bird's speed to keep it on the route";
 }
 
+// A limit the route asks past (docs/motion-beyond.md, "Limits"): what it
+// asks at its peak, the species' limit, and what the bird flies instead.
+std::string limit_line(const scene::SceneDesc& sc, std::size_t b, const motion::Flight& f,
+                       const std::string& asks, double peak_s, double limit_rad,
+                       const std::string& flown, double from_s, double to_s,
+                       const std::string& hint) {
+  return where(sc, b) + asks + " at " + seconds(peak_s) + ", more than the " + f.desc.species.name +
+         "'s limit of " + fixed(limit_rad * kDeg, 0) + "°; " + flown + " from " + seconds(from_s) +
+         " to " + seconds(to_s) + " (" + hint + ")";
+}
+
 std::string bank_line(const scene::SceneDesc& sc, std::size_t b, const motion::Flight& f,
                       const motion::BankShortfall& s) {
-  return where(sc, b) + "its turn in " + segment_text(f, s.segment) + " needs a " +
-         fixed(s.needed_rad * kDeg, 0) + "° bank at " + seconds(s.peak_s) + ", more than the " +
-         f.desc.species.name + "'s limit of " + fixed(s.limit_rad * kDeg, 0) +
-         "°; it banks only that much from " + seconds(s.from_s) + " to " + seconds(s.to_s) +
-         " (a wider turn or a lower speed needs less)";
+  const double speed = f.hot.speed_mps;
+  return limit_line(sc, b, f,
+                    "its turn in " + segment_text(f, s.segment) + " needs a " +
+                        fixed(s.needed_rad * kDeg, 0) + "° bank",
+                    s.peak_s, s.limit_rad, "it banks only that much", s.from_s, s.to_s,
+                    "its tightest turn at " + fixed(speed, 1) + " m/s is " +
+                        fixed(motion::tightest_turn_m(f.desc.species, speed), 1) +
+                        " m in radius; a wider turn or a lower speed needs less");
+}
+
+std::string climb_line(const scene::SceneDesc& sc, std::size_t b, const motion::Flight& f,
+                       const motion::ClimbExcess& c) {
+  return limit_line(sc, b, f,
+                    "its route in " + segment_text(f, c.segment) + " climbs at " +
+                        fixed(c.climb_rad * kDeg, 0) + "°",
+                    c.peak_s, c.limit_rad, "its body climbs only that steeply", c.from_s, c.to_s,
+                    "the route is flown on; a longer climb needs less");
 }
 
 std::string ground_line(const scene::SceneDesc& sc, std::size_t b, const motion::Flight& f,
@@ -160,6 +183,7 @@ std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
   Kind overrun{"more birds leave their routes before the clip ends", {}, 0};
   Kind bank{"more birds need more bank than their species has", {}, 0};
   Kind ground{"more birds fly under the ground", {}, 0};
+  Kind climb{"more birds climb more steeply than their species can", {}, 0};
   const bool has_ground = sc.ground.kind != scene::GroundDesc::Kind::None;
   for (std::size_t first = 0, end = 0; first < sc.birds.size(); first = end) {
     end = flock_end(sc, first);
@@ -171,12 +195,13 @@ std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
     const motion::Flight f = motion::plan(sc.birds[first], sc.clip);
     if (const auto o = motion::route_overrun(f)) overrun.add(overrun_line(sc, first, *o));
     if (const auto s = motion::bank_shortfall(f)) bank.add(bank_line(sc, first, f, *s));
+    if (const auto c = motion::climb_excess(f)) climb.add(climb_line(sc, first, f, *c));
     if (has_ground)
       if (const auto g = motion::below_ground(f, sc.ground.height))
         ground.add(ground_line(sc, first, f, *g));
   }
   std::vector<std::string> out;
-  for (const Kind* k : {&overrun, &bank, &ground}) {
+  for (const Kind* k : {&overrun, &bank, &climb, &ground}) {
     out.insert(out.end(), k->lines.begin(), k->lines.end());
     if (k->more > 0)
       out.push_back(sc.path + ": warning: " + std::to_string(k->more) + " " + k->what +

@@ -32,6 +32,7 @@ constexpr Rgb kTitleInk = {0.10f, 0.10f, 0.12f}, kLabelInk = {0.22f, 0.22f, 0.25
 struct PanelLayout {
   int header_baseline = 0;
   Rect area;              // shaded plot area: mode band on top of the data
+  Rect styles;            // the style band under the modes' (empty without styles)
   Rect data;              // where the curves are drawn
   double lo = 0, hi = 1;  // degrees at data.y1 and data.y0
   AxisTicks ticks;
@@ -48,8 +49,9 @@ void check(const PlotData& data, const PlotSize& size) {
                         std::to_string(s.values.size()) + " values for " +
                         std::to_string(data.time_s.size()) + " time samples");
   const int n = int(data.panels.size());
-  const int needed =
-      kPanelsTop + kBottomHeight + n * (kHeaderHeight + kModeBand + 60) + (n - 1) * kPanelGap;
+  const int needed = kPanelsTop + kBottomHeight +
+                     n * (kHeaderHeight + (data.styles.empty() ? 1 : 2) * kModeBand + 60) +
+                     (n - 1) * kPanelGap;
   if (size.width < 400 || size.height < needed)
     throw PlotError("plot: " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                     " is too small for " + std::to_string(n) + " panels (needs at least 400x" +
@@ -79,6 +81,7 @@ void value_range(const PlotPanel& panel, double& lo, double& hi) {
 std::vector<PanelLayout> layout_panels(const PlotData& data, const PlotSize& size) {
   const int n = int(data.panels.size());
   const int band = data.modes.empty() ? 0 : kModeBand;
+  const int style_band = data.styles.empty() ? 0 : kModeBand;
   const int total = size.height - kPanelsTop - kBottomHeight - (n - 1) * kPanelGap;
   std::vector<PanelLayout> panels(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -88,7 +91,8 @@ std::vector<PanelLayout> layout_panels(const PlotData& data, const PlotSize& siz
     const int bottom = kPanelsTop + i * (kPanelGap) + total * (i + 1) / n;
     p.header_baseline = top + kHeaderHeight - 9;
     p.area = {0, top + kHeaderHeight, 0, bottom};
-    p.data = {0, p.area.y0 + band, 0, bottom};
+    p.styles = {0, p.area.y0 + band, 0, p.area.y0 + band + style_band};
+    p.data = {0, p.styles.y1, 0, bottom};
     value_range(data.panels[std::size_t(i)], p.lo, p.hi);
     p.ticks = nice_ticks(p.lo, p.hi, p.data.height(), 34, StepLadder::Degrees);
   }
@@ -164,7 +168,9 @@ class PlotPainter {
     // Mode legend, right-aligned on the title's line: swatch then name.
     const int y = kMargin + cap_height(kTitleSize) / 2 + 4;
     int x = right_;
-    const std::vector<std::string> modes = modes_present(data_.modes);
+    std::vector<std::string> modes = modes_present(data_.modes);
+    for (const std::string& style : modes_present(data_.styles))
+      if (std::find(modes.begin(), modes.end(), style) == modes.end()) modes.push_back(style);
     for (auto it = modes.rbegin(); it != modes.rend(); ++it) {
       const ModeStyle style = mode_style(*it);
       const int w = measure_text(*it, kLegendSize).width();
@@ -208,6 +214,21 @@ class PlotPainter {
                   ink, Align::Center, Anchor::Middle);
         break;
       }
+    }
+  }
+
+  // The style band: each stretch in its style's shade, named where it fits.
+  void draw_styles(const PanelLayout& p) {
+    for (const ModeSpan& span : data_.styles) {
+      const int x0 = std::max(left_, px(x_of(span.t0)));
+      const int x1 = std::min(right_, px(x_of(span.t1)));
+      if (x1 <= x0 || p.styles.y1 <= p.styles.y0) continue;
+      const ModeStyle style = mode_style(span.mode);
+      canvas_.fill({x0, p.styles.y0, x1, p.styles.y1}, style.shade);
+      canvas_.blend({x0, p.styles.y1 - 1, x1, p.styles.y1}, style.ink, 0.35f);
+      if (measure_text(span.mode, kModeSize).width() + 10 > x1 - x0) continue;
+      draw_text(canvas_.buffer(), (x0 + x1) / 2, (p.styles.y0 + p.styles.y1) / 2 + 1, span.mode,
+                kModeSize, style.ink, Align::Center, Anchor::Middle);
     }
   }
 
@@ -264,6 +285,7 @@ class PlotPainter {
     const PanelLayout& p = panels_[i];
     const PlotPanel& panel = data_.panels[i];
     draw_modes(p);
+    draw_styles(p);
     draw_grid(p);
     draw_curves(p, panel);
     draw_outline(p.area, kFrameInk, 1.0f);

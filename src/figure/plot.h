@@ -36,6 +36,9 @@ struct PlotData {
   std::vector<double> time_s;
   std::vector<PlotPanel> panels;  // drawn top to bottom
   std::vector<ModeSpan> modes;
+  // The flight styles (docs/motion-beyond.md): "flap", "glide", "bound",
+  // "soar", ... — a band of their own under the modes' names, in every panel.
+  std::vector<ModeSpan> styles;
 };
 
 struct PlotSize {

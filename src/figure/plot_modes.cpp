@@ -7,6 +7,14 @@ ModeStyle mode_style(std::string_view mode) {
   if (mode == "ascent") return {{0.886f, 0.957f, 0.875f}, {0.192f, 0.447f, 0.200f}};
   if (mode == "descent") return {{0.992f, 0.906f, 0.827f}, {0.627f, 0.325f, 0.075f}};
   if (mode == "keyframe") return {{0.929f, 0.898f, 0.965f}, {0.420f, 0.298f, 0.600f}};
+  // The flight styles (docs/motion-beyond.md): flapping white, the held
+  // wings in stronger shades than the modes' so the two bands read apart.
+  if (mode == "flap") return {{1.000f, 1.000f, 1.000f}, {0.300f, 0.300f, 0.300f}};
+  if (mode == "glide") return {{0.780f, 0.890f, 0.960f}, {0.090f, 0.290f, 0.470f}};
+  if (mode == "bound") return {{0.980f, 0.800f, 0.800f}, {0.560f, 0.120f, 0.120f}};
+  if (mode == "soar") return {{0.820f, 0.930f, 0.830f}, {0.120f, 0.380f, 0.160f}};
+  if (mode == "takeoff" || mode == "landing")
+    return {{0.990f, 0.900f, 0.700f}, {0.530f, 0.330f, 0.020f}};
   return {{0.925f, 0.925f, 0.925f}, {0.350f, 0.350f, 0.350f}};
 }
 

@@ -1,13 +1,13 @@
 #include "motion/flight.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numbers>
 
 #include "motion/attitude.h"
 #include "motion/fast_math.h"
 #include "motion/mode_choice.h"
+#include "motion/power.h"
 #include "motion/timing.h"
 
 namespace wingbeat::motion {
@@ -49,13 +49,14 @@ ArmJoints pure_joints(Mode mode, const Phase& ph, double amplitude) {
 // pose that was shown when e began (spec §7: no jump on a change of target).
 // `target` is pure_joints(f.events[e].target, ph).
 ArmJoints blended_joints(const Flight& f, int e, double alpha, const Phase& ph,
-                         const ArmJoints& target, int depth = 0) {
+                         const ArmJoints& target, double amplitude, int depth = 0) {
   if (e == 0 || alpha >= 1) return target;
   const double src_alpha = f.events[e].source_alpha;
-  const ArmJoints prev = pure_joints(f.events[e - 1].target, ph, f.hot.amplitude);
-  const ArmJoints source = (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
-                               ? prev
-                               : blended_joints(f, e - 1, src_alpha, ph, prev, depth + 1);
+  const ArmJoints prev = pure_joints(f.events[e - 1].target, ph, amplitude);
+  const ArmJoints source =
+      (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
+          ? prev
+          : blended_joints(f, e - 1, src_alpha, ph, prev, amplitude, depth + 1);
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
 }
 
@@ -89,19 +90,6 @@ glm::dquat mirror(const glm::dquat& q) {
   return {q.w, q.x, -q.y, -q.z};
 }
 
-// A moving average over ±w samples by prefix sums: removes the jitter of
-// curvature changes at segment joins without lagging the turn.
-std::vector<double> moving_average(const std::vector<double>& raw, int w) {
-  const int n = static_cast<int>(raw.size());
-  std::vector<double> prefix(raw.size() + 1, 0), out(raw.size());
-  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + raw[i];
-  for (int i = 0; i < n; ++i) {
-    const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
-    out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
-  }
-  return out;
-}
-
 // The shown bank (the clamped coordinated turn, averaged) into f.bank_table,
 // and the stretches where the bank the turn needs, averaged alike, is more
 // than the species' max_bank into f.limited_spans (the record's `limited`).
@@ -125,30 +113,38 @@ void plan_bank(Flight& f, double t0, double t1, double step) {
   }
 }
 
+// The stretches where the route climbs more steeply than the species'
+// max_climb, on the bank table's steps (the record's `limited`).
+void plan_climb_limit(Flight& f) {
+  const double limit = std::tan(f.desc.species.max_climb_rad);
+  for (std::size_t i = 0; i < f.bank_table.size(); ++i) {
+    const double t = f.bank_t0 + static_cast<double>(i) * f.bank_step;
+    const glm::dvec3 d = sample_route(f, t).direction;
+    if (!(d.y > limit * std::hypot(d.x, d.z))) continue;
+    if (f.climb_spans.empty() || f.climb_spans.back().second < t - 1.5 * f.bank_step)
+      f.climb_spans.push_back({t, t});
+    f.climb_spans.back().second = t;
+  }
+}
+
 }  // namespace
 
+constexpr NameTable<Model, 3> kModelNames = {
+    {{Model::Paper, "paper"}, {Model::Natural, "natural"}, {Model::Keyframe, "keyframe"}}};
+
 std::string_view model_name(Model model) {
-  switch (model) {
-    case Model::Paper:
-      return "paper";
-    case Model::Natural:
-      return "natural";
-    case Model::Keyframe:
-      return "keyframe";
-  }
-  return "?";
+  return name_in(kModelNames, model);
 }
 
 std::optional<Model> parse_model(std::string_view name) {
-  for (Model m : {Model::Paper, Model::Natural, Model::Keyframe})
-    if (model_name(m) == name) return m;
-  return std::nullopt;
+  return parse_in(kModelNames, name);
 }
 
 FlightStyle effective_flight_style(const FlightDesc& desc) {
   if (desc.model != Model::Natural || desc.in_place || desc.forced_mode || desc.frozen_phase_rad)
     return FlightStyle::Flap;
-  return desc.flight_style == FlightStyle::Auto ? species_flight_style(desc.species)
+  const double speed = desc.speed_mps > 0 ? desc.speed_mps : desc.species.cruise_mps;
+  return desc.flight_style == FlightStyle::Auto ? species_flight_style(desc.species, speed)
                                                 : desc.flight_style;
 }
 
@@ -199,19 +195,12 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     const double t1 = clip.duration() + 1.0;
     f.bank_step = std::max(1.0 / 240.0, (t1 - f.bank_t0) / 2e5);
     plan_bank(f, f.bank_t0, t1, f.bank_step);
+    plan_climb_limit(f);
+    // Beats that follow the power required (power.h): deeper in a climb,
+    // faster and deeper at low speed; before the bouts, which count beats.
+    if (follows_power(f)) h.phase_rate *= plan_power(f);
   }
-  if (effective_flight_style(desc) == FlightStyle::FlapGlide) {
-    // The bouts' seed: the scene's per-bird seed, the phase offset and the
-    // route's start (a flock's birds differ in the last two).
-    std::uint64_t seed = desc.style_seed * 0x9e3779b97f4a7c15ULL;
-    seed ^= std::bit_cast<std::uint64_t>(desc.phase_offset_rad) + (seed << 6) + (seed >> 2);
-    if (!desc.route_points.empty())
-      for (int c = 0; c < 3; ++c)
-        seed ^= std::bit_cast<std::uint64_t>(desc.route_points.front()[c]) + (seed << 6) +
-                (seed >> 2);
-    f.glides = plan_glides(f, seed);
-    f.glide_arm1_flap = kGlideDihedral - desc.species.stroke_offset_rad;
-  }
+  plan_holds(f, effective_flight_style(desc));
   return f;
 }
 
@@ -263,11 +252,13 @@ struct Wing {
   WingAngles left_wing;
   bool blending;
 };
-[[gnu::always_inline]] inline Wing wing_at(const Flight& f, int e, double alpha, const Phase& ph) {
+[[gnu::always_inline]] inline Wing wing_at(const Flight& f, int e, double alpha, const Phase& ph,
+                                           double amplitude) {
   const bool blending = e > 0 && alpha < 1;
-  const WingAngles target = scaled_angles(f.events[e].target, ph, f.hot.amplitude);
-  Wing w{blending ? blended_joints(f, e, alpha, ph, joints_of(target)) : joints_of(target), target,
-         blending};  // unblended: the exact equation values
+  const WingAngles target = scaled_angles(f.events[e].target, ph, amplitude);
+  Wing w{
+      blending ? blended_joints(f, e, alpha, ph, joints_of(target), amplitude) : joints_of(target),
+      target, blending};  // unblended: the exact equation values
   if (blending) {
     decompose_joint(w.joints.arm1, w.left_wing.arm1_flap, w.left_wing.arm1_sweep);
     decompose_joint(w.joints.arm2, w.left_wing.arm2_flap, w.left_wing.arm2_sweep);
@@ -311,12 +302,18 @@ struct Kinematics {
           rotate_x_axis(right2, -h.arm2_length) + right2_at};
 }
 
-// Flap–gliding (docs/motion-beyond.md): the glide pose — eqs. 4.4–4.5's
-// held wings with a slight dihedral — blended over the flapping wing by the
-// glide weight g (spec §7's nlerp); g = 1 shows the glide pose's angles.
+// Intermittent flight (docs/motion-beyond.md): the held pose — eqs.
+// 4.4–4.5's held wings with a slight dihedral, or a bound's folded wings —
+// blended over the flapping wing by the hold weight g (spec §7's nlerp);
+// g = 1 shows the held pose's angles.
 inline void apply_glide(const Flight& f, const Phase& ph, double g, Wing& wing) {
-  WingAngles glide = wing_angles(Mode::Descent, ph.phi, ph.sin_phi, ph.cos_phi);
-  glide.arm1_flap = f.glide_arm1_flap;
+  WingAngles glide;
+  if (f.hold_style == Style::Bound) {
+    glide = {kFoldArm1Flap, kFoldArm2Flap, kFoldArm1Sweep, kFoldArm2Sweep};
+  } else {
+    glide = wing_angles(Mode::Descent, ph.phi, ph.sin_phi, ph.cos_phi);
+    glide.arm1_flap = f.glide_arm1_flap;
+  }
   const ArmJoints held = joints_of(glide);
   if (g >= 1) {
     wing.joints = held;
@@ -343,31 +340,42 @@ Pose pose(const Flight& f, double time) {
   const double horizontal =
       std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
   const double heading = heading_at(f.route, r.u, r.direction, horizontal);
-  const double climb = climb_of(r.direction, horizontal);
+  double climb = climb_of(r.direction, horizontal);
+  // A climb steeper than the species' (docs/motion-beyond.md, "Limits"): the
+  // body takes its steepest and flies the route on.
+  const bool steep = !f.climb_spans.empty() && climb > f.desc.species.max_climb_rad;
+  if (steep) climb = f.desc.species.max_climb_rad;
   const double bank = bank_at(f, r, time);
   const Phase ph = phase_at(h, time);
   // The event in force and its blend weight α (spec §7): the timeline runs in
   // frames for paper, seconds otherwise.
   double alpha = 1;
   const int e = event_at(f, time * h.timeline_scale, alpha);
-  Wing wing = wing_at(f, e, alpha, ph);
+  // The flap amplitude: the species' Strouhal factor, times the power
+  // required's where the beats follow it (power.h).
+  const double amplitude =
+      h.amplitude * power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
+  Wing wing = wing_at(f, e, alpha, ph, amplitude);
   Style style = Style::Flap;
   if (!f.glides.empty()) {
     bool gliding = false;
     const double g = glide_weight(f.glides, time, gliding);
-    if (gliding) style = Style::Glide;
+    if (gliding) style = f.hold_style;
     if (g > 0) apply_glide(f, ph, g, wing);
   }
   // Where the heading is the direction's own (not borrowed from a nearby
   // point of a vertical stretch), the rotation comes from the direction.
-  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
-                                            : body_rotation(heading, climb, bank);
-  const Kinematics k = forward_kinematics(h, body, r.position, wing.joints);
+  const glm::dquat body = horizontal > 1e-9 && !steep ? body_rotation(r.direction, horizontal, bank)
+                                                      : body_rotation(heading, climb, bank);
+  // A bounding body's ballistic arc about the route (glide_plan.h).
+  glm::dvec3 position = r.position;
+  if (!f.arcs.empty()) position.y += arc_offset(f.arcs, time);
+  const Kinematics k = forward_kinematics(h, body, position, wing.joints);
   // Most flights have no limited stretch: no call for them.
-  const bool limited = !f.limited_spans.empty() && limited_at(f, time);
+  const bool limited = steep || (!f.limited_spans.empty() && limited_at(f, time));
   return Pose{BirdState{.time = time,
                         .u = r.u,
-                        .position = r.position,
+                        .position = position,
                         .speed = r.speed,
                         .heading = heading,
                         .climb = climb,
@@ -378,7 +386,7 @@ Pose pose(const Flight& f, double time) {
                         .alpha = wing.blending ? alpha : 0.0,
                         .phase = ph.phi,
                         .left_wing = wing.left_wing,
-                        .amplitude = h.amplitude,
+                        .amplitude = amplitude,
                         .style = style,
                         .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};

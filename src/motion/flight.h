@@ -131,11 +131,21 @@ struct Flight {
   // natural: the times (from, to) where the turn needs more bank than the
   // species has, flown clamped (the record's `limited`).
   std::vector<std::pair<double, double>> limited_spans;
+  // natural: the same for a climb steeper than the species' max_climb (the
+  // body takes that climb there; docs/motion-beyond.md, "Limits").
+  std::vector<std::pair<double, double>> climb_spans;
+  // natural, beats following the power required (power.h): the amplitude
+  // factor on the bank table's steps; empty otherwise.
+  std::vector<double> power_table;
   // natural flap-glide: the switches between flapping and the glide pose
   // (empty otherwise), and that pose's inner-wing flap before the stroke
   // offset: a slight dihedral of kGlideDihedral in all.
   std::vector<GlideEvent> glides;
   double glide_arm1_flap = 0;
+  // What a hold is (Glide, Bound: the wings folded, Soar) and, for bounding,
+  // the body's ballistic arcs about the route (docs/motion-beyond.md).
+  Style hold_style = Style::Glide;
+  std::vector<ArcPiece> arcs;
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;
@@ -154,6 +164,15 @@ inline bool limited_at(const Flight& f, double time) {
 // The glide pose's dihedral (docs/motion-beyond.md): the inner wing this
 // far above the horizontal, hand in line, sweeps those of eqs. 4.4–4.5.
 inline constexpr double kGlideDihedral = 0.08726646259971647;  // 5°
+
+// The bounding sparrow's folded wing (docs/motion-beyond.md): the inner wing
+// swept back along the flank and a little down, the hand in line with it;
+// the stroke offset still applies (about the body's long axis it barely
+// lifts a swept-back wing).
+inline constexpr double kFoldArm1Flap = -0.17453292519943295;  // −10°
+inline constexpr double kFoldArm1Sweep = -1.3962634015954636;  // −80°
+inline constexpr double kFoldArm2Flap = 0;
+inline constexpr double kFoldArm2Sweep = 0.08726646259971647;  // +5°
 
 // The style a flight flies: the species' own for Auto, flap for the paper
 // and keyframe models and for birds in place or with a forced mode.

@@ -73,6 +73,25 @@ std::optional<BankShortfall> bank_shortfall(const Flight& f) {
                        s->peak + limit, limit};
 }
 
+std::optional<ClimbExcess> climb_excess(const Flight& f) {
+  if (f.climb_spans.empty()) return std::nullopt;
+  const double limit = f.desc.species.max_climb_rad;
+  // The route's climb where pose() clamps it (the same comparison, frame by
+  // frame), so the warning and the record's `limited` agree.
+  const auto s = positive_stretch(f, [&](double t) {
+    const glm::dvec3 d = sample_route(f, t).direction;
+    return climb_of(d, std::sqrt(d.x * d.x + d.z * d.z)) - limit;
+  });
+  if (!s) return std::nullopt;
+  return ClimbExcess{s->from,         s->to,
+                     s->peak_time,    segment_at(f.route, sample_route(f, s->peak_time).u),
+                     s->peak + limit, limit};
+}
+
+double tightest_turn_m(const Species& species, double speed_mps) {
+  return speed_mps * speed_mps / (kGravity * std::tan(species.max_bank_rad));
+}
+
 std::optional<BelowGround> below_ground(const Flight& f, double ground_y) {
   const auto s =
       positive_stretch(f, [&](double t) { return ground_y - sample_route(f, t).position.y; });

@@ -29,6 +29,20 @@ struct BankShortfall {
 };
 std::optional<BankShortfall> bank_shortfall(const Flight& flight);
 
+// The natural model's route climbs more steeply than the species'
+// max_climb, which the body takes instead (flight.cpp): the frames from
+// `from_s` to `to_s`, the steepest at `peak_s` in route segment `segment`.
+struct ClimbExcess {
+  double from_s = 0, to_s = 0, peak_s = 0;
+  int segment = 0;
+  double climb_rad = 0, limit_rad = 0;
+};
+std::optional<ClimbExcess> climb_excess(const Flight& flight);
+
+// The tightest turn a species flies at `speed_mps` at its max_bank: the
+// coordinated turn's r = U² / (g·tan bank) (spec §6).
+double tightest_turn_m(const Species& species, double speed_mps);
+
 // The bird's body is below the ground plane at `ground_y`: from `from_s` to
 // `to_s`, deepest `depth_m` at `deepest_s` in route segment `segment`.
 struct BelowGround {

@@ -121,30 +121,24 @@ Route Route::make(RouteKind kind, std::vector<glm::dvec3> points, const RouteTab
 }
 
 glm::dvec3 Route::position(double u) const {
-  int s;
   double t;
-  locate(u, s, t);
-  const glm::dvec3* b = &points_[3 * s];
+  const glm::dvec3* b = segment_at(u, t);
   const double m = 1 - t;
   // eq. 4.6
   return m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
 }
 
 glm::dvec3 Route::velocity(double u) const {
-  int s;
   double t;
-  locate(u, s, t);
-  const glm::dvec3* b = &points_[3 * s];
+  const glm::dvec3* b = segment_at(u, t);
   const double m = 1 - t;
   // eq. 4.7 = P'(t)/3
   return m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]);
 }
 
 glm::dvec3 Route::acceleration(double u) const {
-  int s;
   double t;
-  locate(u, s, t);
-  const glm::dvec3* b = &points_[3 * s];
+  const glm::dvec3* b = segment_at(u, t);
   // eq. 4.8 = P''(t)/6
   return (1 - t) * (b[2] - 2.0 * b[1] + b[0]) + t * (b[3] - 2.0 * b[2] + b[1]);
 }

@@ -48,10 +48,8 @@ class Route {
   glm::dvec3 second_derivative(double u) const;  // d²P/du²
   // position(u) and derivative(u) to the bit, locating the segment once.
   void position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const {
-    int s;
     double t;
-    locate(u, s, t);
-    const glm::dvec3* b = &points_[3 * s];
+    const glm::dvec3* b = segment_at(u, t);
     const double m = 1 - t;
     // eq. 4.6, and 3n times eq. 4.7
     position = m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
@@ -86,6 +84,12 @@ class Route {
     const double x = std::clamp(u, 0.0, 1.0) * n;
     segment = std::min(static_cast<int>(x), n - 1);
     t = x - segment;
+  }
+  // The control points of the segment holding u, and its local t.
+  const glm::dvec3* segment_at(double u, double& t) const {
+    int s;
+    locate(u, s, t);
+    return &points_[3 * s];
   }
   // u_at_distance by search and one Newton step on the arc table; what the
   // inverse table below is built from and falls back on.

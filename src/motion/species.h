@@ -22,6 +22,7 @@ struct Species {
   double wingbeat_hz = 0;
   double cruise_mps = 0;
   double max_bank_rad = 0;       // natural model clamps the coordinated-turn bank here
+  double max_climb_rad = 0;      // natural model: the steepest climb its body takes
   double stroke_offset_rad = 0;  // natural model's dihedral offset on the arm1 flap (spec §3)
   // natural model's factor on the flap angles of eqs. 4.1–4.3 so that cruise
   // meets a Strouhal number of 0.2–0.3 (docs/motion-beyond.md); paper uses 1.
@@ -32,7 +33,7 @@ struct Species {
 std::span<const Species> species_presets();
 const Species* find_species(std::string_view name);
 
-inline constexpr double kGravity = 9.81;     // m/s²
+inline constexpr double kGravity = 9.81;      // m/s²
 inline constexpr double kAirDensity = 1.225;  // kg/m³
 
 // Pennycuick 1996: f = m^(3/8) g^(1/2) b^(-23/24) S^(-1/3) rho^(-3/8), S = b²/AR.

@@ -4,28 +4,23 @@
 
 #include <string_view>
 
+#include "motion/names.h"
+
 namespace wingbeat::motion {
 
 // Flap: the paper's wing beats and their modes (spec §3–§7), the only style
-// the paper knows.
+// the paper knows. Glide, Bound (wings folded) and Soar hold the wings still.
 enum class Style { Flap, Glide, Bound, Soar, Takeoff, Landing };
 
+inline constexpr NameTable<Style, 6> kStyleNames = {{{Style::Flap, "flap"},
+                                                     {Style::Glide, "glide"},
+                                                     {Style::Bound, "bound"},
+                                                     {Style::Soar, "soar"},
+                                                     {Style::Takeoff, "takeoff"},
+                                                     {Style::Landing, "landing"}}};
+
 inline std::string_view style_name(Style style) {
-  switch (style) {
-    case Style::Flap:
-      return "flap";
-    case Style::Glide:
-      return "glide";
-    case Style::Bound:
-      return "bound";
-    case Style::Soar:
-      return "soar";
-    case Style::Takeoff:
-      return "takeoff";
-    case Style::Landing:
-      return "landing";
-  }
-  return "?";
+  return name_in(kStyleNames, style);
 }
 
 }  // namespace wingbeat::motion

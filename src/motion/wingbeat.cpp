@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "motion/fast_math.h"
+#include "motion/names.h"
 #include "util/angles.h"
 
 namespace wingbeat::motion {
@@ -38,24 +39,17 @@ double arm2_flutter(double p, double sin_p) {
 
 }  // namespace
 
+constexpr NameTable<Mode, 4> kModeNames = {{{Mode::Level, "level"},
+                                            {Mode::Ascent, "ascent"},
+                                            {Mode::Descent, "descent"},
+                                            {Mode::Keyframe, "keyframe"}}};
+
 std::string_view mode_name(Mode mode) {
-  switch (mode) {
-    case Mode::Level:
-      return "level";
-    case Mode::Ascent:
-      return "ascent";
-    case Mode::Descent:
-      return "descent";
-    case Mode::Keyframe:
-      return "keyframe";
-  }
-  return "?";
+  return name_in(kModeNames, mode);
 }
 
 std::optional<Mode> parse_mode(std::string_view name) {
-  for (Mode m : {Mode::Level, Mode::Ascent, Mode::Descent, Mode::Keyframe})
-    if (mode_name(m) == name) return m;
-  return std::nullopt;
+  return parse_in(kModeNames, name);
 }
 
 // eq. 4.1, the trapezoid. (fix) the last piece's slope is +2/3, not −2/3.

@@ -11,7 +11,7 @@ motion::FlightStyle read_flight_style(const TableReader& t, motion::Model model)
   if (!name) return motion::FlightStyle::Auto;
   const auto style = motion::parse_flight_style(*name);
   if (!style) {
-    constexpr std::array<std::string_view, 3> kStyles = {"auto", "flap", "flap-glide"};
+    constexpr auto kStyles = motion::names_of(motion::kFlightStyleNames);
     t.fail("flight_style", unknown_name_message("flight style", *name, kStyles));
   }
   // The paper's motion is its three modes and nothing else: an asked-for

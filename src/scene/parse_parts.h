@@ -50,7 +50,7 @@ const motion::Species& read_species(const TableReader& table, std::string_view k
 const motion::Species& lookup_species(const std::string& file, SourcePos pos,
                                       const std::string& path, std::string_view name);
 motion::Model read_model(const TableReader& table);
-// `flight_style`: auto (absent), flap or flap-glide; a style other than flap
+// `flight_style`: auto (absent), flap, flap-glide, bound or soar; a style other than flap
 // on a model other than natural is an error (src/scene/parse_flight_style.cpp).
 motion::FlightStyle read_flight_style(const TableReader& table, motion::Model model);
 // `mesh = "file.glb"`, resolved against the scene file's folder; an empty

@@ -1,0 +1,55 @@
+// What the planners of intermittent flight share (glide_plan.cpp,
+// hold_plan.cpp): the seeded bout lengths, the beat's timing and the
+// route's rise ahead.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "motion/flight.h"
+#include "motion/timing.h"
+
+namespace wingbeat::motion::beats {
+
+inline constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// SplitMix64 (Steele, Lea, Flood 2014): the same generator the scene's flock
+// expansion uses, so a seed gives the same bouts everywhere.
+struct SplitMix {
+  std::uint64_t state;
+  // A whole number in [range[0], range[1]].
+  int beats(const int (&range)[2]) {
+    std::uint64_t x = (state += 0x9e3779b97f4a7c15ULL);
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    x ^= x >> 31;
+    return range[0] + static_cast<int>(x % static_cast<std::uint64_t>(range[1] - range[0] + 1));
+  }
+};
+
+// One wing beat, seconds.
+inline double beat_seconds(const Flight& f) {
+  return kTwoPi / f.hot.phase_rate;
+}
+
+// The first top of the stroke (φ = phase_rate·t + phase_base ≡ 0) at or
+// after 0: every switch comes at one, where eq. 4.1's inner wing rests.
+inline double first_top(const Flight& f) {
+  return (kTwoPi * std::ceil(f.hot.phase_base / kTwoPi) - f.hot.phase_base) / f.hot.phase_rate;
+}
+
+// The most the route's direction rises (its y) from `from` to `to` seconds.
+inline double max_rise(const Flight& f, double from, double to) {
+  constexpr double kStep = 1.0 / 60.0;
+  double most = sample_route(f, to).direction.y;
+  for (double t = from; t <= to; t += kStep) most = std::max(most, sample_route(f, t).direction.y);
+  return most;
+}
+
+// What a plan ends at: one second past the clip's last frame (the shutter).
+inline double plan_end(const Flight& f) {
+  return f.clip.duration() + 1.0;
+}
+
+}  // namespace wingbeat::motion::beats

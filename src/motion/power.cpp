@@ -1,0 +1,57 @@
+#include "motion/power.h"
+
+#include <cmath>
+
+#include "motion/attitude.h"
+#include "motion/flight.h"
+#include "motion/timing.h"
+
+namespace wingbeat::motion {
+
+double power_ratio(double cruise_mps, double speed_mps, double climb_sine) {
+  const double u = std::max(speed_mps, 0.1 * cruise_mps) / cruise_mps;
+  // Induced 3/4, parasite 1/4 of the power at the minimum-power speed.
+  const double level = 0.75 / u + 0.25 * u * u * u;
+  // m·g·V_z over m·g·U_c/(L/D); a descent needs no less than gliding.
+  const double climb = kLiftToDrag * std::max(0.0, climb_sine) * u;
+  return std::min(kMaxPowerRatio, level + climb);
+}
+
+double frequency_factor(double ratio) {
+  return std::pow(ratio, 1.0 / 9.0);
+}
+
+double amplitude_factor(double ratio) {
+  return std::pow(ratio, 2.0 / 9.0);
+}
+
+bool follows_power(const Flight& f) {
+  return f.model() == Model::Natural && !f.in_place() && f.desc.flight_style != FlightStyle::Flap &&
+         !f.desc.forced_mode && !f.desc.frozen_phase_rad;
+}
+
+std::vector<double> moving_average(const std::vector<double>& raw, int w) {
+  const int n = static_cast<int>(raw.size());
+  std::vector<double> prefix(raw.size() + 1, 0), out(raw.size());
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + raw[i];
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
+    out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
+  }
+  return out;
+}
+
+double plan_power(Flight& f) {
+  const double cruise = f.desc.species.cruise_mps, speed = f.hot.speed_mps;
+  const std::size_t n = f.bank_table.size();
+  std::vector<double> raw(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = f.bank_t0 + static_cast<double>(i) * f.bank_step;
+    raw[i] = amplitude_factor(power_ratio(cruise, speed, sample_route(f, t).direction.y));
+  }
+  const int w = std::max(1, static_cast<int>(kBankSmoothing / f.bank_step));
+  f.power_table = moving_average(raw, w);
+  return frequency_factor(power_ratio(cruise, speed, 0));
+}
+
+}  // namespace wingbeat::motion
