@@ -97,14 +97,16 @@ TEST(Bound, ASparrowIsFoldedAFifthOfTheTimeInBurstsOfAtMostSixBeats) {
 TEST(Soar, AnAlbatrossFlapsUnderATenthOfTheTimeAndBanksOnArcs) {
   const fs::path dir = test_case_dir("motion_styles");
   // 60 m straight, a half circle of 60 m radius, 60 m straight, a 20 m
-  // climb of 3 m, 100 m level.
+  // climb of 3 m, 180 m level.
   std::string route = "[[0, 20, 0], [30, 20, 0], [60, 20, 0]";
   for (int a = 30; a <= 180; a += 30) {
     const double r = a * kRadPerDegree;
     route += ", [" + std::to_string(60 + 60 * std::sin(r)) + ", 20, " +
              std::to_string(60 - 60 * std::cos(r)) + "]";
   }
-  route += ", [30, 20, 120], [0, 20, 120], [-20, 23, 120], [-60, 23, 120], [-120, 23, 120]]";
+  route +=
+      ", [30, 20, 120], [0, 20, 120], [-20, 23, 120], [-60, 23, 120], [-120, 23, 120],"
+      " [-200, 23, 120]]";
   const RecordTable rec = motion_record(
       scene_of(dir, "albatross_soar", "albatross", 60, "waypoints", route, {""}), dir);
   ASSERT_GT(rec.rows.size(), 1200u);
@@ -112,9 +114,10 @@ TEST(Soar, AnAlbatrossFlapsUnderATenthOfTheTimeAndBanksOnArcs) {
   for (std::size_t i = 0; i < rec.rows.size(); ++i) {
     const bool flap = rec.text(i, "style") == "flap";
     flapping += flap;
-    // The climb spans x from 0 to −20 m: beats within 20 m of it.
+    // The climb spans x from 0 to −20 m: beats within 40 m of it (a second
+    // ahead of it the wings start to blend back to beats).
     const double x = rec.num(i, "x"), z = rec.num(i, "z");
-    if (flap && !(z > 100 && x < 20 && x > -45)) ++flap_far;
+    if (flap && !(z > 100 && x < 40 && x > -60)) ++flap_far;
     if (z > 10 && z < 110 && x > 70) {  // on the half circle
       ++turning;
       banked += std::abs(rec.num(i, "bank_deg")) > 10 && rec.text(i, "style") == "soar";
@@ -168,31 +171,38 @@ TEST(Styles, NoJointJumpsAtTheSwitches) {
   }
 }
 
-// Two [flock] birds never switch in step: for each style, the first two
-// birds' style columns differ in ≥ 20 % of the frames.
+// A [flock]'s birds never switch in step: the first two birds' style columns
+// differ in ≥ 20 % of the frames (≥ 5 % for soaring albatrosses, which all
+// beat where the route climbs). How often both switch in one frame is
+// printed: a sparrow switches every few frames at 60 fps, so a few fall
+// together by chance.
 TEST(Styles, FlockBirdsDoNotSwitchInStep) {
   const fs::path dir = test_case_dir("motion_styles");
-  for (const char* species : {"sparrow", "gull", "albatross"}) {
-    const fs::path scene = dir / (std::string(species) + "_flock.toml");
-    const std::string route = std::string(species) == "albatross"
-                                  ? "[[0, 20, 0], [40, 26, 0], [80, 20, 0], [120, 26, 0]]"
-                                  : kLevel60;
-    write_text(scene, "[clip]\nfps = 60\n[flock]\ncount = 4\nspecies = \"" + std::string(species) +
+  for (const std::string species : {"sparrow", "gull", "albatross"}) {
+    const fs::path scene = dir / (species + "_flock.toml");
+    const std::string route =
+        species == "albatross" ? "[[0, 20, 0], [40, 26, 0], [80, 20, 0], [120, 26, 0]]" : kLevel60;
+    write_text(scene, "[clip]\nfps = 60\n[flock]\ncount = 4\nspecies = \"" + species +
                           "\"\nbehaviour = \"offset\"\nspread = [2, 1, 2]\nseed = 3\nroute = " +
                           route + "\n");
     const RecordTable rec = motion_record(scene, dir);
     const auto a = rows_of(rec, rec.text(0, "bird")), b = rows_of(rec, rec.text(1, "bird"));
     ASSERT_EQ(a.size(), b.size()) << species;
     ASSERT_GT(a.size(), 200u) << species;
-    int differ = 0, held = 0;
+    int differ = 0, held = 0, together = 0;
     for (std::size_t k = 0; k < a.size(); ++k) {
       differ += rec.text(a[k], "style") != rec.text(b[k], "style");
       held += rec.text(a[k], "style") != "flap";
+      if (k > 0)
+        together += rec.text(a[k], "style") != rec.text(a[k - 1], "style") &&
+                    rec.text(b[k], "style") != rec.text(b[k - 1], "style");
     }
-    std::printf("%s flock: first two birds' styles differ in %d of %zu frames (%d held)\n", species,
-                differ, a.size(), held);
+    std::printf(
+        "%s flock: first two birds' styles differ in %d of %zu frames (%d held), "
+        "%d switches in the same frame\n",
+        species.c_str(), differ, a.size(), held, together);
     EXPECT_GT(held, 0) << species;
-    EXPECT_GE(double(differ) / double(a.size()), 0.20) << species;
+    EXPECT_GE(double(differ) / double(a.size()), species == "albatross" ? 0.05 : 0.20) << species;
   }
 }
 

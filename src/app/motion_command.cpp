@@ -85,10 +85,10 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
   for (int i = 0; i < n; ++i) {
     const double t = duration * i / (n - 1);
     // A new band where the name changes (modes, styles).
-    const auto extend = [&](std::vector<image::ModeSpan>& spans, const std::string& name) {
-      if (!spans.empty() && spans.back().mode == name) return;
+    const auto extend = [&](std::vector<image::ModeSpan>& spans, const std::string& label) {
+      if (!spans.empty() && spans.back().mode == label) return;
       if (!spans.empty()) spans.back().t1 = t;
-      spans.push_back({t, duration, name});
+      spans.push_back({t, duration, label});
     };
     const motion::BirdState s = motion::pose(f, t).state;
     d.time_s.push_back(t);

@@ -90,40 +90,44 @@ glm::dquat mirror(const glm::dquat& q) {
   return {q.w, q.x, -q.y, -q.z};
 }
 
+// Extends the last of `spans` to `t`, or starts a new one when the last
+// ended more than a step before.
+void add_to_spans(std::vector<std::pair<double, double>>& spans, double t, double step) {
+  if (spans.empty() || spans.back().second < t - 1.5 * step) spans.push_back({t, t});
+  spans.back().second = t;
+}
+
 // The shown bank (the clamped coordinated turn, averaged) into f.bank_table,
 // and the stretches where the bank the turn needs, averaged alike, is more
 // than the species' max_bank into f.limited_spans (the record's `limited`).
-void plan_bank(Flight& f, double t0, double t1, double step) {
+// Returns the route's direction at each step, for the tables after it.
+std::vector<glm::dvec3> plan_bank(Flight& f, double t0, double t1, double step) {
   const int n = static_cast<int>(std::ceil((t1 - t0) / step)) + 1;
   const double limit = f.desc.species.max_bank_rad;
   std::vector<double> needed(n), clamped(n);
+  std::vector<glm::dvec3> directions(n);
   for (int i = 0; i < n; ++i) {
-    needed[i] = coordinated_turn_bank_needed(f, sample_route(f, t0 + i * step));
+    const RouteSample r = sample_route(f, t0 + i * step);
+    directions[i] = r.direction;
+    needed[i] = coordinated_turn_bank_needed(f, r);
     clamped[i] = std::clamp(needed[i], -limit, limit);
   }
   const int w = std::max(1, static_cast<int>(kBankSmoothing / step));
   f.bank_table = moving_average(clamped, w);
   const std::vector<double> asked = moving_average(needed, w);
-  for (int i = 0; i < n; ++i) {
-    if (!(std::abs(asked[i]) > limit)) continue;
-    const double t = t0 + i * step;
-    if (f.limited_spans.empty() || f.limited_spans.back().second < t - 1.5 * step)
-      f.limited_spans.push_back({t, t});
-    f.limited_spans.back().second = t;
-  }
+  for (int i = 0; i < n; ++i)
+    if (std::abs(asked[i]) > limit) add_to_spans(f.limited_spans, t0 + i * step, step);
+  return directions;
 }
 
 // The stretches where the route climbs more steeply than the species'
 // max_climb, on the bank table's steps (the record's `limited`).
-void plan_climb_limit(Flight& f) {
+void plan_climb_limit(Flight& f, const std::vector<glm::dvec3>& directions) {
   const double limit = std::tan(f.desc.species.max_climb_rad);
-  for (std::size_t i = 0; i < f.bank_table.size(); ++i) {
-    const double t = f.bank_t0 + static_cast<double>(i) * f.bank_step;
-    const glm::dvec3 d = sample_route(f, t).direction;
-    if (!(d.y > limit * std::hypot(d.x, d.z))) continue;
-    if (f.climb_spans.empty() || f.climb_spans.back().second < t - 1.5 * f.bank_step)
-      f.climb_spans.push_back({t, t});
-    f.climb_spans.back().second = t;
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    const glm::dvec3& d = directions[i];
+    if (d.y > limit * std::hypot(d.x, d.z))
+      add_to_spans(f.climb_spans, f.bank_t0 + static_cast<double>(i) * f.bank_step, f.bank_step);
   }
 }
 
@@ -194,11 +198,11 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     f.bank_t0 = -1.0;
     const double t1 = clip.duration() + 1.0;
     f.bank_step = std::max(1.0 / 240.0, (t1 - f.bank_t0) / 2e5);
-    plan_bank(f, f.bank_t0, t1, f.bank_step);
-    plan_climb_limit(f);
+    const std::vector<glm::dvec3> directions = plan_bank(f, f.bank_t0, t1, f.bank_step);
+    plan_climb_limit(f, directions);
     // Beats that follow the power required (power.h): deeper in a climb,
     // faster and deeper at low speed; before the bouts, which count beats.
-    if (follows_power(f)) h.phase_rate *= plan_power(f);
+    if (follows_power(f)) h.phase_rate *= plan_power(f, directions);
   }
   plan_holds(f, effective_flight_style(desc));
   return f;

@@ -4,7 +4,6 @@
 
 #include "motion/attitude.h"
 #include "motion/flight.h"
-#include "motion/timing.h"
 
 namespace wingbeat::motion {
 
@@ -41,14 +40,11 @@ std::vector<double> moving_average(const std::vector<double>& raw, int w) {
   return out;
 }
 
-double plan_power(Flight& f) {
+double plan_power(Flight& f, const std::vector<glm::dvec3>& directions) {
   const double cruise = f.desc.species.cruise_mps, speed = f.hot.speed_mps;
-  const std::size_t n = f.bank_table.size();
-  std::vector<double> raw(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = f.bank_t0 + static_cast<double>(i) * f.bank_step;
-    raw[i] = amplitude_factor(power_ratio(cruise, speed, sample_route(f, t).direction.y));
-  }
+  std::vector<double> raw(directions.size());
+  for (std::size_t i = 0; i < directions.size(); ++i)
+    raw[i] = amplitude_factor(power_ratio(cruise, speed, directions[i].y));
   const int w = std::max(1, static_cast<int>(kBankSmoothing / f.bank_step));
   f.power_table = moving_average(raw, w);
   return frequency_factor(power_ratio(cruise, speed, 0));

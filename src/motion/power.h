@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <glm/vec3.hpp>
 #include <vector>
 
 namespace wingbeat::motion {
@@ -31,10 +32,11 @@ double amplitude_factor(double ratio);
 bool follows_power(const Flight& flight);
 
 // The amplitude factor over time (climb and speed), on the bank table's
-// steps and smoothed as the bank is (±0.25 s), into flight.power_table;
+// steps (`directions`: the route's there) and smoothed as the bank is
+// (±0.25 s), into flight.power_table;
 // returns the frequency factor (speed only, so the phase stays linear in
 // time and the bouts' switches stay at the top of the stroke).
-double plan_power(Flight& flight);
+double plan_power(Flight& flight, const std::vector<glm::dvec3>& directions);
 
 // A moving average over ±w samples by prefix sums (the bank table's and
 // this one's smoothing): removes the jitter of curvature and slope changes
