@@ -135,10 +135,11 @@ TEST(Soar, AnAlbatrossFlapsUnderATenthOfTheTimeAndBanksOnArcs) {
   EXPECT_GE(double(banked) / turning, 0.8);
 }
 
-// At 60 fps no joint turns between two frames by more than it does in
+// At 60 fps (and at 240, where a fast beat's own steps are smaller and a
+// jump would show) no joint turns between two frames by more than it does in
 // steady flapping (the same bird with flight_style = "flap", its stroke
-// scaled by the largest amplitude the record shows): no jump where a
-// sparrow folds or unfolds, or where an albatross starts and stops beating.
+// scaled by the largest amplitude the record shows): no jump where a sparrow
+// folds or unfolds, or where an albatross starts and stops beating.
 TEST(Styles, NoJointJumpsAtTheSwitches) {
   const fs::path dir = test_case_dir("motion_styles");
   const std::string climb = "[[0, 20, 0], [60, 20, 0], [80, 24, 0], [140, 24, 0]]";
@@ -146,29 +147,30 @@ TEST(Styles, NoJointJumpsAtTheSwitches) {
     const char* species;
     std::string route;
   };
-  for (const Case& c : {Case{"sparrow", kLevel60}, Case{"albatross", climb}}) {
-    const std::string name = c.species;
-    const RecordTable styled = motion_record(
-        scene_of(dir, name + "_switch", c.species, 60, "waypoints", c.route, {""}), dir);
-    const RecordTable flapped = motion_record(
-        scene_of(dir, name + "_steady", c.species, 60, "waypoints", c.route, {"flap"}), dir);
-    double scale = 1;
-    int switches = 0;
-    for (std::size_t i = 1; i < styled.rows.size(); ++i) {
-      scale = std::max(scale, styled.num(i, "amplitude") / flapped.num(i, "amplitude"));
-      switches += styled.text(i, "style") != styled.text(i - 1, "style");
+  for (int fps : {60, 240})
+    for (const Case& c : {Case{"sparrow", kLevel60}, Case{"albatross", climb}}) {
+      const std::string name = c.species + std::to_string(fps);
+      const RecordTable styled = motion_record(
+          scene_of(dir, name + "_switch", c.species, fps, "waypoints", c.route, {""}), dir);
+      const RecordTable flapped = motion_record(
+          scene_of(dir, name + "_steady", c.species, fps, "waypoints", c.route, {"flap"}), dir);
+      double scale = 1;
+      int switches = 0;
+      for (std::size_t i = 1; i < styled.rows.size(); ++i) {
+        scale = std::max(scale, styled.num(i, "amplitude") / flapped.num(i, "amplitude"));
+        switches += styled.text(i, "style") != styled.text(i - 1, "style");
+      }
+      EXPECT_GE(switches, 2) << name;
+      for (int joint : {1, 2}) {
+        const double s = largest_joint_step(styled, joint);
+        const double f = largest_joint_step(flapped, joint) * scale;
+        std::printf(
+            "%s at %d fps arm%d: largest step %.2f deg with its style (%d switches), "
+            "%.2f deg flapping (x %.3f)\n",
+            c.species, fps, joint, s, switches, f, scale);
+        EXPECT_LE(s, f) << name << " arm" << joint;
+      }
     }
-    EXPECT_GE(switches, 2) << name;
-    for (int joint : {1, 2}) {
-      const double s = largest_joint_step(styled, joint);
-      const double f = largest_joint_step(flapped, joint) * scale;
-      std::printf(
-          "%s arm%d: largest step %.2f deg with its style (%d switches), %.2f deg "
-          "flapping (x %.3f)\n",
-          c.species, joint, s, switches, f, scale);
-      EXPECT_LE(s, f) << name << " arm" << joint;
-    }
-  }
 }
 
 // A [flock]'s birds never switch in step: the first two birds' style columns
