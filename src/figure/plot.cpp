@@ -204,14 +204,14 @@ class PlotPainter {
         canvas_.fill(r, mode_style(span.mode).shade);
         ink = mode_style(span.mode).ink;
       }
-      if (p.data.y0 == p.area.y0) continue;  // no band for names
+      if (p.styles.y0 == p.area.y0) continue;  // no band for names
       // The full name if it fits, else a blend's target alone, else nothing.
       std::vector<std::string> names = {span.mode};
       if (blend) names.push_back("\u2192" + blend->second);
       for (const std::string& name : names) {
         if (measure_text(name, kModeSize).width() + 10 > x1 - x0) continue;
-        draw_text(canvas_.buffer(), (x0 + x1) / 2, (p.area.y0 + p.data.y0) / 2 + 1, name, kModeSize,
-                  ink, Align::Center, Anchor::Middle);
+        draw_text(canvas_.buffer(), (x0 + x1) / 2, (p.area.y0 + p.styles.y0) / 2 + 1, name,
+                  kModeSize, ink, Align::Center, Anchor::Middle);
         break;
       }
     }
