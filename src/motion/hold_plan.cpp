@@ -78,8 +78,9 @@ std::vector<GlideEvent> plan_bounds(const Flight& f, std::uint64_t seed) {
 }
 
 std::vector<ArcPiece> plan_arcs(const std::vector<GlideEvent>& bounds) {
-  // Each bound a ballistic arc from a height h back to it (rising at v =
-  // g·T_b/2, falling to −v); the flapping between turns −v into the next
+  // Each bound (from the wings' full fold to their opening) a ballistic arc
+  // from a height h back to it (rising at v = g·T_b/2, falling to −v); the
+  // flapping between turns −v into the next
   // bound's +v with a velocity linear plus a parabolic bump (ArcPiece's c)
   // that ends at that bound's h, so height and vertical speed are
   // continuous. h = g·T_b·(T_f − T_b)/12, T_f the burst after the bound,
@@ -92,8 +93,11 @@ std::vector<ArcPiece> plan_arcs(const std::vector<GlideEvent>& bounds) {
     arcs.push_back({t, end, h, v, (v1 - v) / T, (h1 - h) / T - (v + v1) / 2});
   };
   for (std::size_t i = 0; i + 1 < bounds.size(); i += 2) {
-    const double t0 = bounds[i].start, t1 = bounds[i + 1].start;
-    const double burst = i + 2 < bounds.size() ? bounds[i + 2].start - t1 : kEase;
+    // Ballistic once the wings are folded (the fold's blend in done), until
+    // they open again.
+    const double t0 = bounds[i].start + 1.0 / bounds[i].rate, t1 = bounds[i + 1].start;
+    const double burst =
+        i + 2 < bounds.size() ? bounds[i + 2].start + 1.0 / bounds[i + 2].rate - t1 : kEase;
     const double held = t1 - t0, rise = kGravity * held / 2;
     const double height = kGravity * held * (burst - held) / 12;
     if (arcs.empty()) t = std::min(t0 - kEase, 0.0);
