@@ -40,10 +40,12 @@ Mask render_mask(const scene::SceneDesc& sc, int frame) {
   return bird_mask(r.render_frame(frame, t));
 }
 
-// The README's smallest useful scene, with another species.
+// The README's smallest useful scene, with another species, flapping
+// throughout: what is measured is how the camera frames the span, and a
+// bounding sparrow (its `auto` style) is folded at the middle frame.
 std::string readme_scene(const std::string& species) {
   return "[[bird]]\nspecies = \"" + species +
-         "\"\nmodel = \"natural\"\n"
+         "\"\nmodel = \"natural\"\nflight_style = \"flap\"\n"
          "route = [[0, 2, 0], [10, 10, 0], [20, 10, 0], [30, 2, 0]]\n";
 }
 

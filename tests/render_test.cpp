@@ -181,6 +181,8 @@ TEST(Render, MotionBlurredWingsCoverMorePixels) {
   auto wing_pixels = [](double shutter) {
     scene::SceneDesc sc = side_view("sparrow", 8);
     sc.birds[0].route_points = {{-2, 5, 0}, {-0.5, 5, 0}, {0.5, 5, 0}, {2, 5, 0}};
+    // Beating throughout (auto would bound: wings folded in some frames).
+    sc.birds[0].flight_style = motion::FlightStyle::Flap;
     sc.render.shutter = shutter;
     // Frame the bird where it is at frame 9, from 0.8 m behind and above.
     const glm::dvec3 at =
