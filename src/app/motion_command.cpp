@@ -83,9 +83,14 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
   arm1.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
   arm2.series = {{"flap", {0.85f, 0.2f, 0.15f}, {}}, {"sweep", {0.15f, 0.4f, 0.85f}, {}}};
   body.series = {{"bank", {0.55f, 0.2f, 0.7f}, {}}, {"climb", {0.1f, 0.6f, 0.3f}, {}}};
-  std::string current;
   for (int i = 0; i < n; ++i) {
     const double t = duration * i / (n - 1);
+    // A new band where the name changes (modes, styles).
+    const auto extend = [&](std::vector<image::ModeSpan>& spans, const std::string& label) {
+      if (!spans.empty() && spans.back().mode == label) return;
+      if (!spans.empty()) spans.back().t1 = t;
+      spans.push_back({t, duration, label});
+    };
     const motion::BirdState s = motion::pose(f, t).state;
     d.time_s.push_back(t);
     arm1.series[0].values.push_back(s.left_wing.arm1_flap * kDeg);
@@ -96,11 +101,8 @@ image::PlotData plot_data(const scene::SceneDesc& sc, const motion::Flight& f,
     body.series[1].values.push_back(s.climb * kDeg);
     std::string mode(motion::mode_name(s.mode));
     if (s.from_mode) mode = std::string(motion::mode_name(*s.from_mode)) + "→" + mode;
-    if (mode != current) {
-      if (!d.modes.empty()) d.modes.back().t1 = t;
-      d.modes.push_back({t, duration, mode});
-      current = mode;
-    }
+    extend(d.modes, mode);
+    extend(d.styles, std::string(motion::style_name(s.style)));
   }
   d.panels = {arm1, arm2, body};
   return d;
