@@ -69,8 +69,10 @@ void measure_flock_scale(const scene::SceneDesc& loaded, FlockScale& scale) {
     // What a render does between loading and its first frame: the scene's
     // warnings (every bird planned and checked) and the renderer.
     const auto start = Clock::now();
-    const std::vector<std::string> warnings = scene_warnings(loaded);
-    const render::Renderer renderer(loaded);
+    // Planned once, as a render does, for both.
+    std::vector<motion::Flight> flights = render::plan_flights(loaded);
+    const std::vector<std::string> warnings = scene_warnings(loaded, flights);
+    const render::Renderer renderer(loaded, {}, {}, {}, std::move(flights));
     scale.setup_seconds = seconds_since(start);
     for (const std::string& line : warnings) std::fprintf(stderr, "%s\n", line.c_str());
   }

@@ -58,6 +58,8 @@ struct RenderPlan {
   image::DisplayTransform display;  // PNG/JPEG/GIF's view
   UserModels user_models;           // the birds' own mesh files, read once
   UserProps props;                  // the props' files, read once
+  // Every bird planned once, for the warnings and then the Renderer.
+  std::vector<motion::Flight> flights;
 };
 
 // What the run did, for its last lines.
@@ -96,7 +98,7 @@ std::unique_ptr<image::Preview> plan_preview(const RenderArgs& args, const scene
 // a user fixes them (scene, flags, frames, memory, output folder).
 RenderPlan plan_render(const RenderArgs& args) {
   RenderPlan plan;
-  plan.scene = load_scene_or_throw(args.scene);
+  plan.scene = load_scene_or_throw(args.scene, plan.flights);
   scene::SceneDesc& sc = plan.scene;
   args.quality.apply(sc);
   if (args.cryptomatte_levels) {
@@ -248,7 +250,7 @@ void write_camera_track(const std::string& path, const render::Renderer& rendere
 // stopped it; either way every frame rendered before is written whole.
 int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& progress,
                   RenderCounts& counts) {
-  render::Renderer renderer(plan.scene, {}, plan.user_models, plan.props);
+  render::Renderer renderer(plan.scene, {}, plan.user_models, plan.props, std::move(plan.flights));
   if (args.camera_track) write_camera_track(*args.camera_track, renderer);
   const bool exr = image::output_format(plan.paths.front()) == std::optional<std::string>("exr");
   image::WriteOptions options;

@@ -8,6 +8,7 @@
 #include "app/cli_error.h"
 #include "app/scene_warnings.h"
 #include "frames/frame_pattern.h"
+#include "render/renderer.h"
 #include "scene/scene.h"
 #include "util/limits.h"
 
@@ -106,7 +107,9 @@ int frame_or_throw(const scene::SceneDesc& scene, int frame, const std::string& 
   return frame;
 }
 
-scene::SceneDesc load_scene_or_throw(const std::string& path) {
+namespace {
+
+scene::SceneDesc load_quietly_or_throw(const std::string& path) {
   // A large flock's simulation takes seconds: show it on a terminal, as a
   // line redrawn at each whole percent, and nothing in a log.
   scene::LoadOptions options;
@@ -125,7 +128,22 @@ scene::SceneDesc load_scene_or_throw(const std::string& path) {
   } catch (const scene::SceneError& e) {
     throw UsageError(e.what());
   }
+  return scene;
+}
+
+}  // namespace
+
+scene::SceneDesc load_scene_or_throw(const std::string& path) {
+  scene::SceneDesc scene = load_quietly_or_throw(path);
   print_scene_warnings(scene);
+  return scene;
+}
+
+scene::SceneDesc load_scene_or_throw(const std::string& path,
+                                     std::vector<motion::Flight>& planned) {
+  scene::SceneDesc scene = load_quietly_or_throw(path);
+  planned = render::plan_flights(scene);
+  print_scene_warnings(scene, planned);
   return scene;
 }
 

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "motion/flight.h"
 #include "scene/scene_desc.h"
 
 namespace wingbeat::app {
@@ -40,5 +41,8 @@ int frame_or_throw(const scene::SceneDesc& scene, int frame, const std::string& 
 // Loads a scene, turning every SceneError into a UsageError, and prints its
 // warnings (app/scene_warnings.h) to stderr.
 scene::SceneDesc load_scene_or_throw(const std::string& path);
+// The same, and every bird planned once into `planned` (render::plan_flights)
+// for its warnings and then for a Renderer.
+scene::SceneDesc load_scene_or_throw(const std::string& path, std::vector<motion::Flight>& planned);
 
 }  // namespace wingbeat::app

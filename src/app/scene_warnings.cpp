@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 #include "motion/flight_checks.h"
 
@@ -89,8 +90,16 @@ std::size_t flock_end(const scene::SceneDesc& sc, std::size_t first) {
 
 // A flock's birds are jittered on purpose: one line per kind for the whole
 // flock (how many, and the worst), not one per bird.
-std::vector<std::string> flock_lines(const scene::SceneDesc& sc, std::size_t first, std::size_t end,
-                                     bool has_ground) {
+// Bird b's plan: the one given, or made here and kept in `own`.
+const motion::Flight& flight_of(const scene::SceneDesc& sc, std::span<const motion::Flight> planned,
+                                std::size_t b, std::optional<motion::Flight>& own) {
+  if (b < planned.size()) return planned[b];
+  return own.emplace(motion::plan(sc.birds[b], sc.clip));
+}
+
+std::vector<std::string> flock_lines(const scene::SceneDesc& sc,
+                                     std::span<const motion::Flight> planned, std::size_t first,
+                                     std::size_t end, bool has_ground) {
   int overruns = 0, banks = 0, grounds = 0;
   std::size_t worst_overrun = first, worst_bank = first, worst_ground = first;
   motion::RouteOverrun o_max;
@@ -107,8 +116,9 @@ std::vector<std::string> flock_lines(const scene::SceneDesc& sc, std::size_t fir
   };
   std::vector<Checks> checks(end - first);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(first, end), [&](const auto& r) {
+    std::optional<motion::Flight> own;
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
-      const motion::Flight f = motion::plan(sc.birds[b], sc.clip);
+      const motion::Flight& f = flight_of(sc, planned, b, own);
       Checks& c = checks[b - first];
       c.overrun = motion::route_overrun(f);
       c.bank = motion::bank_shortfall(f);
@@ -156,7 +166,9 @@ std::vector<std::string> flock_lines(const scene::SceneDesc& sc, std::size_t fir
 
 }  // namespace
 
-std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
+std::vector<std::string> scene_warnings(const scene::SceneDesc& sc,
+                                        std::span<const motion::Flight> planned) {
+  if (planned.size() != sc.birds.size()) planned = {};
   Kind overrun{"more birds leave their routes before the clip ends", {}, 0};
   Kind bank{"more birds need more bank than their species has", {}, 0};
   Kind ground{"more birds fly under the ground", {}, 0};
@@ -164,11 +176,12 @@ std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
   for (std::size_t first = 0, end = 0; first < sc.birds.size(); first = end) {
     end = flock_end(sc, first);
     if (end - first > 1) {
-      for (std::string& line : flock_lines(sc, first, end, has_ground))
+      for (std::string& line : flock_lines(sc, planned, first, end, has_ground))
         overrun.lines.push_back(line);
       continue;
     }
-    const motion::Flight f = motion::plan(sc.birds[first], sc.clip);
+    std::optional<motion::Flight> own;
+    const motion::Flight& f = flight_of(sc, planned, first, own);
     if (const auto o = motion::route_overrun(f)) overrun.add(overrun_line(sc, first, *o));
     if (const auto s = motion::bank_shortfall(f)) bank.add(bank_line(sc, first, f, *s));
     if (has_ground)
@@ -185,8 +198,9 @@ std::vector<std::string> scene_warnings(const scene::SceneDesc& sc) {
   return out;
 }
 
-void print_scene_warnings(const scene::SceneDesc& scene) {
-  for (const std::string& line : scene_warnings(scene)) std::fprintf(stderr, "%s\n", line.c_str());
+void print_scene_warnings(const scene::SceneDesc& scene, std::span<const motion::Flight> planned) {
+  for (const std::string& line : scene_warnings(scene, planned))
+    std::fprintf(stderr, "%s\n", line.c_str());
 }
 
 }  // namespace wingbeat::app

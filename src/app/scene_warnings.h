@@ -5,9 +5,11 @@
 //   clip.toml:7:1: warning: bird "natural": reaches the end of its route at 3.50 s ...
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
+#include "motion/flight.h"
 #include "scene/scene_desc.h"
 
 namespace wingbeat::app {
@@ -15,9 +17,13 @@ namespace wingbeat::app {
 // At most kMaxWarningsPerKind lines of each kind, then one line that counts
 // the rest (a flock of a thousand would otherwise bury the output).
 inline constexpr int kMaxWarningsPerKind = 5;
-std::vector<std::string> scene_warnings(const scene::SceneDesc& scene);
+// `planned`, when not empty, holds every bird's plan (render::plan_flights),
+// so that the birds are not planned again here; else each is planned and let go.
+std::vector<std::string> scene_warnings(const scene::SceneDesc& scene,
+                                        std::span<const motion::Flight> planned = {});
 
 // scene_warnings on stderr.
-void print_scene_warnings(const scene::SceneDesc& scene);
+void print_scene_warnings(const scene::SceneDesc& scene,
+                          std::span<const motion::Flight> planned = {});
 
 }  // namespace wingbeat::app

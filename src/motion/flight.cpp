@@ -163,6 +163,9 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
                                  desc.position + heading_step(desc.heading_rad, 2),
                                  desc.position + heading_step(desc.heading_rad, 3)})
                           : Route::make(desc.route_kind, desc.route_points, desc.route_tables);
+  // The route holds its points (f.route.control_points()): a second copy
+  // here would be 1.3 KB a bird of a 100 000-bird flock (issue 15's memory).
+  std::vector<glm::dvec3>().swap(f.desc.route_points);
   const double frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   // The arm1 joint's fixed dihedral offset (natural: the species' stroke
   // offset, else none), the same at every instant.

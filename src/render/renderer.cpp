@@ -10,10 +10,22 @@
 
 namespace wingbeat::render {
 
+std::vector<motion::Flight> plan_flights(const scene::SceneDesc& scene) {
+  // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
+  std::vector<motion::Flight> flights(scene.birds.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights.size()), [&](const auto& r) {
+    for (size_t b = r.begin(); b < r.end(); ++b)
+      flights[b] = motion::plan(scene.birds[b], scene.clip);
+  });
+  return flights;
+}
+
 Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
                    std::vector<std::shared_ptr<const geometry::BirdModel>> user_models,
-                   std::vector<std::shared_ptr<const geometry::PropModel>> prop_models)
+                   std::vector<std::shared_ptr<const geometry::PropModel>> prop_models,
+                   std::vector<motion::Flight> planned)
     : scene_(scene),
+      flights_(std::move(planned)),
       user_models_(std::move(user_models)),
       prop_models_(std::move(prop_models)),
       variant_(std::move(variant)) {
@@ -26,12 +38,8 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
     }
   }
   WorldDesc wd;
-  // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
-  flights_.resize(scene_.birds.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights_.size()), [&](const auto& r) {
-    for (size_t b = r.begin(); b < r.end(); ++b)
-      flights_[b] = motion::plan(scene_.birds[b], scene_.clip);
-  });
+  // A strobe keeps the birds and the clip, so given plans still hold.
+  if (flights_.size() != scene_.birds.size()) flights_ = plan_flights(scene_);
   for (size_t b = 0; b < scene_.birds.size(); ++b) {
     const motion::FlightDesc& d = scene_.birds[b];
     // Species meshes are shared prototypes: one model per distinct shape (a

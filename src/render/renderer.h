@@ -31,15 +31,21 @@ struct RenderVariant {
   std::vector<double> strobe_times;
 };
 
+// Every bird's plan (motion::plan), birds in parallel, in bird order: what a
+// Renderer flies. Planned once, they can serve the scene's warnings too.
+std::vector<motion::Flight> plan_flights(const scene::SceneDesc& scene);
+
 class Renderer {
  public:
   // `user_models[b]`, where given and not null, is bird b's own mesh (an
   // imported glTF bird) instead of its species' procedural one;
   // `prop_models[i]` is the model of scene.props[i] (a prop without one is
-  // left out).
+  // left out). `planned`, when not empty, is plan_flights(scene), made
+  // already (a 100 000-bird flock's plans take seconds).
   explicit Renderer(const scene::SceneDesc& scene, RenderVariant variant = {},
                     std::vector<std::shared_ptr<const geometry::BirdModel>> user_models = {},
-                    std::vector<std::shared_ptr<const geometry::PropModel>> prop_models = {});
+                    std::vector<std::shared_ptr<const geometry::PropModel>> prop_models = {},
+                    std::vector<motion::Flight> planned = {});
 
   // `tile_done`, when given, hears of every finished tile (progress).
   image::FrameImage render_frame(int frame, FrameTiming& timing,
