@@ -13,7 +13,9 @@ constexpr double kCellsPerBird = 8, kMinCells = 64;
 
 }  // namespace
 
-NeighbourGrid::NeighbourGrid(std::span<const glm::dvec3> positions, double cell) {
+NeighbourGrid::NeighbourGrid(std::span<const glm::dvec3> positions, double cell,
+                             std::span<const std::uint32_t> tie_key)
+    : tie_key_(tie_key) {
   const auto n = static_cast<std::uint32_t>(positions.size());
   glm::dvec3 lo(0), hi(0);
   if (n > 0) lo = hi = positions[0];
@@ -104,6 +106,10 @@ void NeighbourGrid::k_nearest_and_close(std::uint32_t i, int k, double radius,
   nearest.clear();
   close.clear();
   const auto size = static_cast<std::size_t>(std::max(k, 0));
+  const auto key = [&](std::uint32_t j) { return tie_key_.empty() ? j : tie_key_[j]; };
+  const auto before = [&](const Neighbour& a, const Neighbour& b) {
+    return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && key(a.index) < key(b.index));
+  };
   const glm::dvec3 p = sorted_[slot_[i]];
   const Cell c = cell_of(p);
   const double radius2 = radius * radius;
@@ -130,10 +136,10 @@ void NeighbourGrid::k_nearest_and_close(std::uint32_t i, int k, double radius,
             const glm::dvec3 d = sorted_[s] - p;
             const Neighbour nb{d.x * d.x + d.y * d.y + d.z * d.z, j};
             if (nb.distance2 < radius2) close.push_back(nb);
-            if (size == 0 || (nearest.size() == size && !nearer(nb, nearest.back()))) continue;
+            if (size == 0 || (nearest.size() == size && !before(nb, nearest.back()))) continue;
             // Insertion into the short sorted list (k is about 7).
             if (nearest.size() == size) nearest.pop_back();
-            nearest.insert(std::upper_bound(nearest.begin(), nearest.end(), nb, nearer), nb);
+            nearest.insert(std::upper_bound(nearest.begin(), nearest.end(), nb, before), nb);
           }
         });
     if (!more) return;

@@ -27,10 +27,14 @@ inline bool nearer(const Neighbour& a, const Neighbour& b) {
 class NeighbourGrid {
  public:
   // `cell`: the wanted edge of a grid cell, metres; the grid widens it when
-  // the flock's box would need more than about 8 cells a bird.
-  NeighbourGrid(std::span<const glm::dvec3> positions, double cell);
+  // the flock's box would need more than about 8 cells a bird. `tie_key`,
+  // when given, breaks equal distances instead of the index (a caller that
+  // numbers its birds in its own order keeps the ties of the original one).
+  NeighbourGrid(std::span<const glm::dvec3> positions, double cell,
+                std::span<const std::uint32_t> tie_key = {});
 
-  // The k birds nearest bird i (not i itself), nearest first, ties by index;
+  // The k birds nearest bird i (not i itself), nearest first, ties by index
+  // (by tie_key where given);
   // fewer when fewer lie within kMaxRings cells of it. `out` is reused.
   void k_nearest(std::uint32_t i, int k, std::vector<Neighbour>& out) const;
 
@@ -62,6 +66,7 @@ class NeighbourGrid {
   std::vector<std::uint32_t> order_;  // bird indices sorted by (cell, index)
   std::vector<glm::dvec3> sorted_;    // positions in order_'s order
   std::vector<std::uint32_t> slot_;   // bird → its slot in order_
+  std::span<const std::uint32_t> tie_key_;
 };
 
 }  // namespace wingbeat::flock

@@ -131,9 +131,18 @@ class Simulation {
   glm::dvec3 push_of(const State& s, std::size_t i) const;
   void add_node(const State& s);
   FlockRoutes routes() const;
+  void renumber(std::span<const FlockBird> birds);
+  // Whether simulation bird a comes before b in the caller's order.
+  bool first(std::uint32_t a, std::uint32_t b) const { return orig_[a] < orig_[b]; }
 
   const BasePath path_;
-  std::span<const FlockBird> birds_;
+  // The birds in the simulation's own order: by grid cell at the start, so
+  // that flock-mates sit near each other in memory (at 100 000 birds the
+  // steps read their neighbours' state from cache, not from RAM). orig_[i]
+  // is bird i's number in the caller's order; every sum and every tie that
+  // depends on an order follows that one, so the result is the same bits.
+  std::vector<FlockBird> birds_;
+  std::vector<std::uint32_t> orig_, rank_;  // simulation → caller, caller → simulation
   const FlockParams& params_;
   std::size_t n_, k_;
   int steps_per_node_ = 1, nodes_ = 1;
@@ -154,7 +163,6 @@ class Simulation {
 Simulation::Simulation(const motion::Route& base, std::span<const FlockBird> birds,
                        const FlockParams& params)
     : path_(base),
-      birds_(birds),
       params_(params),
       n_(birds.size()),
       k_(static_cast<std::size_t>(std::max(params.neighbours, 0))) {
@@ -190,6 +198,7 @@ Simulation::Simulation(const motion::Route& base, std::span<const FlockBird> bir
   const glm::dvec3 box = hi - lo + close_radius_;
   mean_kth_ = std::cbrt(3.0 * static_cast<double>(k_ + 1) * box.x * box.y * box.z /
                         (4 * 3.14159265358979 * static_cast<double>(std::max<std::size_t>(n_, 1))));
+  renumber(birds);
   next_ = now_;
   nearest_.resize(n_ * k_);
   nearest_count_.resize(n_);
@@ -199,6 +208,24 @@ Simulation::Simulation(const motion::Route& base, std::span<const FlockBird> bir
   push_.resize(n_);
   node_positions_.resize(n_);
   for (auto& v : node_positions_) v.reserve(static_cast<std::size_t>(nodes_) + 1);
+}
+
+// Puts the birds (now_, still in the caller's order) in the order of the
+// first search's grid cells.
+void Simulation::renumber(std::span<const FlockBird> birds) {
+  const NeighbourGrid grid(now_.position, kCellOverReach * std::max(close_radius_, mean_kth_));
+  orig_.assign(grid.order().begin(), grid.order().end());
+  rank_.resize(n_);
+  birds_.resize(n_);
+  State caller = now_;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::uint32_t o = orig_[i];
+    rank_[o] = static_cast<std::uint32_t>(i);
+    birds_[i] = birds[o];
+    now_.position[i] = caller.position[o];
+    now_.direction[i] = caller.direction[o];
+    now_.along[i] = caller.along[o];
+  }
 }
 
 FlockRoutes Simulation::run(const std::function<void(int, int)>& progress) {
@@ -220,7 +247,7 @@ FlockRoutes Simulation::run(const std::function<void(int, int)>& progress) {
 // Every bird's k nearest and its close birds, from one grid of `s`. The
 // answers do not depend on the cell size, which only makes them cheap.
 void Simulation::find_neighbours(const State& s) {
-  const NeighbourGrid grid(s.position, kCellOverReach * std::max(close_radius_, mean_kth_));
+  const NeighbourGrid grid(s.position, kCellOverReach * std::max(close_radius_, mean_kth_), orig_);
   const auto order = grid.order();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256), [&](const auto& r) {
     std::vector<Neighbour> nearest, close;
@@ -231,8 +258,8 @@ void Simulation::find_neighbours(const State& s) {
       store_neighbours(i, nearest, close);
     }
   });
-  double sum = 0;  // in bird order: the same sum with any thread count
-  for (std::size_t i = 0; i < n_; ++i) sum += kth_[i];
+  double sum = 0;  // in the caller's bird order: the same sum with any thread count
+  for (std::size_t o = 0; o < n_; ++o) sum += kth_[rank_[o]];
   if (n_ > 0 && sum > 0) mean_kth_ = sum / static_cast<double>(n_);
 }
 
@@ -248,12 +275,18 @@ void Simulation::store_neighbours(std::size_t i, const std::vector<Neighbour>& n
     return nb.distance2 >= reach * reach;
   });
   if (close.size() > kMaxClose) {
-    std::nth_element(close.begin(), close.begin() + kMaxClose, close.end(), nearer);
+    // Nearest first, ties by the caller's numbers.
+    std::nth_element(close.begin(), close.begin() + kMaxClose, close.end(),
+                     [&](const Neighbour& a, const Neighbour& b) {
+                       return a.distance2 < b.distance2 ||
+                              (a.distance2 == b.distance2 && first(a.index, b.index));
+                     });
     close.resize(kMaxClose);
   }
-  // By index, so that the pushes add up in one order whatever the grid.
+  // In the caller's order, so that the pushes add up in one order whatever
+  // the grid or the numbering.
   std::sort(close.begin(), close.end(),
-            [](const Neighbour& a, const Neighbour& b) { return a.index < b.index; });
+            [&](const Neighbour& a, const Neighbour& b) { return first(a.index, b.index); });
   for (std::size_t m = 0; m < close.size(); ++m) close_[i * kMaxClose + m] = close[m].index;
   close_count_[i] = static_cast<std::uint32_t>(close.size());
 }
@@ -312,8 +345,9 @@ glm::dvec3 Simulation::push_of(const State& s, std::size_t i) const {
     const double keep = kept_spacing(params_, birds_[i].span_m, birds_[j].span_m);
     if (d2 >= keep * keep) continue;
     const double dist = std::sqrt(d2);
-    const glm::dvec3 away =
-        dist > 1e-9 ? v / dist : glm::dvec3(i < j ? -1 : 1, 0, 0);  // coincident: split by index
+    // Coincident: split by the caller's numbers.
+    const bool before = first(static_cast<std::uint32_t>(i), j);
+    const glm::dvec3 away = dist > 1e-9 ? v / dist : glm::dvec3(before ? -1 : 1, 0, 0);
     d += 0.5 * (keep - dist) * away;
   }
   return d;
@@ -347,11 +381,12 @@ FlockRoutes Simulation::routes() const {
   out.control_points.resize(n_);
   out.speed_mps.resize(n_);
   for_each_bird(n_, [&](std::size_t i) {
-    out.control_points[i] = bezier_through(node_positions_[i]);
-    const auto& c = out.control_points[i];
+    const std::uint32_t o = orig_[i];  // the caller's number
+    out.control_points[o] = bezier_through(node_positions_[i]);
+    const auto& c = out.control_points[o];
     double length = 0;
     for (std::size_t k = 0; k + 3 < c.size(); k += 3) length += bezier_length(&c[k]);
-    out.speed_mps[i] = length / out.duration_s;
+    out.speed_mps[o] = length / out.duration_s;
   });
   return out;
 }
