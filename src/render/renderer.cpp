@@ -61,6 +61,9 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
       wd.routes.push_back(std::move(rc));
     }
   }
+  // The plans hold the routes now: the description's copies of their points
+  // would be 1.3 KB a bird of a 100 000-bird flock (nothing reads them here).
+  for (motion::FlightDesc& d : scene_.birds) std::vector<glm::dvec3>().swap(d.route_points);
   if (strobe) {  // every bird again for each exposure after the first
     const std::vector<const geometry::BirdModel*> once = wd.birds;
     for (size_t k = 1; k < variant_.strobe_times.size(); ++k)

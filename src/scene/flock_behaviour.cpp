@@ -24,7 +24,7 @@ constexpr std::uint64_t kPlacementChannel = 1000;
 // metres: 16 arc-length samples (3-point Gauss–Legendre each) and 8 inverse
 // cells hold its length to far below a millimetre, against 256 and 128 for
 // an authored segment; the tables are 16 times smaller and quicker to build.
-constexpr motion::RouteTables kSimulatedRouteTables{16, 8};
+constexpr motion::RouteTables kSimulatedRouteTables{8, 4};
 
 std::string metres(double v) {
   return format_number(std::round(v * 100) / 100) + " m";
