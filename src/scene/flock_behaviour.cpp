@@ -21,9 +21,10 @@ constexpr double kStepsPerSecond = 40;  // flock::simulate's fixed step
 // Placement channels start here, above those of the offset expansion.
 constexpr std::uint64_t kPlacementChannel = 1000;
 // A simulated route's segment is 0.25–0.5 s of nearly straight flight, a few
-// metres: 16 arc-length samples (3-point Gauss–Legendre each) and 8 inverse
-// cells hold its length to far below a millimetre, against 256 and 128 for
-// an authored segment; the tables are 16 times smaller and quicker to build.
+// metres: 8 arc-length samples (3-point Gauss–Legendre each) and 4 inverse
+// cells hold its length to far below a millimetre (going from 16 and 8 moved
+// the record by at most 1e-8 m), against 256 and 128 for an authored segment:
+// 3.6 KB a bird instead of 8.2 KB, which a 100 000-bird flock's memory shows.
 constexpr motion::RouteTables kSimulatedRouteTables{8, 4};
 
 std::string metres(double v) {
