@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <functional>
 
 #include "app/cli_error.h"
 #include "app/scene_warnings.h"
@@ -109,6 +110,9 @@ int frame_or_throw(const scene::SceneDesc& scene, int frame, const std::string& 
 
 namespace {
 
+// Fewer birds plan in well under a second: no progress line for them.
+constexpr std::size_t kPlanProgressBirds = 10'000;
+
 scene::SceneDesc load_quietly_or_throw(const std::string& path) {
   // A large flock's simulation takes seconds: show it on a terminal, as a
   // line redrawn at each whole percent, and nothing in a log.
@@ -142,7 +146,18 @@ scene::SceneDesc load_scene_or_throw(const std::string& path) {
 scene::SceneDesc load_scene_or_throw(const std::string& path,
                                      std::vector<motion::Flight>& planned) {
   scene::SceneDesc scene = load_quietly_or_throw(path);
-  planned = render::plan_flights(scene);
+  // A 100 000-bird flock's plans take seconds too: a terminal sees them.
+  std::function<void(std::size_t, std::size_t)> progress;
+  if (isatty(fileno(stderr)) && scene.birds.size() >= kPlanProgressBirds) {
+    progress = [last = -1](std::size_t done, std::size_t total) mutable {
+      const int percent = static_cast<int>(100 * done / total);
+      if (percent == last) return;
+      last = percent;
+      std::fprintf(stderr, "\rplanning the birds: %3d %%%s", percent, done == total ? "\n" : "");
+      std::fflush(stderr);
+    };
+  }
+  planned = render::plan_flights(scene, progress);
   print_scene_warnings(scene, planned);
   return scene;
 }

@@ -5,17 +5,25 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <mutex>
 
 #include "scene/prop_transform.h"
 
 namespace wingbeat::render {
 
-std::vector<motion::Flight> plan_flights(const scene::SceneDesc& scene) {
+std::vector<motion::Flight> plan_flights(
+    const scene::SceneDesc& scene, const std::function<void(std::size_t, std::size_t)>& progress) {
   // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
   std::vector<motion::Flight> flights(scene.birds.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights.size()), [&](const auto& r) {
+  std::mutex told;
+  std::size_t done = 0;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights.size(), 256), [&](const auto& r) {
     for (size_t b = r.begin(); b < r.end(); ++b)
       flights[b] = motion::plan(scene.birds[b], scene.clip);
+    if (!progress) return;
+    const std::lock_guard<std::mutex> lock(told);
+    done += r.size();
+    progress(done, flights.size());
   });
   return flights;
 }

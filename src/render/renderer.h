@@ -2,6 +2,7 @@
 // meshes built and shared per species, the Embree world made once.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -33,7 +34,11 @@ struct RenderVariant {
 
 // Every bird's plan (motion::plan), birds in parallel, in bird order: what a
 // Renderer flies. Planned once, they can serve the scene's warnings too.
-std::vector<motion::Flight> plan_flights(const scene::SceneDesc& scene);
+// `progress(done, total)`, when given, hears of each finished batch of birds
+// from whichever thread planned it (one call at a time).
+std::vector<motion::Flight> plan_flights(
+    const scene::SceneDesc& scene,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 class Renderer {
  public:
