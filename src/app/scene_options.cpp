@@ -4,11 +4,13 @@
 
 #include <charconv>
 #include <cstdio>
+#include <functional>
 
 #include "app/cli_error.h"
 #include "app/mesh_hash.h"
 #include "app/scene_warnings.h"
 #include "frames/frame_pattern.h"
+#include "render/renderer.h"
 #include "scene/scene.h"
 #include "util/limits.h"
 
@@ -107,7 +109,12 @@ int frame_or_throw(const scene::SceneDesc& scene, int frame, const std::string& 
   return frame;
 }
 
-scene::SceneDesc load_scene_or_throw(const std::string& path) {
+namespace {
+
+// Fewer birds plan in well under a second: no progress line for them.
+constexpr std::size_t kPlanProgressBirds = 10'000;
+
+scene::SceneDesc load_quietly_or_throw(const std::string& path) {
   // A large flock's simulation takes seconds: show it on a terminal, as a
   // line redrawn at each whole percent, and nothing in a log.
   scene::LoadOptions options;
@@ -126,8 +133,34 @@ scene::SceneDesc load_scene_or_throw(const std::string& path) {
   } catch (const scene::SceneError& e) {
     throw UsageError(e.what());
   }
+  return scene;
+}
+
+}  // namespace
+
+scene::SceneDesc load_scene_or_throw(const std::string& path) {
+  scene::SceneDesc scene = load_quietly_or_throw(path);
   print_scene_warnings(scene);
   hash_mesh_files(scene);
+  return scene;
+}
+
+scene::SceneDesc load_scene_or_throw(const std::string& path,
+                                     std::vector<motion::Flight>& planned) {
+  scene::SceneDesc scene = load_quietly_or_throw(path);
+  // A 100 000-bird flock's plans take seconds too: a terminal sees them.
+  std::function<void(std::size_t, std::size_t)> progress;
+  if (isatty(fileno(stderr)) && scene.birds.size() >= kPlanProgressBirds) {
+    progress = [last = -1](std::size_t done, std::size_t total) mutable {
+      const int percent = static_cast<int>(100 * done / total);
+      if (percent == last) return;
+      last = percent;
+      std::fprintf(stderr, "\rplanning the birds: %3d %%%s", percent, done == total ? "\n" : "");
+      std::fflush(stderr);
+    };
+  }
+  planned = render::plan_flights(scene, progress);
+  print_scene_warnings(scene, planned);
   return scene;
 }
 

@@ -5,16 +5,36 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <mutex>
 
 #include "render/framing.h"
 #include "scene/prop_transform.h"
 
 namespace wingbeat::render {
 
+std::vector<motion::Flight> plan_flights(
+    const scene::SceneDesc& scene, const std::function<void(std::size_t, std::size_t)>& progress) {
+  // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
+  std::vector<motion::Flight> flights(scene.birds.size());
+  std::mutex told;
+  std::size_t done = 0;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights.size(), 256), [&](const auto& r) {
+    for (size_t b = r.begin(); b < r.end(); ++b)
+      flights[b] = motion::plan(scene.birds[b], scene.clip);
+    if (!progress) return;
+    const std::lock_guard<std::mutex> lock(told);
+    done += r.size();
+    progress(done, flights.size());
+  });
+  return flights;
+}
+
 Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
                    std::vector<std::shared_ptr<const geometry::BirdModel>> user_models,
-                   std::vector<std::shared_ptr<const geometry::PropModel>> prop_models)
+                   std::vector<std::shared_ptr<const geometry::PropModel>> prop_models,
+                   std::vector<motion::Flight> planned)
     : scene_(scene),
+      flights_(std::move(planned)),
       user_models_(std::move(user_models)),
       prop_models_(std::move(prop_models)),
       variant_(std::move(variant)) {
@@ -27,12 +47,8 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
     }
   }
   WorldDesc wd;
-  // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
-  flights_.resize(scene_.birds.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, flights_.size()), [&](const auto& r) {
-    for (size_t b = r.begin(); b < r.end(); ++b)
-      flights_[b] = motion::plan(scene_.birds[b], scene_.clip);
-  });
+  // A strobe keeps the birds and the clip, so given plans still hold.
+  if (flights_.size() != scene_.birds.size()) flights_ = plan_flights(scene_);
   for (size_t b = 0; b < scene_.birds.size(); ++b) {
     const motion::FlightDesc& d = scene_.birds[b];
     // Species meshes are shared prototypes: one model per distinct shape (a
@@ -54,6 +70,9 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
       wd.routes.push_back(std::move(rc));
     }
   }
+  // The plans hold the routes now: the description's copies of their points
+  // would be 1.3 KB a bird of a 100 000-bird flock (nothing reads them here).
+  for (motion::FlightDesc& d : scene_.birds) std::vector<glm::dvec3>().swap(d.route_points);
   if (strobe) {  // every bird again for each exposure after the first
     const std::vector<const geometry::BirdModel*> once = wd.birds;
     for (size_t k = 1; k < variant_.strobe_times.size(); ++k)
