@@ -11,6 +11,7 @@ namespace {
 constexpr double kRadius = 1.5;  // pbrt-v4's Gaussian default, ~Cycles' 1.5 px
 constexpr double kSigma = 0.5;   // pbrt-v4's Gaussian default
 constexpr int kBins = 512;       // of the tabulated 1D distribution over [−r, r]
+constexpr int kGuide = 2048;     // guide-table cells over u ∈ [0, 1), a power of two
 
 double gaussian(double x) {
   return std::exp(-x * x / (2 * kSigma * kSigma));
@@ -32,12 +33,31 @@ struct Table {
       cdf[i + 1] = cdf[i] + mass;
     }
     for (double& c : cdf) c /= cdf[kBins];
+    make_guide();
   }
-  // An offset in [−r, r) for u in [0, 1): the bin by binary search, then
-  // linear inside it.
-  double sample(double u) const {
+  // guide[c]: the bin holding u = c / kGuide (Devroye's guide table), where
+  // the search for any u in [c, c + 1) / kGuide starts.
+  std::array<int, kGuide> guide{};
+  void make_guide() {
+    for (int c = 0; c < kGuide; ++c) guide[c] = bin_by_search(double(c) / kGuide);
+  }
+  // The last i with cdf[i] ≤ u, within [0, kBins − 1] (binary search).
+  int bin_by_search(double u) const {
     const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
-    const int i = std::clamp(static_cast<int>(it - cdf.begin()) - 1, 0, kBins - 1);
+    return std::clamp(static_cast<int>(it - cdf.begin()) - 1, 0, kBins - 1);
+  }
+  // The same bin from the guide and a step or two forward: the binary
+  // search's ten unpredictable branches were a visible part of every camera
+  // ray. kGuide is a power of two, so c / kGuide ≤ u holds exactly and the
+  // walk starts at or before the bin.
+  int bin(double u) const {
+    int i = guide[std::clamp(static_cast<int>(u * kGuide), 0, kGuide - 1)];
+    while (i < kBins - 1 && cdf[i + 1] <= u) ++i;
+    return i;
+  }
+  // An offset in [−r, r) for u in [0, 1): the bin, then linear inside it.
+  double sample(double u) const {
+    const int i = bin(u);
     const double width = cdf[i + 1] - cdf[i];
     const double f = width > 0 ? (u - cdf[i]) / width : 0.5;
     return -kRadius + 2 * kRadius * (i + f) / kBins;
