@@ -192,6 +192,10 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   w.device = rtcNewDevice(config.c_str());
   if (!w.device) throw std::runtime_error("Embree refused its configuration '" + config + "'");
   w.isa = desc.isa.empty() ? cpu_isa() + " (auto)" : desc.isa;
+  // Embree's 16-wide packets are its fastest on AVX-512 (the bench's Embree
+  // alone: primary 7.4 vs 5.3 Mrays/s for 8, sun 16.9 vs 12.8); elsewhere
+  // a 16-wide call is two 8-wide ones, so 8.
+  w.packet = w.isa.rfind("avx512", 0) == 0 ? 16 : 8;
   w.time_steps = std::max(1, desc.time_steps);
   w.threads = desc.threads;
   w.top = rtcNewScene(w.device);
@@ -288,10 +292,41 @@ bool World::occluded(const Ray& ray) const {
   return r.tfar < 0;  // Embree sets tfar to −inf on a hit
 }
 
-void World::intersect8(const Ray* rays, int count, SurfaceHit* hits) const {
-  alignas(32) int valid[8];
-  alignas(32) RTCRayHit8 rh;
-  for (int i = 0; i < 8; ++i) {
+namespace {
+
+// Embree's packet types and calls by width K (8 or 16).
+template <int K>
+struct Packets;
+template <>
+struct Packets<8> {
+  using Hit = RTCRayHit8;
+  using Shadow = RTCRay8;
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
+    rtcIntersect8(v, s, c, p);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
+    rtcOccluded8(v, s, c, p);
+  }
+};
+template <>
+struct Packets<16> {
+  using Hit = RTCRayHit16;
+  using Shadow = RTCRay16;
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
+    rtcIntersect16(v, s, c, p);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
+    rtcOccluded16(v, s, c, p);
+  }
+};
+
+}  // namespace
+
+template <int K>
+void World::Impl::intersect_packet(const Ray* rays, int count, SurfaceHit* hits) const {
+  alignas(64) int valid[K];
+  alignas(64) typename Packets<K>::Hit rh;
+  for (int i = 0; i < K; ++i) {
     valid[i] = i < count ? -1 : 0;
     copy_ray(rh.ray, i, rays[i < count ? i : 0]);
     clear_hit(rh.hit, i);
@@ -299,38 +334,65 @@ void World::intersect8(const Ray* rays, int count, SurfaceHit* hits) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  rtcIntersect8(valid, impl_->top, &ctx, &rh);
+  Packets<K>::intersect(valid, top, &ctx, &rh);
   for (int i = 0; i < count; ++i) {
     if (rh.hit.geomID[i] == kInvalid) {
       hits[i].kind = SurfaceHit::Kind::None;
       continue;
     }
-    impl_->resolve(rh.hit.geomID[i], rh.hit.instID[0][i], rh.hit.primID[i], rh.hit.u[i],
-                   rh.hit.v[i], {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]}, rays[i],
-                   rh.ray.tfar[i], hits[i]);
+    resolve(rh.hit.geomID[i], rh.hit.instID[0][i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
+            {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]}, rays[i], rh.ray.tfar[i], hits[i]);
+  }
+}
+
+template <int K>
+void World::Impl::occluded_packet(const Ray* rays, int count, unsigned char* blocked) const {
+  alignas(64) int valid[K];
+  alignas(64) typename Packets<K>::Shadow r;
+  for (int i = 0; i < K; ++i) {
+    valid[i] = i < count ? -1 : 0;
+    copy_ray(r, i, rays[i < count ? i : 0]);
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  Packets<K>::occluded(valid, top, &ctx, &r);
+  for (int i = 0; i < count; ++i) blocked[i] = r.tfar[i] < 0;
+}
+
+void World::intersect8(const Ray* rays, int count, SurfaceHit* hits) const {
+  impl_->intersect_packet<8>(rays, count, hits);
+}
+
+void World::intersect_many(const Ray* rays, int count, SurfaceHit* hits) const {
+  const int k = impl_->packet;
+  for (int first = 0; first < count; first += k) {
+    const int n = std::min(k, count - first);
+    if (k == 16)
+      impl_->intersect_packet<16>(rays + first, n, hits + first);
+    else
+      impl_->intersect_packet<8>(rays + first, n, hits + first);
   }
 }
 
 void World::occluded8(const Ray* rays, int count, bool* blocked) const {
-  alignas(32) int valid[8];
-  alignas(32) RTCRay8 r8;
-  for (int i = 0; i < 8; ++i) {
-    valid[i] = i < count ? -1 : 0;
-    copy_ray(r8, i, rays[i < count ? i : 0]);
-  }
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  rtcOccluded8(valid, impl_->top, &ctx, &r8);
-  for (int i = 0; i < count; ++i) blocked[i] = r8.tfar[i] < 0;
+  unsigned char b[8];
+  impl_->occluded_packet<8>(rays, count, b);
+  for (int i = 0; i < count; ++i) blocked[i] = b[i];
 }
 
 void World::occluded_many(const Ray* rays, size_t count, unsigned char* blocked) const {
-  bool b[8];
-  for (size_t first = 0; first < count; first += 8) {
-    const int n = static_cast<int>(std::min<size_t>(8, count - first));
-    occluded8(rays + first, n, b);
-    for (int i = 0; i < n; ++i) blocked[first + i] = b[i];
+  const size_t k = static_cast<size_t>(impl_->packet);
+  for (size_t first = 0; first < count; first += k) {
+    const int n = static_cast<int>(std::min(k, count - first));
+    if (k == 16)
+      impl_->occluded_packet<16>(rays + first, n, blocked + first);
+    else
+      impl_->occluded_packet<8>(rays + first, n, blocked + first);
   }
+}
+
+int World::packet_width() const {
+  return impl_->packet;
 }
 
 std::string World::embree_version() const {

@@ -64,6 +64,7 @@ struct World::Impl {
   std::string isa;
   int time_steps = 1;
   int threads = 0;
+  int packet = 8;  // rays per packet call: 16 on AVX-512, else 8
 
   struct Prototype {
     RTCScene scene = nullptr;
@@ -166,6 +167,12 @@ struct World::Impl {
   // A hit on a prop: shading normal (world), albedo and material.
   void resolve_prop(unsigned geom, unsigned prim, float u, float v, glm::vec3& ns,
                     SurfaceHit& hit) const;
+
+  // Up to K rays in one rtcIntersectK / rtcOccludedK packet (K = 8, 16).
+  template <int K>
+  void intersect_packet(const Ray* rays, int count, SurfaceHit* hits) const;
+  template <int K>
+  void occluded_packet(const Ray* rays, int count, unsigned char* blocked) const;
 
   void resolve(unsigned geom, unsigned inst, unsigned prim, float u, float v, glm::vec3 ng,
                const Ray& ray, float t, SurfaceHit& hit) const;

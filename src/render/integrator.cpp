@@ -27,7 +27,7 @@ namespace wingbeat::render {
 namespace {
 
 constexpr int kTile = 16;
-constexpr int kLanes = 8;  // pixels per primary packet
+constexpr int kLanes = 16;  // pixels per run of primary rays: a tile row
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
@@ -109,7 +109,7 @@ struct Pixel {
 };
 
 // One tile row's samples, traced kind by kind as a small wavefront: every
-// sample's primary ray (one packet per run of 8 pixels and sample, as
+// sample's primary ray (one run of the row's pixels per sample, as
 // coherent as camera rays get), then every sun and every sky shadow ray,
 // packed densely rather than in the primary packets' partly empty lanes.
 // Kept per thread and reused, so nothing is allocated per ray or pixel.
@@ -162,7 +162,8 @@ void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
   w.color.resize(items);
 }
 
-// Every sample's primary ray, one packet per run of 8 pixels and sample.
+// Every sample's primary ray, one run of the row's pixels per sample, traced
+// in packets of World::packet_width().
 void trace_primaries(const World& world, const ShutterCameras& cams, const IntegratorSettings& st,
                      const RowSpan& row, RowWork& w) {
   for (int x = row.x0; x < row.x_end; x += kLanes) {
@@ -172,7 +173,7 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
       primary_rays(cams, st, &w.samplers[x - row.x0], x, row.y,
                    row.first_sample + static_cast<std::uint32_t>(s), count, &w.prim[first],
                    row.xs ? row.xs + x : nullptr);
-      world.intersect8(&w.prim[first], count, &w.hits[first]);
+      world.intersect_many(&w.prim[first], count, &w.hits[first]);
     }
   }
 }

@@ -42,7 +42,7 @@ inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
   return r;
 }
 
-// Sample `s` of the `count` (≤ 8) pixels x, x + 1, … of row y, sampler[i]
+// Sample `s` of the `count` (≤ 16) pixels x, x + 1, … of row y, sampler[i]
 // being pixel x + i's: primary_ray of each, to the bit (the same IEEE double
 // operations in the same order, no fused multiply-add), four pixels at a time
 // in packed doubles (AVX where the CPU has it, else pairs of SSE2). A moving

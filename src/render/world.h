@@ -83,6 +83,11 @@ class World {
   // for rays[i], `valid` masks lanes (count ≤ 8).
   void intersect8(const Ray* rays, int count, SurfaceHit* hits) const;
   void occluded8(const Ray* rays, int count, bool* blocked) const;
+  // Any number of coherent primary rays in packets of packet_width().
+  void intersect_many(const Ray* rays, int count, SurfaceHit* hits) const;
+  // The packet width the renderer traces in: 16 where Embree runs its
+  // AVX-512 kernels (its fastest packets there), else 8.
+  int packet_width() const;
   // Any number of shadow rays, traced in full packets; blocked[i] = 1 where
   // something lies between rays[i].tnear and tfar.
   void occluded_many(const Ray* rays, size_t count, unsigned char* blocked) const;
