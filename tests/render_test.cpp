@@ -214,13 +214,13 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
       cams.moving = moving;
       st.motion_blur = blur;
       for (int y = 0; y < st.height; y += 11)
-        for (int x = 0; x < st.width; x += 8) {
-          const int count = std::min(8, st.width - x);
+        for (int x = 0; x < st.width; x += 16) {  // a tile row's run
+          const int count = std::min(16, st.width - x);
           std::vector<render::PixelSampler> samplers;
           for (int i = 0; i < count; ++i)
             samplers.emplace_back(7u, 3u, std::uint32_t(x + i), std::uint32_t(y));
           for (std::uint32_t s = 0; s < 5; ++s) {
-            render::Ray batch[8];
+            render::Ray batch[16];
             render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
             for (int i = 0; i < count; ++i) {
               const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);

@@ -12,96 +12,95 @@
 namespace wingbeat::render {
 namespace {
 
-// Four lanes of doubles; GCC's vector extensions give + − × ÷ lane by lane,
-// as two SSE2 instructions each or one AVX one.
-using D4 = double __attribute__((vector_size(32)));
+// Eight lanes of floats; GCC's vector extensions give + − × ÷ lane by lane,
+// as two SSE instructions each or one AVX one. Everything here is inlined
+// into rays_avx or rays_sse, so that F8 never crosses a call (its ABI
+// differs with and without AVX).
+using F8 = float __attribute__((vector_size(32)));
 
-// v / |v| per lane, as glm::normalize: v · (1 / sqrt(v · v)). Everything
-// here is inlined into rays_avx or rays_sse2, so that D4 never crosses a
-// call (its ABI differs with and without AVX).
 template <bool kAvx>
-[[gnu::always_inline]] inline void normalize4(D4& a, D4& b, D4& c) {
-  const D4 d = (a * a + b * b) + c * c;
-  D4 root;
+[[gnu::always_inline]] inline void sqrt8(const F8& v, F8& root) {
   if constexpr (kAvx) {
-    // _mm256_sqrt_pd will not inline into a template: the instruction itself.
-    asm("vsqrtpd %1, %0" : "=x"(root) : "x"(d));
+    // _mm256_sqrt_ps will not inline into a template: the instruction itself.
+    asm("vsqrtps %1, %0" : "=x"(root) : "x"(v));
   } else {
-    const __m128d lo = _mm_sqrt_pd(__m128d{d[0], d[1]}), hi = _mm_sqrt_pd(__m128d{d[2], d[3]});
-    root = D4{lo[0], lo[1], hi[0], hi[1]};
+    const __m128 lo = _mm_sqrt_ps(__m128{v[0], v[1], v[2], v[3]}),
+                 hi = _mm_sqrt_ps(__m128{v[4], v[5], v[6], v[7]});
+    root = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
   }
-  const D4 inv = 1.0 / root;
+}
+
+// v / |v| per lane, as glm::normalize: v · (1 / sqrt(v · v)).
+template <bool kAvx>
+[[gnu::always_inline]] inline void normalize8(F8& a, F8& b, F8& c) {
+  F8 root;
+  sqrt8<kAvx>((a * a + b * b) + c * c, root);
+  const F8 inv = 1.0f / root;
   a = a * inv, b = b * inv, c = c * inv;
 }
 
+// Camera::ray_between (or Camera::ray) in float, eight pixels at a time: the
+// double version cost three dependent square roots and divisions a ray at
+// four lanes (10 % of a frame). Float moves a direction by an ulp or two, far
+// below a pixel's footprint (the ground is filtered over it).
 template <bool kAvx>
-[[gnu::always_inline]] inline void rays4(const ShutterCameras& cams, const IntegratorSettings& st,
+[[gnu::always_inline]] inline void rays8(const ShutterCameras& cams, const IntegratorSettings& st,
                                          const PixelSampler* samplers, int x, const int* xs, int y,
                                          std::uint32_t s, int count, Ray* out) {
-  const Camera& ca = cams.open;
-  const Camera& cb = cams.close;
-  const double w = st.width, h = st.height;
-  const glm::dvec3 dp = cb.position - ca.position, df = cb.forward - ca.forward, du = cb.up - ca.up;
-  for (int i = 0; i < count; i += 4) {
-    D4 px, py, t;
-    float tf[4];
-    for (int l = 0; l < 4; ++l) {
+  const FloatCamera c(cams, st);
+  for (int i = 0; i < count; i += 8) {
+    F8 sx, sy, t;
+    for (int l = 0; l < 8; ++l) {
       const int k = std::min(i + l, count - 1);  // lanes past the end repeat the last pixel
       const glm::vec2 j = filter_sample(st.filter, samplers[k].get2(s, dim2::kPixel));
-      tf[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
-      px[l] = double(xs ? xs[k] : x + k) + j.x;
-      py[l] = double(y) + j.y;
-      t[l] = double(tf[l]);
+      t[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
+      // (2·(x + j) / w − 1)·tan·aspect with the integer part exact.
+      sx[l] = (float(2 * (xs ? xs[k] : x + k) - st.width) + 2 * j.x) * c.kx;
+      sy[l] = (float(st.height - 2 * y) - 2 * j.y) * c.ky;
     }
-    D4 ox, oy, oz, fx, fy, fz, rx, ry, rz, ux, uy, uz;
+    F8 ox, oy, oz, fx, fy, fz, rx, ry, rz, ux, uy, uz;
     if (cams.moving) {
-      // Camera::ray_between, operation for operation.
-      ox = ca.position.x + dp.x * t;
-      oy = ca.position.y + dp.y * t;
-      oz = ca.position.z + dp.z * t;
-      fx = ca.forward.x + df.x * t;
-      fy = ca.forward.y + df.y * t;
-      fz = ca.forward.z + df.z * t;
-      normalize4<kAvx>(fx, fy, fz);
-      const D4 vx = ca.up.x + du.x * t, vy = ca.up.y + du.y * t, vz = ca.up.z + du.z * t;
+      // Camera::ray_between, in float.
+      ox = c.p.x + c.dp.x * t, oy = c.p.y + c.dp.y * t, oz = c.p.z + c.dp.z * t;
+      fx = c.f.x + c.df.x * t, fy = c.f.y + c.df.y * t, fz = c.f.z + c.df.z * t;
+      normalize8<kAvx>(fx, fy, fz);
+      const F8 vx = c.u.x + c.du.x * t, vy = c.u.y + c.du.y * t, vz = c.u.z + c.du.z * t;
       rx = fy * vz - vy * fz, ry = fz * vx - vz * fx, rz = fx * vy - vx * fy;
-      normalize4<kAvx>(rx, ry, rz);
+      normalize8<kAvx>(rx, ry, rz);
       ux = ry * fz - fy * rz, uy = rz * fx - fz * rx, uz = rx * fy - fx * ry;
     } else {
-      const auto set = [](D4& a, D4& b, D4& c, const glm::dvec3& v) {
-        a = D4{v.x, v.x, v.x, v.x}, b = D4{v.y, v.y, v.y, v.y}, c = D4{v.z, v.z, v.z, v.z};
+      const auto set = [](F8& a, F8& b, F8& d, const glm::vec3& v) {
+        for (int l = 0; l < 8; ++l) a[l] = v.x, b[l] = v.y, d[l] = v.z;
       };
-      set(ox, oy, oz, ca.position);
-      set(fx, fy, fz, ca.forward);
-      set(rx, ry, rz, ca.right);
-      set(ux, uy, uz, ca.up);
+      set(ox, oy, oz, c.p);
+      set(fx, fy, fz, c.f);
+      set(rx, ry, rz, c.r);
+      set(ux, uy, uz, c.u);
     }
-    const D4 sx = (2.0 * px / w - 1.0) * ca.tan_half_fov * ca.aspect;
-    const D4 sy = (1.0 - 2.0 * py / h) * ca.tan_half_fov;
-    D4 dx = (fx + sx * rx) + sy * ux, dy = (fy + sx * ry) + sy * uy, dz = (fz + sx * rz) + sy * uz;
-    normalize4<kAvx>(dx, dy, dz);
-    for (int l = 0; l < 4 && i + l < count; ++l) {
+    F8 dx = (fx + sx * rx) + sy * ux, dy = (fy + sx * ry) + sy * uy, dz = (fz + sx * rz) + sy * uz;
+    normalize8<kAvx>(dx, dy, dz);
+    for (int l = 0; l < 8 && i + l < count; ++l) {
       Ray& r = out[i + l];
       r = Ray{};
-      r.org = glm::vec3(float(ox[l]), float(oy[l]), float(oz[l]));
-      r.dir = glm::vec3(float(dx[l]), float(dy[l]), float(dz[l]));
-      r.time = tf[l];
+      r.org = glm::vec3(ox[l], oy[l], oz[l]);
+      r.dir = glm::vec3(dx[l], dy[l], dz[l]);
+      r.time = t[l];
     }
   }
 }
 
-// AVX, not FMA: a fused multiply-add would round differently from
-// primary_ray's separate multiply and add.
+// AVX, not FMA: a fused multiply-add would round differently from the SSE
+// path's separate multiply and add, and machines would disagree.
 [[gnu::target("avx")]] void rays_avx(const ShutterCameras& cams, const IntegratorSettings& st,
                                      const PixelSampler* samplers, int x, const int* xs, int y,
                                      std::uint32_t s, int count, Ray* out) {
-  rays4<true>(cams, st, samplers, x, xs, y, s, count, out);
+  rays8<true>(cams, st, samplers, x, xs, y, s, count, out);
 }
 
-void rays_sse2(const ShutterCameras& cams, const IntegratorSettings& st,
-               const PixelSampler* samplers, int x, const int* xs, int y, std::uint32_t s,
-               int count, Ray* out) {
-  rays4<false>(cams, st, samplers, x, xs, y, s, count, out);
+void rays_sse(const ShutterCameras& cams, const IntegratorSettings& st,
+              const PixelSampler* samplers, int x, const int* xs, int y, std::uint32_t s, int count,
+              Ray* out) {
+  rays8<false>(cams, st, samplers, x, xs, y, s, count, out);
 }
 
 }  // namespace
@@ -113,7 +112,7 @@ void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx") != 0;
   }();
-  (avx ? rays_avx : rays_sse2)(cams, st, samplers, x, xs, y, s, count, out);
+  (avx ? rays_avx : rays_sse)(cams, st, samplers, x, xs, y, s, count, out);
 }
 
 namespace {

@@ -26,27 +26,51 @@ struct Lane {
   glm::vec3 position{0};
 };
 
+// The shutter cameras' frame in float: position, forward, right, up at
+// shutter open, their change to shutter close, and the film scale.
+struct FloatCamera {
+  glm::vec3 p, f, r, u, dp, df, du;
+  float kx, ky;  // film position (2x − w, h − 2y) in pixels to the screen plane
+  FloatCamera(const ShutterCameras& cams, const IntegratorSettings& st)
+      : p(cams.open.position),
+        f(cams.open.forward),
+        r(cams.open.right),
+        u(cams.open.up),
+        dp(cams.close.position - cams.open.position),
+        df(cams.close.forward - cams.open.forward),
+        du(cams.close.up - cams.open.up),
+        kx(float(cams.open.tan_half_fov * cams.open.aspect / st.width)),
+        ky(float(cams.open.tan_half_fov / st.height)) {}
+};
+
 // Sample `s` of pixel (x, y): placed by the pixel filter's distribution
 // around the pixel (pixel_filter.h; the box: jittered inside it) and, with motion
-// blur, at its own time inside the shutter. In double, as the camera is: a
-// ray grazing the ground plane turns a last-bit change of its direction into
-// another checker square at the horizon.
+// blur, at its own time inside the shutter. Camera::ray_between (or
+// Camera::ray) in float: a direction moves by an ulp or two from the double
+// one, far below a pixel's footprint (the ground is filtered over it).
 inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
                        const PixelSampler& sampler, int x, int y, std::uint32_t s) {
+  const FloatCamera c(cams, st);
   const glm::vec2 j = filter_sample(st.filter, sampler.get2(s, dim2::kPixel));
-  const float time = st.motion_blur ? sampler.get1(s, dim1::kShutter) : 0.5f;
-  Ray r = cams.moving ? Camera::ray_between(cams.open, cams.close, time, double(x) + j.x,
-                                            double(y) + j.y, st.width, st.height)
-                      : cams.open.ray(double(x) + j.x, double(y) + j.y, st.width, st.height);
-  r.time = time;
-  return r;
+  const float t = st.motion_blur ? sampler.get1(s, dim1::kShutter) : 0.5f;
+  // (2·(x + j) / w − 1)·tan·aspect with the integer part exact.
+  const float sx = (float(2 * x - st.width) + 2 * j.x) * c.kx;
+  const float sy = (float(st.height - 2 * y) - 2 * j.y) * c.ky;
+  glm::vec3 o = c.p, f = c.f, r = c.r, u = c.u;
+  if (cams.moving) {
+    o = c.p + c.dp * t;
+    f = glm::normalize(c.f + c.df * t);
+    r = glm::normalize(glm::cross(f, c.u + c.du * t));
+    u = glm::cross(r, f);
+  }
+  return {o, glm::normalize((f + sx * r) + sy * u), 0, 1e30f, t};
 }
 
 // Sample `s` of the `count` (≤ 16) pixels x, x + 1, … of row y, sampler[i]
-// being pixel x + i's: primary_ray of each, to the bit (the same IEEE double
-// operations in the same order, no fused multiply-add), four pixels at a time
-// in packed doubles (AVX where the CPU has it, else pairs of SSE2). A moving
-// camera's ray costs three square roots and five divisions in a dependent
+// being pixel x + i's: primary_ray of each, to the bit (the same IEEE float
+// operations in the same order, no fused multiply-add), eight pixels at a
+// time in packed floats (AVX where the CPU has it, else pairs of SSE). A
+// moving camera's ray costs three square roots and divisions in a dependent
 // chain, which scalar code pays one pixel after the other.
 // With `xs`, pixel i is (xs[i], y) instead (adaptive sampling's active
 // pixels) and x is not read.
