@@ -9,19 +9,29 @@ namespace {
 
 // ∫₀ˣ odd(t) dt, odd(t) = floor(t) mod 2: pbrt's BUMPINT, one unit per two
 // cells plus the part of an odd cell already crossed.
-double odd_integral(double x) {
+[[gnu::always_inline]] inline double odd_integral(double x) {
   const double h = std::floor(x / 2);
   return h + 2 * std::max(x / 2 - h - 0.5, 0.0);
 }
 
 // Where the ray from `org` along `dir` (any length) meets the plane y = h,
 // as its x and z; false when it never does.
-bool meet_ground(const glm::vec3& org, const glm::vec3& dir, float h, double& x, double& z) {
+[[gnu::always_inline]] inline bool meet_ground(const glm::vec3& org, const glm::vec3& dir, float h,
+                                               double& x, double& z) {
   if (!(dir.y < 0)) return false;
   const double t = (double(h) - org.y) / dir.y;
   x = org.x + t * dir.x;
   z = org.z + t * dir.z;
   return true;
+}
+
+// odd_fraction (ground_texture.h), inlined into both clones below. Inside
+// one cell floor(x) is floor(x − r): x − r ≤ x ≤ x + r survive rounding.
+[[gnu::always_inline]] inline double odd_fraction_inline(double x, double r) {
+  if (!(r < 1e6)) return 0.5;  // also NaN: the mean of the squares
+  const double lo = std::floor(x - r);
+  if (lo == std::floor(x + r)) return (static_cast<long long>(lo) & 1) ? 1.0 : 0.0;
+  return (odd_integral(x + r) - odd_integral(x - r)) / (2 * r);
 }
 
 }  // namespace
@@ -44,14 +54,15 @@ PixelFootprint pixel_footprint(const Camera& camera, int width, int height) {
 }
 
 double odd_fraction(double x, double r) {
-  if (!(r < 1e6)) return 0.5;  // also NaN: the mean of the squares
-  if (std::floor(x - r) == std::floor(x + r))
-    return (static_cast<long long>(std::floor(x)) & 1) ? 1.0 : 0.0;
-  return (odd_integral(x + r) - odd_integral(x - r)) / (2 * r);
+  return odd_fraction_inline(x, r);
 }
 
-glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& fp, const Ray& prim,
-                                 const glm::vec3& p) {
+// Cloned for SSE4.1 (the CPU picks at load time): there floor is one
+// roundsd instead of SSE2's eight-instruction sequence, and this function
+// with the four floors of its two odd_fraction calls was 8 % of a frame.
+// floor is exact either way, so both clones give the same bits.
+[[gnu::target_clones("sse4.1", "default")]] glm::vec3 filtered_ground_albedo(
+    const Environment& env, const PixelFootprint& fp, const Ray& prim, const glm::vec3& p) {
   if (!env.checker || !fp.enabled) return env.ground_albedo(p);
   const float along = glm::dot(prim.dir, fp.forward);
   double odd = 0.5;  // a footprint reaching the horizon averages every square
@@ -65,7 +76,7 @@ glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& f
       const double ru = std::max(std::abs(xa - p.x), std::abs(xb - p.x)) / size;
       const double rv = std::max(std::abs(za - p.z), std::abs(zb - p.z)) / size;
       // A square is odd when exactly one of its two cell indices is odd.
-      const double fu = odd_fraction(u, ru), fv = odd_fraction(v, rv);
+      const double fu = odd_fraction_inline(u, ru), fv = odd_fraction_inline(v, rv);
       odd = fu + fv - 2 * fu * fv;
     }
   }
