@@ -21,6 +21,7 @@
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
 #include "render/bench_rays.h"
+#include "render/raw_trace.h"
 #include "render/renderer.h"
 #include "util/limits.h"
 
@@ -42,6 +43,7 @@ struct BenchArgs {
   double motion_seconds = 0.5;
   int clip_frames = 12;
   bool quiet = false;
+  bool cpu_time = false;  // thread CPU clock for the frame and Embree alone (--threads 1)
 };
 
 std::vector<int> parse_sizes(const std::string& text, int available) {
@@ -94,11 +96,14 @@ struct FrameRun {
   image::FrameImage image;
 };
 
-// The best of `repeat` renders of one frame: the least loaded one.
-void render_best(render::Renderer& renderer, int frame, FrameRun& best) {
+// The best of `repeat` renders of one frame: the least loaded one. With
+// `cpu`, the whole render_frame call on this thread's CPU clock.
+void render_best(render::Renderer& renderer, int frame, FrameRun& best, bool cpu = false) {
   render::FrameTiming t;
+  const double start = render::bench_clock(true);
   image::FrameImage img = renderer.render_frame(frame, t);
-  const double seconds = t.update_seconds + t.integrate.seconds;
+  const double seconds =
+      cpu ? render::bench_clock(true) - start : t.update_seconds + t.integrate.seconds;
   if (seconds < best.seconds) {
     best.seconds = seconds;
     best.update = t.update_seconds;
@@ -149,6 +154,8 @@ BenchPlan check_bench(const BenchArgs& args) {
   machine_flags.apply(flock);
   p.sizes = parse_sizes(args.flock_sizes, static_cast<int>(flock.birds.size()));
   if (args.repeat < 1 || args.repeat > 100) throw UsageError("--repeat: expected 1-100");
+  if (args.cpu_time && sc.render.threads != 1)
+    throw UsageError("--cpu-time: needs --threads 1 (a thread's CPU clock sees only its own work)");
   const auto rss_size = parse_resolution(args.rss_resolution);
   if (!rss_size || rss_size->first < 1 || rss_size->second < 1 ||
       rss_size->first > util::kMaxImageSide || rss_size->second > util::kMaxImageSide)
@@ -183,6 +190,7 @@ void measure_frame(const BenchArgs& args, const BenchPlan& p, const Stage& stage
   r.width = sc.render.width;
   r.height = sc.render.height;
   r.spp = sc.render.spp;
+  r.cpu_time = args.cpu_time;
   r.threads = sc.render.threads > 0 ? sc.render.threads : tbb::this_task_arena::max_concurrency();
   r.flock_scene = args.flock;
 
@@ -197,6 +205,7 @@ void measure_frame(const BenchArgs& args, const BenchPlan& p, const Stage& stage
   render::LimitOptions limit_options;
   limit_options.threads = sc.render.threads;
   limit_options.seconds_per_method = args.method_seconds;
+  limit_options.cpu_time = args.cpu_time;
   r.limit = render::measure_embree_limit(renderer, frame, limit_options);
 
   FrameRun all, one;
@@ -204,7 +213,7 @@ void measure_frame(const BenchArgs& args, const BenchPlan& p, const Stage& stage
     stage(("the renderer on the same frame, all threads and one (" + std::to_string(k + 1) +
            " of " + std::to_string(args.repeat) + ")")
               .c_str());
-    render_best(renderer, frame, all);
+    render_best(renderer, frame, all, args.cpu_time);
     if (r.threads > 1) render_best(one_thread, frame, one);
   }
   r.render_rays = all.rays;
@@ -226,8 +235,8 @@ void measure_isa_and_clip(const BenchArgs& args, const BenchPlan& p, const Stage
     r.render_avx2_mrays = r.render_mrays();
   } else {
     stage("Embree alone and the renderer again, Embree pinned to AVX2");
-    if (const auto e =
-            measure_isa_efficiency(p.scene, p.frame, kIsa, args.repeat, args.method_seconds)) {
+    if (const auto e = measure_isa_efficiency(p.scene, p.frame, kIsa, args.repeat,
+                                              args.method_seconds, args.cpu_time)) {
       r.limit_avx2_mrays = e->limit_mrays;
       r.render_avx2_mrays = e->render_mrays;
     }
@@ -336,6 +345,9 @@ std::function<int()> add_bench_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
+  cmd->add_flag("--cpu-time", args->cpu_time,
+                "time the frame and Embree alone by this thread's CPU clock, not the wall "
+                "(with --threads 1; for a machine shared with other jobs)");
   return [args, cmd]() -> int { return cmd->parsed() ? run_bench(*args) : -1; };
 }
 

@@ -8,6 +8,7 @@
 #include "frames/write_queue.h"
 #include "render/bench_rays.h"
 #include "render/cpu_isa.h"
+#include "render/raw_trace.h"
 #include "render/renderer.h"
 
 namespace wingbeat::app {
@@ -31,7 +32,7 @@ int isa_rank(const std::string& isa) {
 
 std::optional<IsaEfficiency> measure_isa_efficiency(const scene::SceneDesc& scene, int frame,
                                                     const std::string& isa, int repeat,
-                                                    double method_seconds) {
+                                                    double method_seconds, bool cpu_time) {
   if (isa_rank(isa) < 0 || isa_rank(isa) > isa_rank(render::cpu_isa())) return std::nullopt;
   scene::SceneDesc pinned = scene;
   pinned.render.isa = isa;
@@ -41,12 +42,15 @@ std::optional<IsaEfficiency> measure_isa_efficiency(const scene::SceneDesc& scen
   render::LimitOptions options;
   options.threads = pinned.render.threads;
   options.seconds_per_method = method_seconds;
+  options.cpu_time = cpu_time;
   e.limit_mrays = render::measure_embree_limit(renderer, frame, options).mrays;
   double best = 1e300, rays = 0;
   for (int k = 0; k < std::max(repeat, 1); ++k) {
     render::FrameTiming t;
+    const double start = render::bench_clock(true);
     renderer.render_frame(frame, t);
-    const double seconds = t.update_seconds + t.integrate.seconds;
+    const double seconds =
+        cpu_time ? render::bench_clock(true) - start : t.update_seconds + t.integrate.seconds;
     if (seconds < best) best = seconds, rays = t.integrate.rays;
   }
   e.render_mrays = rays / best * 1e-6;

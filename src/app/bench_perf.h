@@ -19,10 +19,11 @@ struct IsaEfficiency {
 };
 
 // nullopt when this CPU lacks `isa`. `repeat` renders, the fastest counts;
-// `method_seconds` per way of calling Embree, as for the main measure.
+// `method_seconds` per way of calling Embree, as for the main measure;
+// `cpu_time` as LimitOptions::cpu_time (one thread).
 std::optional<IsaEfficiency> measure_isa_efficiency(const scene::SceneDesc& scene, int frame,
                                                     const std::string& isa, int repeat,
-                                                    double method_seconds);
+                                                    double method_seconds, bool cpu_time = false);
 
 // `frames` consecutive frames around `middle`, rendered and written into
 // `dir` in the scene's output format as `wingbeat render` does it (the

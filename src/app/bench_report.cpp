@@ -67,6 +67,7 @@ void print_bench_table(const BenchResult& r, std::FILE* out) {
   const BenchMachine& m = r.machine;
   std::fprintf(out, "wingbeat bench: %s, frame %d, %dx%d, %d spp, %d thread%s\n", r.scene.c_str(),
                r.frame, r.width, r.height, r.spp, r.threads, r.threads == 1 ? "" : "s");
+  if (r.cpu_time) std::fprintf(out, "clock: this thread's CPU time (--cpu-time)\n");
   std::fprintf(out, "machine: %s, %d hardware threads, load %.1f -> %.1f; Embree %s %s; %s\n\n",
                m.cpu.c_str(), m.cores, m.load_before, m.load_after, m.embree.c_str(), m.isa.c_str(),
                m.compiler.c_str());
@@ -135,6 +136,7 @@ std::string bench_json(const BenchResult& r) {
   key("resolution", "[" + std::to_string(r.width) + ", " + std::to_string(r.height) + "]");
   key("spp", std::to_string(r.spp));
   key("threads", std::to_string(r.threads));
+  key("clock", r.cpu_time ? "\"thread_cpu\"" : "\"wall\"");
   key("machine", "{\"cpu\": " + quoted(m.cpu) + ", \"cores\": " + std::to_string(m.cores) +
                      ", \"load_before\": " + num(m.load_before) + ", \"load_after\": " +
                      num(m.load_after) + ", \"embree\": " + quoted(m.embree) +

@@ -24,6 +24,7 @@ struct BenchResult {
   BenchMachine machine;
   std::string scene;
   int frame = 0, width = 0, height = 0, spp = 0, threads = 0;  // threads actually used
+  bool cpu_time = false;  // frame and Embree alone timed by the thread's CPU clock
 
   render::EmbreeLimit limit;
   double render_rays = 0;     // every ray of the frame

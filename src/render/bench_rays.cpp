@@ -117,8 +117,10 @@ EmbreeLimit measure_embree_limit(Renderer& renderer, int frame, const LimitOptio
     k.kind = kind;
     k.rays = set.size();
     for (const Way& w : ways) {
+      RawTrace how = w.how;
+      how.cpu_time = options.cpu_time;
       const double seconds =
-          time_raw_trace(renderer.world(), set, w.how, options.threads, options.seconds_per_method);
+          time_raw_trace(renderer.world(), set, how, options.threads, options.seconds_per_method);
       k.methods.push_back({w.name, seconds > 0 ? double(set.size()) / seconds * 1e-6 : 0.0});
       if (k.methods.back().mrays > k.methods[k.best].mrays) k.best = k.methods.size() - 1;
     }

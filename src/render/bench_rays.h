@@ -47,6 +47,7 @@ struct LimitOptions {
   int threads = 0;                    // 0 = all cores
   std::size_t max_primary = 1 << 19;  // rays; fewer samples per pixel than the frame's if need be
   double seconds_per_method = 0.25;   // passes are repeated for at least this long; the best counts
+  bool cpu_time = false;              // this thread's CPU clock (raw_trace.h), threads = 1
 };
 
 // Poses the renderer for `frame`, gathers its rays and times each way of

@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <time.h>
 #include <xmmintrin.h>
 
 #include <algorithm>
@@ -88,24 +89,23 @@ std::vector<Item> lay_out(const std::vector<Ray>& rays, bool with_hit) {
 // in seconds.
 template <class Item, class Trace>
 double best_pass(const std::vector<Item>& pristine, std::vector<Item>& items, size_t units,
-                 bool coherent, size_t grain, int threads, double min_seconds, Trace trace) {
+                 const RawTrace& how, size_t grain, int threads, double min_seconds, Trace trace) {
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   double best = std::numeric_limits<double>::infinity(), total = 0;
   for (int pass = 0; pass < 2 || (total < min_seconds && pass < 100); ++pass) {
     std::copy(pristine.begin(), pristine.end(), items.begin());
-    const auto start = std::chrono::steady_clock::now();
+    const double start = bench_clock(how.cpu_time);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, units, grain), [&](const auto& range) {
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        if (how.coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         for (size_t i = range.begin(); i != range.end(); ++i) trace(ctx, i);
       });
     });
-    const double dt =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double dt = bench_clock(how.cpu_time) - start;
     best = std::min(best, dt);
     total += dt;
   }
@@ -130,7 +130,7 @@ double time_packets(RTCScene scene, const std::vector<Ray>& rays, const RawTrace
     using Hit = typename Packet<K>::Hit;
     const std::vector<Hit> pristine = lay_out<K, Hit>(rays, true);
     std::vector<Hit> items(pristine.size());
-    return best_pass(pristine, items, groups, how.coherent, grain, threads, min_seconds,
+    return best_pass(pristine, items, groups, how, grain, threads, min_seconds,
                      [&](RTCIntersectContext& ctx, size_t i) {
                        Packet<K>::intersect(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
                      });
@@ -138,7 +138,7 @@ double time_packets(RTCScene scene, const std::vector<Ray>& rays, const RawTrace
   using Shadow = typename Packet<K>::Shadow;
   const std::vector<Shadow> pristine = lay_out<K, Shadow>(rays, false);
   std::vector<Shadow> items(pristine.size());
-  return best_pass(pristine, items, groups, how.coherent, grain, threads, min_seconds,
+  return best_pass(pristine, items, groups, how, grain, threads, min_seconds,
                    [&](RTCIntersectContext& ctx, size_t i) {
                      Packet<K>::occluded(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
                    });
@@ -154,7 +154,7 @@ double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace&
   if (how.query == RawTrace::Query::Intersect) {
     const std::vector<RTCRayHit> pristine = lay_out<1, RTCRayHit>(rays, true);
     std::vector<RTCRayHit> items(pristine.size());
-    return best_pass(pristine, items, runs, how.coherent, grain, threads, min_seconds,
+    return best_pass(pristine, items, runs, how, grain, threads, min_seconds,
                      [&](RTCIntersectContext& ctx, size_t run) {
                        rtcIntersect1M(scene, &ctx, &items[run * kStreamRun], length(run),
                                       sizeof(RTCRayHit));
@@ -162,7 +162,7 @@ double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace&
   }
   const std::vector<RTCRay> pristine = lay_out<1, RTCRay>(rays, false);
   std::vector<RTCRay> items(pristine.size());
-  return best_pass(pristine, items, runs, how.coherent, grain, threads, min_seconds,
+  return best_pass(pristine, items, runs, how, grain, threads, min_seconds,
                    [&](RTCIntersectContext& ctx, size_t run) {
                      rtcOccluded1M(scene, &ctx, &items[run * kStreamRun], length(run),
                                    sizeof(RTCRay));
@@ -170,6 +170,15 @@ double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace&
 }
 
 }  // namespace
+
+double bench_clock(bool cpu) {
+  if (!cpu)
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 double time_raw_trace(const World& world, const std::vector<Ray>& rays, const RawTrace& how,
                       int threads, double min_seconds) {

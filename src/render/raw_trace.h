@@ -17,8 +17,16 @@ struct RawTrace {
   Query query = Query::Intersect;
   int width = 8;
   bool stream = false;
-  bool coherent = true;  // RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+  bool coherent = true;   // RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+  bool cpu_time = false;  // timed by bench_clock(true): one thread only
 };
+
+// Seconds on the clock the bench times with: the monotonic wall clock, or
+// with `cpu` this thread's CPU time. On a machine shared with other jobs the
+// wall clock counts the time the thread waited for a core, more the longer a
+// measure runs (a 5 s frame against 10 ms Embree passes); its CPU time does
+// not. Only meaningful with one thread, where all the work runs on the caller.
+double bench_clock(bool cpu);
 
 // The best time, in seconds, that Embree alone takes to trace `rays` in
 // `world` as `how` says on `threads` threads (0 = all), over passes lasting at
