@@ -18,54 +18,6 @@
 namespace wingbeat::render {
 namespace {
 
-// One call's worth of rays in Embree's layout, for each way of tracing.
-template <int K>
-struct Packet;
-template <>
-struct Packet<1> {
-  using Hit = RTCRayHit;
-  using Shadow = RTCRay;
-  static void intersect(const int*, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect1(s, c, p);
-  }
-  static void occluded(const int*, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded1(s, c, p);
-  }
-};
-template <>
-struct Packet<4> {
-  using Hit = RTCRayHit4;
-  using Shadow = RTCRay4;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect4(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded4(v, s, c, p);
-  }
-};
-template <>
-struct Packet<8> {
-  using Hit = RTCRayHit8;
-  using Shadow = RTCRay8;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect8(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded8(v, s, c, p);
-  }
-};
-template <>
-struct Packet<16> {
-  using Hit = RTCRayHit16;
-  using Shadow = RTCRay16;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect16(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded16(v, s, c, p);
-  }
-};
-
 // Rays in groups of K (the last group partly valid): ray i is lane i % K of
 // group i / K.
 template <int K, class Item>

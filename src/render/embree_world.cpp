@@ -292,40 +292,10 @@ bool World::occluded(const Ray& ray) const {
   return r.tfar < 0;  // Embree sets tfar to −inf on a hit
 }
 
-namespace {
-
-// Embree's packet types and calls by width K (8 or 16).
-template <int K>
-struct Packets;
-template <>
-struct Packets<8> {
-  using Hit = RTCRayHit8;
-  using Shadow = RTCRay8;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect8(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded8(v, s, c, p);
-  }
-};
-template <>
-struct Packets<16> {
-  using Hit = RTCRayHit16;
-  using Shadow = RTCRay16;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect16(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded16(v, s, c, p);
-  }
-};
-
-}  // namespace
-
 template <int K>
 void World::Impl::intersect_packet(const Ray* rays, int count, SurfaceHit* hits) const {
   alignas(64) int valid[K];
-  alignas(64) typename Packets<K>::Hit rh;
+  alignas(64) typename Packet<K>::Hit rh;
   for (int i = 0; i < K; ++i) {
     valid[i] = i < count ? -1 : 0;
     copy_ray(rh.ray, i, rays[i < count ? i : 0]);
@@ -334,7 +304,7 @@ void World::Impl::intersect_packet(const Ray* rays, int count, SurfaceHit* hits)
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  Packets<K>::intersect(valid, top, &ctx, &rh);
+  Packet<K>::intersect(valid, top, &ctx, &rh);
   for (int i = 0; i < count; ++i) {
     if (rh.hit.geomID[i] == kInvalid) {
       hits[i].kind = SurfaceHit::Kind::None;
@@ -348,14 +318,14 @@ void World::Impl::intersect_packet(const Ray* rays, int count, SurfaceHit* hits)
 template <int K>
 void World::Impl::occluded_packet(const Ray* rays, int count, unsigned char* blocked) const {
   alignas(64) int valid[K];
-  alignas(64) typename Packets<K>::Shadow r;
+  alignas(64) typename Packet<K>::Shadow r;
   for (int i = 0; i < K; ++i) {
     valid[i] = i < count ? -1 : 0;
     copy_ray(r, i, rays[i < count ? i : 0]);
   }
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  Packets<K>::occluded(valid, top, &ctx, &r);
+  Packet<K>::occluded(valid, top, &ctx, &r);
   for (int i = 0; i < count; ++i) blocked[i] = r.tfar[i] < 0;
 }
 

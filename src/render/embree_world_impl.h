@@ -48,6 +48,55 @@ void clear_hit(H& h, int i) {
   lane(h.instID[0], i) = kInvalid;
 }
 
+// One call's worth of rays in Embree's layout by width K (1, 4, 8, 16): the
+// renderer's packets (embree_world.cpp) and the bench's ways of tracing.
+template <int K>
+struct Packet;
+template <>
+struct Packet<1> {
+  using Hit = RTCRayHit;
+  using Shadow = RTCRay;
+  static void intersect(const int*, RTCScene s, RTCIntersectContext* c, Hit* p) {
+    rtcIntersect1(s, c, p);
+  }
+  static void occluded(const int*, RTCScene s, RTCIntersectContext* c, Shadow* p) {
+    rtcOccluded1(s, c, p);
+  }
+};
+template <>
+struct Packet<4> {
+  using Hit = RTCRayHit4;
+  using Shadow = RTCRay4;
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
+    rtcIntersect4(v, s, c, p);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
+    rtcOccluded4(v, s, c, p);
+  }
+};
+template <>
+struct Packet<8> {
+  using Hit = RTCRayHit8;
+  using Shadow = RTCRay8;
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
+    rtcIntersect8(v, s, c, p);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
+    rtcOccluded8(v, s, c, p);
+  }
+};
+template <>
+struct Packet<16> {
+  using Hit = RTCRayHit16;
+  using Shadow = RTCRay16;
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
+    rtcIntersect16(v, s, c, p);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
+    rtcOccluded16(v, s, c, p);
+  }
+};
+
 // Each bird part is one primitive of a single user geometry, not an Embree
 // instance: Embree bounds a quaternion-interpolated instance by root-finding
 // on every corner of every time segment (about 0.7 ms per part at 5 time
