@@ -110,6 +110,24 @@ TEST(Bench, RefusesBadCountsBeforeMeasuring) {
   }
 }
 
+// --cpu-time: the frame and Embree alone on the thread's CPU clock, which
+// sees only that thread's work, so one thread or a usage error.
+TEST(Bench, CpuTimeNeedsOneThreadAndSaysItsClock) {
+  const auto dir = temp_dir("bench_cpu");
+  const std::string json_path = (dir / "bench.json").string();
+  const CommandRun refused = run_wingbeat(tiny_bench(json_path, "--no-rss --cpu-time --threads 2"));
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--cpu-time"), std::string::npos) << refused.output;
+  const CommandRun r = run_wingbeat(tiny_bench(json_path, "--no-rss --cpu-time --threads 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string json = read_text(json_path);
+  EXPECT_NE(json.find("\"clock\": \"thread_cpu\""), std::string::npos) << json;
+  for (const char* key : {"embree_limit_mrays", "render_mrays", "render_efficiency"}) {
+    const double v = json_number(json, key);
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " = " << v << " in\n" << json;
+  }
+}
+
 TEST(Bench, RefusesAJsonPathItCannotWriteBeforeMeasuring) {
   const auto dir = temp_dir("bench_json");
   const std::string blocker = (dir / "plain_file").string();
