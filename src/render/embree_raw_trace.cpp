@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <time.h>
 #include <xmmintrin.h>
 
 #include <algorithm>
@@ -17,50 +18,17 @@
 namespace wingbeat::render {
 namespace {
 
-// One call's worth of rays in Embree's layout, for each way of tracing.
-template <int K>
-struct Packet;
-template <>
-struct Packet<1> {
-  using Hit = RTCRayHit;
-  using Shadow = RTCRay;
-  static void intersect(const int*, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect1(s, c, p);
-  }
-  static void occluded(const int*, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded1(s, c, p);
-  }
-};
-// The 4-, 8- and 16-wide calls: the same shape, the valid mask first.
-template <class HitPacket, class ShadowPacket, auto kIntersect, auto kOccluded>
-struct WidePacket {
-  using Hit = HitPacket;
-  using Shadow = ShadowPacket;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    kIntersect(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    kOccluded(v, s, c, p);
-  }
-};
-template <>
-struct Packet<4> : WidePacket<RTCRayHit4, RTCRay4, &rtcIntersect4, &rtcOccluded4> {};
-template <>
-struct Packet<8> : WidePacket<RTCRayHit8, RTCRay8, &rtcIntersect8, &rtcOccluded8> {};
-template <>
-struct Packet<16> : WidePacket<RTCRayHit16, RTCRay16, &rtcIntersect16, &rtcOccluded16> {};
-
 // Rays in groups of K (the last group partly valid): ray i is lane i % K of
-// group i / K; a ray-and-hit item starts with no hit.
+// group i / K.
 template <int K, class Item>
-std::vector<Item> lay_out(const std::vector<Ray>& rays) {
+std::vector<Item> lay_out(const std::vector<Ray>& rays, bool with_hit) {
   std::vector<Item> items((rays.size() + K - 1) / K);
   for (size_t g = 0; g < items.size(); ++g)
     for (int i = 0; i < K; ++i) {
       const size_t r = std::min(g * K + i, rays.size() - 1);  // pad with a valid ray
       if constexpr (requires(Item it) { it.ray; }) {
         copy_ray(items[g].ray, i, rays[r]);
-        clear_hit(items[g].hit, i);
+        if (with_hit) clear_hit(items[g].hit, i);
       } else {
         copy_ray(items[g], i, rays[r]);
       }
@@ -68,31 +36,28 @@ std::vector<Item> lay_out(const std::vector<Ray>& rays) {
   return items;
 }
 
-// Passes over the rays laid out as K-wide Items, each pass from a fresh copy,
-// each traced by `trace(context, items, unit)` for units [0, units) in
-// parallel; the fastest pass in seconds.
-template <int K, class Item, class Trace>
-double best_pass(const std::vector<Ray>& rays, size_t units, bool coherent, size_t grain,
-                 int threads, double min_seconds, Trace trace) {
-  const std::vector<Item> pristine = lay_out<K, Item>(rays);
-  std::vector<Item> items(pristine.size());
+// Passes over `items`, each from a fresh copy of `pristine`, each traced by
+// `trace(context, unit)` for units [0, units) in parallel; the fastest pass
+// in seconds.
+template <class Item, class Trace>
+double best_pass(const std::vector<Item>& pristine, std::vector<Item>& items, size_t units,
+                 const RawTrace& how, size_t grain, int threads, double min_seconds, Trace trace) {
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   double best = std::numeric_limits<double>::infinity(), total = 0;
   for (int pass = 0; pass < 2 || (total < min_seconds && pass < 100); ++pass) {
     std::copy(pristine.begin(), pristine.end(), items.begin());
-    const auto start = std::chrono::steady_clock::now();
+    const double start = bench_clock(how.cpu_time);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, units, grain), [&](const auto& range) {
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        for (size_t i = range.begin(); i != range.end(); ++i) trace(ctx, items.data(), i);
+        if (how.coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        for (size_t i = range.begin(); i != range.end(); ++i) trace(ctx, i);
       });
     });
-    const double dt =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double dt = bench_clock(how.cpu_time) - start;
     best = std::min(best, dt);
     total += dt;
   }
@@ -113,17 +78,22 @@ double time_packets(RTCScene scene, const std::vector<Ray>& rays, const RawTrace
     last[i] = size_t(i) < in_last ? -1 : 0;
   }
   const size_t grain = std::max<size_t>(1, kRaysPerTask / K);
-  if (how.query == RawTrace::Query::Intersect)
-    return best_pass<K, typename Packet<K>::Hit>(
-        rays, groups, how.coherent, grain, threads, min_seconds,
-        [&](RTCIntersectContext& ctx, auto* items, size_t i) {
-          Packet<K>::intersect(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
-        });
-  return best_pass<K, typename Packet<K>::Shadow>(
-      rays, groups, how.coherent, grain, threads, min_seconds,
-      [&](RTCIntersectContext& ctx, auto* items, size_t i) {
-        Packet<K>::occluded(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
-      });
+  if (how.query == RawTrace::Query::Intersect) {
+    using Hit = typename Packet<K>::Hit;
+    const std::vector<Hit> pristine = lay_out<K, Hit>(rays, true);
+    std::vector<Hit> items(pristine.size());
+    return best_pass(pristine, items, groups, how, grain, threads, min_seconds,
+                     [&](RTCIntersectContext& ctx, size_t i) {
+                       Packet<K>::intersect(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
+                     });
+  }
+  using Shadow = typename Packet<K>::Shadow;
+  const std::vector<Shadow> pristine = lay_out<K, Shadow>(rays, false);
+  std::vector<Shadow> items(pristine.size());
+  return best_pass(pristine, items, groups, how, grain, threads, min_seconds,
+                   [&](RTCIntersectContext& ctx, size_t i) {
+                     Packet<K>::occluded(i + 1 == groups ? last : full, scene, &ctx, &items[i]);
+                   });
 }
 
 double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace& how, int threads,
@@ -133,20 +103,34 @@ double time_stream(RTCScene scene, const std::vector<Ray>& rays, const RawTrace&
   auto length = [&](size_t run) {
     return static_cast<unsigned>(std::min<size_t>(kStreamRun, rays.size() - run * kStreamRun));
   };
-  if (how.query == RawTrace::Query::Intersect)
-    return best_pass<1, RTCRayHit>(rays, runs, how.coherent, grain, threads, min_seconds,
-                                   [&](RTCIntersectContext& ctx, RTCRayHit* items, size_t run) {
-                                     rtcIntersect1M(scene, &ctx, &items[run * kStreamRun],
-                                                    length(run), sizeof(RTCRayHit));
-                                   });
-  return best_pass<1, RTCRay>(rays, runs, how.coherent, grain, threads, min_seconds,
-                              [&](RTCIntersectContext& ctx, RTCRay* items, size_t run) {
-                                rtcOccluded1M(scene, &ctx, &items[run * kStreamRun], length(run),
-                                              sizeof(RTCRay));
-                              });
+  if (how.query == RawTrace::Query::Intersect) {
+    const std::vector<RTCRayHit> pristine = lay_out<1, RTCRayHit>(rays, true);
+    std::vector<RTCRayHit> items(pristine.size());
+    return best_pass(pristine, items, runs, how, grain, threads, min_seconds,
+                     [&](RTCIntersectContext& ctx, size_t run) {
+                       rtcIntersect1M(scene, &ctx, &items[run * kStreamRun], length(run),
+                                      sizeof(RTCRayHit));
+                     });
+  }
+  const std::vector<RTCRay> pristine = lay_out<1, RTCRay>(rays, false);
+  std::vector<RTCRay> items(pristine.size());
+  return best_pass(pristine, items, runs, how, grain, threads, min_seconds,
+                   [&](RTCIntersectContext& ctx, size_t run) {
+                     rtcOccluded1M(scene, &ctx, &items[run * kStreamRun], length(run),
+                                   sizeof(RTCRay));
+                   });
 }
 
 }  // namespace
+
+double bench_clock(bool cpu) {
+  if (!cpu)
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 double time_raw_trace(const World& world, const std::vector<Ray>& rays, const RawTrace& how,
                       int threads, double min_seconds) {
