@@ -147,7 +147,14 @@ add_custom_command(OUTPUT ${WINGBEAT_TOWER}
   COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/props/make_tower.py ${WINGBEAT_TOWER}
   DEPENDS ${CMAKE_SOURCE_DIR}/tools/props/make_tower.py
   COMMENT "Making scenes/props/tower.glb (tools/props/make_tower.py)")
-add_custom_target(scene_props ALL DEPENDS ${WINGBEAT_TOWER})
+# scenes/props/post.glb (scenes/takeoff_landing.toml): the same script's --post.
+set(WINGBEAT_POST ${CMAKE_SOURCE_DIR}/scenes/props/post.glb)
+add_custom_command(OUTPUT ${WINGBEAT_POST}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_SOURCE_DIR}/scenes/props
+  COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/props/make_tower.py ${WINGBEAT_POST} --post
+  DEPENDS ${CMAKE_SOURCE_DIR}/tools/props/make_tower.py
+  COMMENT "Making scenes/props/post.glb (tools/props/make_tower.py --post)")
+add_custom_target(scene_props ALL DEPENDS ${WINGBEAT_TOWER} ${WINGBEAT_POST})
 
 if(WINGBEAT_FUZZ)
   add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)

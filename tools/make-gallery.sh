@@ -15,6 +15,7 @@ run $W still scenes/fig5_1_natural.toml -o $G/fig5_1_sheet.png --layout sheet --
 run $W still scenes/fig5_2_paper.toml scenes/fig5_2_natural.toml -o $G/fig5_2_paper_vs_natural.png --layout compare --panel strobe --count 9 --resolution 640x240 --columns 1
 run $W still scenes/fig5_3_natural.toml -o $G/fig5_3_strobe.png --layout strobe --count 9 --resolution 800x340
 run $W still scenes/gull_flapglide.toml -o $G/gull_flapglide_strobe.png --layout strobe --count 14 --resolution 1400x420
+run $W still scenes/takeoff_landing.toml -o $G/takeoff_landing_strobe.png --layout strobe --count 16 --resolution 1200x600
 run $W still scenes/turntable_buzzard.toml -o $G/turntable_buzzard_sheet.png --layout sheet --count 6 --resolution 240x135
 run $W still scenes/lineup.toml -o $G/lineup.png --layout strobe --count 1 --resolution 800x333
 run $W still scenes/keyframe_vs_generated.toml -o $G/keyframe_vs_generated.png --layout compare --panel strobe --count 6 --resolution 400x225

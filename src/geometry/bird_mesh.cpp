@@ -1,8 +1,12 @@
 #include "geometry/bird_mesh.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "geometry/body_mesh.h"
 #include "geometry/plumage.h"
 #include "geometry/wing_mesh.h"
+#include "motion/head_tail.h"
 
 namespace wingbeat::geometry {
 
@@ -24,6 +28,10 @@ BirdModel build_bird(const motion::Species& species) {
   m.parts[index(Part::Body)] = finish(build_body(body), plumage.body);
   m.parts[index(Part::Head)] = finish(build_head(look, rig, head), plumage.head);
   m.parts[index(Part::Tail)] = finish(build_tail(look, rig), plumage.tail);
+  m.tail_fan_step = static_cast<float>(motion::kTailSpreadMax / kTailFanLevels);
+  for (int k = 1; k <= kTailFanLevels; ++k)
+    m.tail_fans.push_back(
+        finish(build_tail(look, rig, m.tail_fan_step * static_cast<float>(k)), plumage.tail));
   m.parts[index(Part::LeftArm1)] = finish(build_arm1(plan, shoulder_x), plumage.arm1);
   m.parts[index(Part::LeftArm2)] = finish(build_arm2(plan), plumage.arm2);
   // The right wing is the left's mirror image, exactly, vertex for vertex.
@@ -38,6 +46,12 @@ BirdModel build_bird(const motion::Species& species) {
   for (Part p : {Part::LeftArm1, Part::LeftArm2, Part::RightArm1, Part::RightArm2})
     m.materials[index(p)] = {0.04f, 0.45f};
   return m;
+}
+
+int tail_fan_index(const BirdModel& model, double spread) {
+  if (model.tail_fans.empty() || !(spread > 0)) return -1;
+  const long k = std::lround(spread / model.tail_fan_step);
+  return static_cast<int>(std::min<long>(k, static_cast<long>(model.tail_fans.size()))) - 1;
 }
 
 }  // namespace wingbeat::geometry

@@ -35,7 +35,19 @@ struct Material {
 struct BirdModel {
   std::array<Mesh, motion::kPartCount> parts;
   std::array<Material, motion::kPartCount> materials;
+  // The tail fanned (issue 14): tail_fans[k] spread by (k + 1)·tail_fan_step
+  // radians (parts[Tail] is spread 0); the renderer shows the nearest to a
+  // pose's tail_spread. Empty for an imported model.
+  std::vector<Mesh> tail_fans;
+  float tail_fan_step = 0;
 };
+
+// The tail fans a model is built with: kTailFanLevels steps up to the
+// motion's largest spread (motion/head_tail.h).
+inline constexpr int kTailFanLevels = 20;
+
+// The index into parts (−1) or tail_fans (≥ 0) for a tail spread.
+int tail_fan_index(const BirdModel& model, double spread);
 
 // Deterministic: the same species always gives the same meshes, bit for bit.
 BirdModel build_bird(const motion::Species& species);

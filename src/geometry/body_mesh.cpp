@@ -141,7 +141,7 @@ MeshBuilder build_head(const BirdLook& look, const motion::Rig& rig, const HeadS
   return b;
 }
 
-MeshBuilder build_tail(const BirdLook& look, const motion::Rig& rig) {
+MeshBuilder build_tail(const BirdLook& look, const motion::Rig& rig, float spread) {
   const float L = static_cast<float>(rig.body_length);
   const float R = static_cast<float>(rig.body_radius);
   const float z_root = 0.06f * L;
@@ -164,7 +164,11 @@ MeshBuilder build_tail(const BirdLook& look, const motion::Rig& rig) {
       // Centre feathers longer (rounded fan) or shorter (notched).
       const float feather = length * (1 + look.tail_round * (1 - q * q));
       const float y = -0.08f * w * q * q;  // the fan arches up along its middle
-      sec.mid.push_back({w * q, y, z_root - s * feather});
+      // Fanned: turned about the vertical through the root's centre by
+      // q·spread, the left edge (q = +1) towards +x.
+      const float c = std::cos(q * spread), sn = std::sin(q * spread);
+      const float rx = w * q, rz = -s * feather;
+      sec.mid.push_back({rx * c - rz * sn, y, z_root + rx * sn + rz * c});
       // Edges a little blunt, so their smooth normals point outward.
       sec.half.push_back(h * (0.1f + 0.9f * std::sqrt(std::max(0.0f, 1 - q * q))));
       sec.uv.push_back({s, xi});

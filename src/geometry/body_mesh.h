@@ -32,7 +32,9 @@ HeadShape head_shape(const BirdLook& look, const motion::Rig& rig);
 MeshBuilder build_head(const BirdLook& look, const motion::Rig& rig, const HeadShape& head);
 
 // A flat, slightly arched fan of feathers from the rump pivot backward (-z),
-// its root buried in the body.
-MeshBuilder build_tail(const BirdLook& look, const motion::Rig& rig);
+// its root buried in the body. `spread` (radians) fans it: each feather turns
+// outward about the root's centre line by spread × its place across the
+// tail (−1 right edge … +1 left edge), so the outer feathers turn by spread.
+MeshBuilder build_tail(const BirdLook& look, const motion::Rig& rig, float spread = 0);
 
 }  // namespace wingbeat::geometry

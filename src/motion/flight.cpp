@@ -7,6 +7,7 @@
 
 #include "motion/attitude.h"
 #include "motion/fast_math.h"
+#include "motion/head_tail.h"
 #include "motion/mode_choice.h"
 #include "motion/timing.h"
 
@@ -47,15 +48,16 @@ ArmJoints pure_joints(Mode mode, const Phase& ph, double amplitude) {
 
 // The pose of event e at blend weight alpha, recursively blending from the
 // pose that was shown when e began (spec §7: no jump on a change of target).
-// `target` is pure_joints(f.events[e].target, ph).
+// `target` is pure_joints(f.events[e].target, ph, amplitude).
 ArmJoints blended_joints(const Flight& f, int e, double alpha, const Phase& ph,
-                         const ArmJoints& target, int depth = 0) {
+                         const ArmJoints& target, double amplitude, int depth = 0) {
   if (e == 0 || alpha >= 1) return target;
   const double src_alpha = f.events[e].source_alpha;
-  const ArmJoints prev = pure_joints(f.events[e - 1].target, ph, f.hot.amplitude);
-  const ArmJoints source = (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
-                               ? prev
-                               : blended_joints(f, e - 1, src_alpha, ph, prev, depth + 1);
+  const ArmJoints prev = pure_joints(f.events[e - 1].target, ph, amplitude);
+  const ArmJoints source =
+      (e - 1 == 0 || src_alpha >= 1 || depth >= kMaxBlendDepth)
+          ? prev
+          : blended_joints(f, e - 1, src_alpha, ph, prev, amplitude, depth + 1);
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
 }
 
@@ -192,6 +194,10 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   h.amplitude = desc.model == Model::Natural ? desc.species.stroke_amplitude : 1.0;
   h.model = desc.model;
   h.in_place = desc.in_place;
+  // Take-off and landing (natural, on a route): the speed as a function of
+  // time, planned before anything samples the route by time.
+  if (desc.model == Model::Natural && !desc.in_place && (desc.takeoff || desc.landing))
+    f.ends = plan_ends(desc.takeoff, desc.landing, f.route.length(), h.speed_mps);
   f.events = choose_modes(f);
   if (desc.model == Model::Natural) {
     // One second either side covers any shutter interval.
@@ -207,8 +213,8 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     seed ^= std::bit_cast<std::uint64_t>(desc.phase_offset_rad) + (seed << 6) + (seed >> 2);
     if (!desc.route_points.empty())
       for (int c = 0; c < 3; ++c)
-        seed ^= std::bit_cast<std::uint64_t>(desc.route_points.front()[c]) + (seed << 6) +
-                (seed >> 2);
+        seed ^=
+            std::bit_cast<std::uint64_t>(desc.route_points.front()[c]) + (seed << 6) + (seed >> 2);
     f.glides = plan_glides(f, seed);
     f.glide_arm1_flap = kGlideDihedral - desc.species.stroke_offset_rad;
   }
@@ -257,17 +263,20 @@ namespace {
 }
 
 // The wing (spec §4, §7): event e's pure angles, blended from the pose shown
-// when e began while α < 1; `left_wing` gets the angles the record shows.
+// when e began while α < 1, the flaps times `amplitude`; `left_wing` gets the
+// angles the record shows.
 struct Wing {
   ArmJoints joints;
   WingAngles left_wing;
   bool blending;
 };
-[[gnu::always_inline]] inline Wing wing_at(const Flight& f, int e, double alpha, const Phase& ph) {
+[[gnu::always_inline]] inline Wing wing_at(const Flight& f, int e, double alpha, const Phase& ph,
+                                           double amplitude) {
   const bool blending = e > 0 && alpha < 1;
-  const WingAngles target = scaled_angles(f.events[e].target, ph, f.hot.amplitude);
-  Wing w{blending ? blended_joints(f, e, alpha, ph, joints_of(target)) : joints_of(target), target,
-         blending};  // unblended: the exact equation values
+  const WingAngles target = scaled_angles(f.events[e].target, ph, amplitude);
+  Wing w{
+      blending ? blended_joints(f, e, alpha, ph, joints_of(target), amplitude) : joints_of(target),
+      target, blending};  // unblended: the exact equation values
   if (blending) {
     decompose_joint(w.joints.arm1, w.left_wing.arm1_flap, w.left_wing.arm1_sweep);
     decompose_joint(w.joints.arm2, w.left_wing.arm2_flap, w.left_wing.arm2_sweep);
@@ -314,18 +323,67 @@ struct Kinematics {
 // Flap–gliding (docs/motion-beyond.md): the glide pose — eqs. 4.4–4.5's
 // held wings with a slight dihedral — blended over the flapping wing by the
 // glide weight g (spec §7's nlerp); g = 1 shows the glide pose's angles.
-inline void apply_glide(const Flight& f, const Phase& ph, double g, Wing& wing) {
-  WingAngles glide = wing_angles(Mode::Descent, ph.phi, ph.sin_phi, ph.cos_phi);
-  glide.arm1_flap = f.glide_arm1_flap;
-  const ArmJoints held = joints_of(glide);
+// A held pose blended over the flapping wing by weight g (eq. 4.10's nlerp);
+// g = 1 shows the held pose's angles.
+inline void apply_held(const WingAngles& pose, double g, Wing& wing) {
+  const ArmJoints held = joints_of(pose);
   if (g >= 1) {
     wing.joints = held;
-    wing.left_wing = glide;
+    wing.left_wing = pose;
     return;
   }
   wing.joints = {nlerp(wing.joints.arm1, held.arm1, g), nlerp(wing.joints.arm2, held.arm2, g)};
   decompose_joint(wing.joints.arm1, wing.left_wing.arm1_flap, wing.left_wing.arm1_sweep);
   decompose_joint(wing.joints.arm2, wing.left_wing.arm2_flap, wing.left_wing.arm2_sweep);
+}
+
+inline void apply_glide(const Flight& f, const Phase& ph, double g, Wing& wing) {
+  WingAngles glide = wing_angles(Mode::Descent, ph.phi, ph.sin_phi, ph.cos_phi);
+  glide.arm1_flap = f.glide_arm1_flap;
+  apply_held(glide, g, wing);
+}
+
+// Take-off and landing (src/motion/takeoff_landing.h) at one instant: how
+// slow, which end, the flap amplitude's factor, the pitch-up and the flare.
+struct EndsNow {
+  double slowness = 0;  // w = 1 − v/U inside an end
+  int which = 0;        // 0 none, 1 take-off, 2 landing
+  double amplitude = 1, pitch_up = 0, flare = 0;
+};
+inline EndsNow ends_now(const Flight& f, double time) {
+  EndsNow n;
+  if (!f.ends.active()) return n;
+  n.slowness = ends_slowness(f.ends, time, n.which);
+  n.amplitude = 1 + (kEndsAmplitude - 1) * n.slowness;
+  // Take-off: the pitch falls with the slowness w; landing: it rises
+  // linearly in time over the deceleration, √w = 1 − r/T, to be high
+  // through the flare.
+  n.pitch_up = n.which == 1 ? kTakeoffPitch * n.slowness : kLandingPitch * std::sqrt(n.slowness);
+  n.flare = flare_weight(f.ends, time);
+  return n;
+}
+
+// The flare (docs/motion-beyond.md): wings spread forward and high, the hand
+// in line, as a landing bird brakes; its inner-wing flap before the stroke
+// offset, so that the wing stands kFlareElevation above the body's plane.
+inline constexpr double kFlareElevation = 0.8726646259971648;   // 50°
+inline constexpr double kFlareArm1Sweep = 0.5235987755982988;   // 30° forward
+inline constexpr double kFlareArm2Sweep = 0.17453292519943295;  // 10° forward
+inline WingAngles flare_pose(const Flight& f) {
+  return {kFlareElevation - f.desc.species.stroke_offset_rad, 0, kFlareArm1Sweep, kFlareArm2Sweep};
+}
+
+// Head and tail (src/motion/head_tail.h) for the natural model on a route:
+// the head's world rotation and the tail's joint replace the body's at
+// their pivots.
+inline void pose_head_and_tail(const Flight& f, const BodyMotion& m, const glm::dquat& body,
+                               Kinematics& k, BirdState& s) {
+  if (f.hot.model != Model::Natural || f.hot.in_place) return;
+  const HeadTail ht = head_and_tail(m);
+  k.part_to_world[index(Part::Head)].rotation = ht.head_world;
+  k.part_to_world[index(Part::Tail)].rotation = body * ht.tail_joint;
+  s.tail_pitch = ht.tail_pitch;
+  s.tail_spread = ht.tail_spread;
 }
 
 }  // namespace
@@ -336,21 +394,23 @@ Pose pose(const Flight& f, double time) {
   // first would store its 600 bytes twice.
   const PoseConstants& h = f.hot;
   // sample_route, its arc-length case on the constants above.
-  const RouteSample r = h.model != Model::Paper && !h.in_place
+  const RouteSample r = h.model != Model::Paper && !h.in_place && !f.ends.active()
                             ? sample_at_distance(f.route, h.speed_mps, time)
                             : sample_route(f, time);
+  const EndsNow ends = ends_now(f, time);
   // A unit vector's components cannot overflow: no need for hypot's care.
   const double horizontal =
       std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
   const double heading = heading_at(f.route, r.u, r.direction, horizontal);
   const double climb = climb_of(r.direction, horizontal);
   const double bank = bank_at(f, r, time);
-  const Phase ph = phase_at(h, time);
+  const Phase ph = phase_at(h, f.ends.active() ? ends_clock(f.ends, time) : time);
   // The event in force and its blend weight α (spec §7): the timeline runs in
   // frames for paper, seconds otherwise.
   double alpha = 1;
   const int e = event_at(f, time * h.timeline_scale, alpha);
-  Wing wing = wing_at(f, e, alpha, ph);
+  const double amplitude = h.amplitude * ends.amplitude;
+  Wing wing = wing_at(f, e, alpha, ph, amplitude);
   Style style = Style::Flap;
   if (!f.glides.empty()) {
     bool gliding = false;
@@ -358,13 +418,24 @@ Pose pose(const Flight& f, double time) {
     if (gliding) style = Style::Glide;
     if (g > 0) apply_glide(f, ph, g, wing);
   }
+  if (ends.which != 0) style = ends.which == 1 ? Style::Takeoff : Style::Landing;
+  if (ends.flare > 0) apply_held(flare_pose(f), ends.flare, wing);
   // Where the heading is the direction's own (not borrowed from a nearby
   // point of a vertical stretch), the rotation comes from the direction.
-  const glm::dquat body = horizontal > 1e-9 ? body_rotation(r.direction, horizontal, bank)
-                                            : body_rotation(heading, climb, bank);
-  const Kinematics k = forward_kinematics(h, body, r.position, wing.joints);
+  // A take-off or landing pitches the nose up beyond the climb.
+  const glm::dquat body = horizontal > 1e-9 && ends.pitch_up == 0
+                              ? body_rotation(r.direction, horizontal, bank)
+                              : body_rotation(heading, climb + ends.pitch_up, bank);
+  Kinematics k = forward_kinematics(h, body, r.position, wing.joints);
   // Most flights have no limited stretch: no call for them.
   const bool limited = !f.limited_spans.empty() && limited_at(f, time);
+  BirdState head_tail_state;
+  const double slowness = std::max(0.0, 1 - r.speed / f.desc.species.cruise_mps);
+  pose_head_and_tail(
+      f,
+      {heading, climb, bank, ends.pitch_up, std::max(slowness, ends.slowness),
+       ends.which == 1 ? ends.slowness : 0, ends.which == 2 ? ends.slowness : 0, ends.flare},
+      body, k, head_tail_state);
   return Pose{BirdState{.time = time,
                         .u = r.u,
                         .position = r.position,
@@ -378,8 +449,10 @@ Pose pose(const Flight& f, double time) {
                         .alpha = wing.blending ? alpha : 0.0,
                         .phase = ph.phi,
                         .left_wing = wing.left_wing,
-                        .amplitude = h.amplitude,
+                        .amplitude = amplitude,
                         .style = style,
+                        .tail_pitch = head_tail_state.tail_pitch,
+                        .tail_spread = head_tail_state.tail_spread,
                         .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};
 }

@@ -15,6 +15,7 @@
 #include "motion/route.h"
 #include "motion/species.h"
 #include "motion/style.h"
+#include "motion/takeoff_landing.h"
 #include "motion/wingbeat.h"
 
 namespace wingbeat::motion {
@@ -52,6 +53,10 @@ struct FlightSetup {
   // no two birds glide in step (docs/motion-beyond.md).
   FlightStyle flight_style = FlightStyle::Auto;
   std::uint64_t style_seed = 0;
+  // natural, flown on a route: start at rest on its first point and
+  // accelerate to cruise; decelerate to rest on its last point with a flare
+  // (src/motion/takeoff_landing.h).
+  bool takeoff = false, landing = false;
 };
 
 struct FlightDesc : FlightSetup {
@@ -136,6 +141,8 @@ struct Flight {
   // offset: a slight dihedral of kGlideDihedral in all.
   std::vector<GlideEvent> glides;
   double glide_arm1_flap = 0;
+  // natural take-off and landing: the varying speed (inactive otherwise).
+  Ends ends;
   Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;

@@ -37,9 +37,10 @@ int segment_at(const Route& route, double u) {
 }  // namespace
 
 std::optional<RouteOverrun> route_overrun(const Flight& f) {
-  if (f.in_place() || f.model() == Model::Paper) return std::nullopt;
+  // A landing bird stays at rest on the route's last point.
+  if (f.in_place() || f.model() == Model::Paper || f.ends.landing) return std::nullopt;
   const double speed = f.hot.speed_mps;
-  const double end = f.route.length() / speed;
+  const double end = f.ends.active() ? f.ends.arrive : f.route.length() / speed;
   const double last = f.clip.duration();
   // A millimetre's slack: the derived clip length rounds to whole frames.
   if (!((last - end) * speed > 1e-3)) return std::nullopt;

@@ -27,12 +27,11 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
   return travel_direction_by_differences(route, u);
 }
 
-// Arc-length timing (natural, keyframe): the point speed·τ metres along the
-// route, flying straight on along the end tangent past either end.
-[[gnu::always_inline]] inline RouteSample sample_at_distance(const Route& route, double speed_mps,
-                                                             double time) {
+// The point `s` metres along the route, flying straight on along the end
+// tangent past either end, at `speed_mps`.
+[[gnu::always_inline]] inline RouteSample sample_at_arc(const Route& route, double s,
+                                                        double speed_mps) {
   RouteSample r;
-  const double s = speed_mps * time;
   r.u = route.u_at_distance(s);
   glm::dvec3 p, d;
   route.position_and_derivative(r.u, p, d);
@@ -42,6 +41,13 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
   r.on_route = past == 0;
   r.position = p + r.direction * past;
   return r;
+}
+
+// Arc-length timing (natural, keyframe): the point speed·τ metres along the
+// route.
+[[gnu::always_inline]] inline RouteSample sample_at_distance(const Route& route, double speed_mps,
+                                                             double time) {
+  return sample_at_arc(route, speed_mps * time, speed_mps);
 }
 
 // paper: u = τ / clip duration (uniform t); natural and keyframe: arc length
@@ -65,6 +71,10 @@ inline glm::dvec3 travel_direction(const Route& route, double u, const glm::dvec
     r.speed = glm::length(d) / period;
     r.on_route = u == r.u;
     r.position = p + d * (u - r.u);
+  } else if (flight.ends.active()) {  // take-off, landing: the speed varies
+    double speed = 0;
+    const double s = ends_distance(flight.ends, time, speed);
+    r = sample_at_arc(route, s, speed);
   } else {
     r = sample_at_distance(route, flight.hot.speed_mps, time);
   }

@@ -200,12 +200,18 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
 
   // Prototypes are shared: birds of one species point at one model.
   std::map<const geometry::BirdModel*, int> first_prototype;
+  const int tail = motion::index(motion::Part::Tail);
   for (const geometry::BirdModel* model : desc.birds) {
     if (first_prototype.count(model)) continue;
     first_prototype[model] = static_cast<int>(w.prototypes.size());
     for (int part = 0; part < motion::kPartCount; ++part)
       w.prototypes.push_back(w.build_prototype(model->parts[part], model->materials[part]));
+    for (const geometry::Mesh& fan : model->tail_fans)
+      w.prototypes.push_back(w.build_prototype(fan, model->materials[tail]));
   }
+  for (const geometry::BirdModel* model : desc.birds)
+    w.tail_fans.push_back(
+        {model, first_prototype[model] + tail, first_prototype[model] + motion::kPartCount});
   w.instances.resize(desc.birds.size() * motion::kPartCount);
   for (size_t b = 0; b < desc.birds.size(); ++b)
     for (int part = 0; part < motion::kPartCount; ++part) {
@@ -239,10 +245,17 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
 
 World::~World() = default;
 
-void World::update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses) {
+void World::update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses,
+                   const std::vector<double>* tail_spread) {
   Impl& w = *impl_;
   if (poses.size() * motion::kPartCount != w.instances.size())
     throw std::logic_error("World::update: pose count does not match the birds");
+  for (size_t b = 0; tail_spread && b < tail_spread->size() && b < w.tail_fans.size(); ++b) {
+    const Impl::TailFans& t = w.tail_fans[b];
+    const int k = geometry::tail_fan_index(*t.model, (*tail_spread)[b]);
+    w.instances[part_primitive(static_cast<int>(b), motion::index(motion::Part::Tail))].prototype =
+        k < 0 ? t.closed : t.first_fan + k;
+  }
   if (w.instances.empty()) {
     rtcCommitScene(w.top);
     return;

@@ -78,7 +78,14 @@ struct World::Impl {
     int bird = 0, part = 0, prototype = 0;
   };
   std::vector<Instance> instances;  // index = part_primitive(bird, part)
-  RTCGeometry parts = nullptr;      // the user geometry of all instances
+  // Per bird: its model and the prototypes of its tail closed and fanned
+  // (geometry::BirdModel::tail_fans), which update() picks by tail spread.
+  struct TailFans {
+    const geometry::BirdModel* model = nullptr;
+    int closed = 0, first_fan = 0;
+  };
+  std::vector<TailFans> tail_fans;
+  RTCGeometry parts = nullptr;  // the user geometry of all instances
   unsigned parts_id = 0;
 
   // Per instance and time step, the part's transform in float, each

@@ -73,6 +73,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
     for (const motion::Flight& f : flights_)
       for (const glm::dvec3& p : f.route.control_points()) bounds_.add(p);
   poses_.resize(wd.birds.size());
+  tail_spread_.assign(wd.birds.size(), 0.0);
   for (auto& bird : poses_)
     for (PartSteps& steps : bird) steps.resize(static_cast<size_t>(time_steps_));
 }
@@ -97,8 +98,9 @@ void Renderer::update(int frame) {
         const motion::Pose p = motion::pose(flights_[b], variant_.strobe_times[k]);
         for (int part = 0; part < motion::kPartCount; ++part)
           poses_[k * n + b][part][0] = p.part_to_world[part];
+        tail_spread_[k * n + b] = p.state.tail_spread;
       }
-    world_->update(poses_);
+    world_->update(poses_, &tail_spread_);
     return;
   }
   const std::vector<double> times = step_times(frame);
@@ -113,10 +115,12 @@ void Renderer::update(int frame) {
           const motion::Pose p = motion::pose(flights_[b], times[s]);
           for (int part = 0; part < motion::kPartCount; ++part)
             poses_[b][part][s] = p.part_to_world[part];
+          // The tail's fan at the shutter's middle (a mesh per spread step).
+          if (s == times.size() / 2) tail_spread_[b] = p.state.tail_spread;
         }
     });
   });
-  world_->update(poses_);
+  world_->update(poses_, &tail_spread_);
 }
 
 Camera Renderer::camera_for_frame(int frame) const {

@@ -80,6 +80,7 @@ class Renderer {
   RenderVariant variant_;
   int time_steps_ = 1;
   std::vector<std::array<PartSteps, motion::kPartCount>> poses_;
+  std::vector<double> tail_spread_;  // per bird, the pose's tail fan (radians)
 };
 
 }  // namespace wingbeat::render

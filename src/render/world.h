@@ -74,7 +74,9 @@ class World {
 
   // poses[bird][part] holds desc.time_steps transforms evenly spaced over the
   // shutter. Only the instances change; only the top level is re-committed.
-  void update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses);
+  // tail_spread[bird] (radians, optional) picks each tail's nearest fan.
+  void update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses,
+              const std::vector<double>* tail_spread = nullptr);
 
   bool intersect(const Ray& ray, SurfaceHit& hit) const;
   bool occluded(const Ray& ray) const;

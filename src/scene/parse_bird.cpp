@@ -6,16 +6,17 @@
 #include <unordered_map>
 
 #include "motion/species.h"
+#include "motion/takeoff_landing.h"
 #include "scene/parse_parts.h"
 #include "util/angles.h"
 
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 17> kBirdKeys = {
-    "name",    "species",   "model",        "route", "waypoints",    "speed",
-    "phase",   "frequency", "mass",         "span",  "aspect_ratio", "position",
-    "heading", "mode",      "freeze_phase", "mesh",  "flight_style"};
+constexpr std::array<std::string_view, 19> kBirdKeys = {
+    "name",         "species", "model",        "route",        "waypoints", "speed",   "phase",
+    "frequency",    "mass",    "span",         "aspect_ratio", "position",  "heading", "mode",
+    "freeze_phase", "mesh",    "flight_style", "takeoff",      "landing"};
 
 // Flapping in place (turntables, line-ups): `position` instead of a route,
 // facing `heading`, in one `mode`, optionally frozen at `freeze_phase`.
@@ -63,6 +64,27 @@ motion::Species read_custom(const TableReader& t, const motion::Species& base) {
                               " Hz; set 'frequency'");
   }
   return custom;
+}
+
+// `takeoff`, `landing` (docs/motion-beyond.md): the natural model on a route
+// only; the derived clip includes the time they add.
+void read_takeoff_landing(const TableReader& t, motion::FlightDesc& bird, BirdTiming& time) {
+  for (const std::string_view key : {"takeoff", "landing"}) {
+    if (!t.has(key)) continue;
+    if (bird.model != motion::Model::Natural) {
+      t.fail(key, "is flown by model \"natural\" only; model \"" +
+                      std::string(motion::model_name(bird.model)) +
+                      "\" has no take-off or landing");
+    }
+    if (bird.in_place) t.fail(key, "needs a route; a bird flapping in place at 'position' stays");
+    if (bird.forced_mode) t.fail(key, "not with a forced 'mode' (one motion for the whole clip)");
+  }
+  bird.takeoff = t.boolean("takeoff").value_or(false);
+  bird.landing = t.boolean("landing").value_or(false);
+  if (!time.flies_route || !(bird.takeoff || bird.landing)) return;
+  const double speed = bird.speed_mps > 0 ? bird.speed_mps : bird.species.cruise_mps;
+  time.seconds = motion::ends_flight_seconds(
+      motion::plan_ends(bird.takeoff, bird.landing, time.seconds * speed, speed));
 }
 
 }  // namespace
@@ -185,6 +207,7 @@ void parse_birds(const std::string& file, const toml::node& node, SceneDesc& sce
       time.seconds = length / speed;
       time.flies_route = true;
     }
+    read_takeoff_landing(t, bird, time);
 
     std::string name = read_name(t, "name", 64);
     if (name.empty()) name = "bird" + std::to_string(i);

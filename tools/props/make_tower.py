@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """Writes the stone tower of scenes/pigeon_tower.toml as binary glTF (docs/gltf.md, props).
 
-    python3 tools/props/make_tower.py OUT.glb [--no-texture]
+    python3 tools/props/make_tower.py OUT.glb [--no-texture] [--post]
 
 A 12 m round tower (radius 2 m) in glTF's axes (+Y up, metres, base at y = 0): a shaft of
 courses, a ledge ring at the top a pigeon can land on, and twelve merlons round its rim.
 The shaft carries a brick baseColorTexture (a PNG in the GLB's buffer, TEXCOORD_0); the ledge
 and merlons are plain stone by baseColorFactor and COLOR_0. Made by this script, byte for
 byte the same each run (the build runs it; no binary is committed).
+
+--post writes the perch of scenes/takeoff_landing.toml instead: the same shaft and flat
+top as a 1.5 m wooden post (radius 0.1 m, a 0.14 m cap 3 cm thick, no merlons, untextured).
 """
 import json
 import math
@@ -144,7 +147,13 @@ def pad4(b, fill=b"\0"):
     return b + fill * (-len(b) % 4)
 
 
-def write_glb(path, texture):
+def make_post():
+    """The tower's shapes at a post's size (module constants, read when the meshes are made)."""
+    global SIDES, RADIUS, HEIGHT, LEDGE_R, LEDGE_H, MERLONS
+    SIDES, RADIUS, HEIGHT, LEDGE_R, LEDGE_H, MERLONS = 16, 0.1, 1.5, 0.14, 0.03, 0
+
+
+def write_glb(path, texture, name="tower", wall_colour=(0.62, 0.34, 0.26)):
     buf = bytearray()
     views, accessors = [], []
 
@@ -179,7 +188,7 @@ def write_glb(path, texture):
                 "material": material}
 
     walls = {"name": "brick", "pbrMetallicRoughness": {
-        "baseColorFactor": [1, 1, 1, 1] if texture else [0.62, 0.34, 0.26, 1],
+        "baseColorFactor": [1, 1, 1, 1] if texture else list(wall_colour) + [1],
         "metallicFactor": 0.0, "roughnessFactor": 0.9}}
     if texture:
         walls["pbrMetallicRoughness"]["baseColorTexture"] = {"index": 0}
@@ -187,9 +196,9 @@ def write_glb(path, texture):
         "baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0.0, "roughnessFactor": 0.8}}]
     prims = [primitive(shaft(), 0, texture), primitive(stone(), 1, False)]
     doc = {"asset": {"version": "2.0", "generator": "wingbeat tools/props/make_tower.py"},
-           "scene": 0, "scenes": [{"name": "tower", "nodes": [0]}],
-           "nodes": [{"name": "tower", "mesh": 0}],
-           "meshes": [{"name": "tower", "primitives": prims}], "materials": materials,
+           "scene": 0, "scenes": [{"name": name, "nodes": [0]}],
+           "nodes": [{"name": name, "mesh": 0}],
+           "meshes": [{"name": name, "primitives": prims}], "materials": materials,
            "accessors": accessors, "bufferViews": views}
     if texture:
         doc["images"] = [{"name": "bricks", "mimeType": "image/png",
@@ -208,4 +217,8 @@ def write_glb(path, texture):
 if __name__ == "__main__":
     if len(sys.argv) < 2:
         sys.exit(__doc__)
-    write_glb(sys.argv[1], "--no-texture" not in sys.argv[2:])
+    if "--post" in sys.argv[2:]:
+        make_post()
+        write_glb(sys.argv[1], False, "post", (0.36, 0.25, 0.16))
+    else:
+        write_glb(sys.argv[1], "--no-texture" not in sys.argv[2:])

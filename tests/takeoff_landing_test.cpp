@@ -1,0 +1,249 @@
+// Take-off, landing, head and tail beyond the paper (issue 14,
+// docs/motion-beyond.md), checked on the motion record and the pose.
+#include "motion/takeoff_landing.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "geometry/bird_mesh.h"
+#include "motion/flight.h"
+#include "motion/world_attitude.h"
+#include "record_table.h"
+#include "scene/scene.h"
+
+using namespace wingbeat;
+using namespace wingbeat::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+// A pigeon (cruise 12 m/s) rising off the ground, flying a level stretch and
+// coming down to a perch 1.5 m up, 60 m on, at 60 fps; `ends` the extra keys.
+fs::path pigeon_scene(const fs::path& dir, const std::string& name, const std::string& ends) {
+  const fs::path scene = dir / (name + ".toml");
+  write_text(scene, "[clip]\nfps = 60\n[[bird]]\nname = \"p\"\nspecies = \"pigeon\"\n" + ends +
+                        "\nroute = [[0, 0, 0], [20, 4, 0], [40, 4, 0], [60, 1.5, 0]]\n");
+  return scene;
+}
+
+// The body's pitch (nose above the horizon) at each frame of a scene's clip,
+// from the posed body.
+std::vector<double> body_pitch_deg(const fs::path& scene) {
+  const scene::SceneDesc s = scene::load_scene(scene.string());
+  const motion::Flight f = motion::plan(s.birds.at(0), s.clip);
+  std::vector<double> out;
+  for (int k = 1; k <= s.clip.frame_count; ++k) {
+    const motion::Pose p = motion::pose(f, s.clip.time_of_frame(k));
+    out.push_back(
+        motion::world_attitude(p.part_to_world[motion::index(motion::Part::Body)].rotation).pitch /
+        kDeg);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Take-off: at rest on the route's first point at the first frame, style
+// takeoff while slower than cruise, cruise (12 m/s) reached by 1.5 s.
+TEST(Takeoff, StartsAtRestAndReachesCruiseByOneAndAHalfSeconds) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const RecordTable rec = motion_record(pigeon_scene(dir, "takeoff", "takeoff = true"), dir);
+  ASSERT_GT(rec.rows.size(), 200u);
+  EXPECT_LT(rec.num(0, "speed"), 1.0);
+  EXPECT_NEAR(rec.num(0, "x"), 0, 1e-9);
+  EXPECT_EQ(rec.text(0, "style"), "takeoff");
+  double cruise_at = -1;
+  for (std::size_t i = 0; i < rec.rows.size() && cruise_at < 0; ++i)
+    if (rec.num(i, "speed") >= 12 - 1e-9) cruise_at = rec.num(i, "time_s");
+  std::printf("speed %.3f m/s at the first frame, cruise reached at %.3f s\n", rec.num(0, "speed"),
+              cruise_at);
+  ASSERT_GE(cruise_at, 0);
+  EXPECT_LE(cruise_at, 1.5);
+  // Faster and harder beats while slow: the phase advances more per frame,
+  // the amplitude column is above the species' own.
+  const double cruise_amplitude = rec.num(rec.rows.size() / 2, "amplitude");
+  EXPECT_GT(rec.num(0, "amplitude"), 1.15 * cruise_amplitude);
+  auto phase_step = [&](std::size_t i) {
+    const double d = rec.num(i + 1, "phase_deg") - rec.num(i, "phase_deg");
+    return d < 0 ? d + 360 : d;
+  };
+  EXPECT_GT(phase_step(0), 1.25 * phase_step(rec.rows.size() / 2));
+  // Nose up at rest: 30° above the route's climb.
+  const std::vector<double> pitch = body_pitch_deg(pigeon_scene(dir, "takeoff", "takeoff = true"));
+  EXPECT_NEAR(pitch[0] - rec.num(0, "climb_deg"), 30, 0.5);
+}
+
+// Landing: at rest on the last point at the last frame, body pitched ≥ 30°
+// in the flare (its last half), wings spread forward, tail lowered and fanned.
+TEST(Landing, ComesToRestOnTheLastPointWithAFlare) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const fs::path scene = pigeon_scene(dir, "landing", "landing = true");
+  const RecordTable rec = motion_record(scene, dir);
+  const std::size_t last = rec.rows.size() - 1;
+  const double end_time = rec.num(last, "time_s");
+  std::printf("last frame: speed %.3f m/s at (%.3f, %.3f, %.3f), style %s\n",
+              rec.num(last, "speed"), rec.num(last, "x"), rec.num(last, "y"), rec.num(last, "z"),
+              rec.text(last, "style").c_str());
+  EXPECT_LT(rec.num(last, "speed"), 0.5);
+  EXPECT_NEAR(rec.num(last, "x"), 60, 0.05);
+  EXPECT_NEAR(rec.num(last, "y"), 1.5, 0.05);
+  EXPECT_EQ(rec.text(last, "style"), "landing");
+  const std::vector<double> pitch = body_pitch_deg(scene);
+  double least = 1e9;
+  for (std::size_t i = 0; i <= last; ++i)
+    if (rec.num(i, "time_s") >= end_time - motion::kFlareSeconds / 2)
+      least = std::min(least, pitch[i]);
+  std::printf(
+      "body pitch in the flare >= %.1f deg; last frame arm1 sweep %.1f, tail pitch %.1f, "
+      "spread %.1f deg\n",
+      least, rec.num(last, "arm1_sweep_deg"), rec.num(last, "tail_pitch_deg"),
+      rec.num(last, "tail_spread_deg"));
+  EXPECT_GE(least, 30);
+  EXPECT_GE(rec.num(last, "arm1_sweep_deg"), 20);   // spread forward
+  EXPECT_GE(rec.num(last, "arm1_flap_deg"), 0);     // and high (before the stroke offset)
+  EXPECT_LE(rec.num(last, "tail_pitch_deg"), -20);  // lowered
+  EXPECT_GE(rec.num(last, "tail_spread_deg"), 40);  // fanned
+}
+
+// The derived clip includes both ends: each costs a third of its 1.2 s more
+// than flying it at cruise, and the landed bird sits kSettleSeconds.
+TEST(TakeoffLanding, TheDerivedClipIncludesBothEnds) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const scene::SceneDesc plain = scene::load_scene(pigeon_scene(dir, "plain", "").string());
+  const scene::SceneDesc both =
+      scene::load_scene(pigeon_scene(dir, "both", "takeoff = true\nlanding = true").string());
+  const double extra = both.clip.duration() - plain.clip.duration();
+  std::printf("clip %.3f s plain, %.3f s with take-off and landing\n", plain.clip.duration(),
+              both.clip.duration());
+  EXPECT_NEAR(extra, 2 * motion::kEndsSeconds / 3 + motion::kSettleSeconds, 1.5 / 60);
+}
+
+// Take-off → cruise → landing at 60 fps: no arm joint turns further between
+// frames than it does in steady cruise flapping, scaled by how much faster
+// (phase advance) and harder (amplitude) it beats in that frame; the tail's
+// pitch and spread change by at most 3° a frame.
+TEST(TakeoffLanding, NoJointJumps) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const RecordTable rec =
+      motion_record(pigeon_scene(dir, "steps", "takeoff = true\nlanding = true"), dir);
+  const RecordTable steady = motion_record(pigeon_scene(dir, "steady", ""), dir);
+  auto change = [](const RecordTable& r, std::size_t i, int joint) {
+    const std::string f = joint == 1 ? "arm1_flap_deg" : "arm2_flap_deg";
+    const std::string s = joint == 1 ? "arm1_sweep_deg" : "arm2_sweep_deg";
+    const double f0 = r.num(i - 1, f) * kDeg, s0 = r.num(i - 1, s) * kDeg;
+    const double f1 = r.num(i, f) * kDeg, s1 = r.num(i, s) * kDeg;
+    // Each joint's span direction (cos f cos s, sin f, cos f sin s), spec §3.
+    const double dot = std::cos(f0) * std::cos(s0) * std::cos(f1) * std::cos(s1) +
+                       std::sin(f0) * std::sin(f1) +
+                       std::cos(f0) * std::sin(s0) * std::cos(f1) * std::sin(s1);
+    return std::acos(std::clamp(dot, -1.0, 1.0)) / kDeg;
+  };
+  auto phase_step = [](const RecordTable& r, std::size_t i) {
+    const double d = r.num(i, "phase_deg") - r.num(i - 1, "phase_deg");
+    return d < 0 ? d + 360 : d;
+  };
+  const double steady_phase = phase_step(steady, 1), steady_amp = steady.num(0, "amplitude");
+  for (int joint : {1, 2}) {
+    double most_steady = 0, worst = 0;
+    for (std::size_t i = 1; i < steady.rows.size(); ++i)
+      most_steady = std::max(most_steady, change(steady, i, joint));
+    for (std::size_t i = 1; i < rec.rows.size(); ++i) {
+      const double faster =
+          std::max(phase_step(rec, i), i > 1 ? phase_step(rec, i - 1) : 0.0) / steady_phase;
+      const double harder =
+          std::max(rec.num(i, "amplitude"), rec.num(i - 1, "amplitude")) / steady_amp;
+      worst = std::max(worst, change(rec, i, joint) / (std::max(1.0, faster * harder)));
+    }
+    std::printf("arm%d: largest scaled step %.2f deg, steady flapping %.2f deg\n", joint, worst,
+                most_steady);
+    EXPECT_LE(worst, most_steady + 1e-6) << "arm" << joint;
+  }
+  double tail = 0;
+  for (std::size_t i = 1; i < rec.rows.size(); ++i)
+    for (const char* c : {"tail_pitch_deg", "tail_spread_deg", "head_pitch_deg", "head_roll_deg"})
+      tail = std::max(tail, std::abs(rec.num(i, c) - rec.num(i - 1, c)));
+  std::printf("largest head/tail column step %.2f deg\n", tail);
+  EXPECT_LE(tail, 3.0);
+}
+
+// Gaze: on a banked circle the head's world roll stays within 20 % of the
+// bank wherever |bank| > 10°, and the head looks a few degrees into the turn.
+TEST(Head, StabilisesTheGazeInATurn) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const fs::path scene = dir / "circle.toml";
+  write_text(scene,
+             "[clip]\nfps = 60\n[[bird]]\nname = \"p\"\nspecies = \"pigeon\"\nspeed = 8\n"
+             "waypoints = [[6, 5, 0], [0, 5, 6], [-6, 5, 0], [0, 5, -6], [6, 5, 0], [0, 5, 6]]\n");
+  const RecordTable rec = motion_record(scene, dir);
+  int banked = 0, into = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+    const double bank = rec.num(i, "bank_deg");
+    if (std::abs(bank) <= 10) continue;
+    ++banked;
+    worst = std::max(worst, std::abs(rec.num(i, "head_roll_deg")) / std::abs(bank));
+    // Into the turn: a right bank (> 0) turns the heading down.
+    double look = rec.num(i, "head_yaw_deg") - rec.num(i, "heading_deg");
+    look = std::remainder(look, 360.0);
+    if (look * bank < 0 && std::abs(look) >= 1 && std::abs(look) <= 6 + 1e-6) ++into;
+  }
+  std::printf("%d banked frames: head roll <= %.3f of the bank; looking into the turn in %d\n",
+              banked, worst, into);
+  ASSERT_GT(banked, 100);
+  EXPECT_LE(worst, 0.2);
+  EXPECT_EQ(into, banked);
+}
+
+// The tail fans at low speed: a pigeon at 6 m/s (half its cruise) spreads it
+// more than at cruise, and lowers it in a climb.
+TEST(Tail, FansAtLowSpeedAndLowersInAClimb) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const fs::path slow = dir / "slow.toml", cruise = dir / "cruise.toml";
+  const std::string route = "route = [[0, 2, 0], [10, 5, 0], [20, 8, 0], [30, 11, 0]]\n";
+  write_text(slow, "[clip]\nfps = 60\n[[bird]]\nspecies = \"pigeon\"\nspeed = 6\n" + route);
+  write_text(cruise, "[clip]\nfps = 60\n[[bird]]\nspecies = \"pigeon\"\n" + route);
+  const RecordTable s = motion_record(slow, dir), c = motion_record(cruise, dir);
+  const std::size_t i = s.rows.size() / 2, j = c.rows.size() / 2;
+  std::printf(
+      "tail spread %.1f deg at 6 m/s, %.1f deg at 12 m/s; pitch %.1f deg in a %.1f deg "
+      "climb\n",
+      s.num(i, "tail_spread_deg"), c.num(j, "tail_spread_deg"), c.num(j, "tail_pitch_deg"),
+      c.num(j, "climb_deg"));
+  EXPECT_GT(s.num(i, "tail_spread_deg"), c.num(j, "tail_spread_deg") + 10);
+  EXPECT_LT(c.num(j, "tail_pitch_deg"), -1);
+}
+
+// The tail mesh fans: the outer feathers turn out by the spread about the
+// root's centre (0.06 body lengths ahead of the rump pivot, body_mesh.cpp),
+// measured on the back half of the tail, vertex for vertex.
+TEST(Tail, TheMeshFansByTheSpread) {
+  const motion::Species& pigeon = *motion::find_species("pigeon");
+  const geometry::BirdModel m = geometry::build_bird(pigeon);
+  ASSERT_EQ(m.tail_fans.size(), static_cast<std::size_t>(geometry::kTailFanLevels));
+  const geometry::Mesh& closed = m.parts[motion::index(motion::Part::Tail)];
+  const geometry::Mesh& fanned = m.tail_fans.back();
+  ASSERT_EQ(closed.positions.size(), fanned.positions.size());
+  const double zc = 0.06 * pigeon.rig.body_length;
+  double reach = 0;
+  for (const glm::vec3& p : closed.positions) reach = std::max(reach, zc - p.z);
+  auto angle = [zc](const glm::vec3& p) { return std::atan2(std::abs(p.x), zc - p.z) / kDeg; };
+  double most_closed = 0, most_fanned = 0;
+  for (std::size_t i = 0; i < closed.positions.size(); ++i) {
+    if (zc - closed.positions[i].z < 0.5 * reach) continue;
+    most_closed = std::max(most_closed, angle(closed.positions[i]));
+    most_fanned = std::max(most_fanned, angle(fanned.positions[i]));
+  }
+  const double spread =
+      static_cast<double>(m.tail_fan_step) * static_cast<double>(m.tail_fans.size()) / kDeg;
+  std::printf("outer feathers at %.1f deg closed, %.1f deg fanned by %.1f deg\n", most_closed,
+              most_fanned, spread);
+  EXPECT_NEAR(most_fanned - most_closed, spread, 0.05 * spread);
+  EXPECT_EQ(geometry::tail_fan_index(m, 0), -1);
+  EXPECT_EQ(geometry::tail_fan_index(m, spread * kDeg), static_cast<int>(m.tail_fans.size()) - 1);
+}
