@@ -25,9 +25,11 @@ constexpr double kDeg = 3.14159265358979323846 / 180;
 
 // A pigeon (cruise 12 m/s) rising off the ground, flying a level stretch and
 // coming down to a perch 1.5 m up, 60 m on, at 60 fps; `ends` the extra keys.
-fs::path pigeon_scene(const fs::path& dir, const std::string& name, const std::string& ends) {
+fs::path pigeon_scene(const fs::path& dir, const std::string& name, const std::string& ends,
+                      int fps = 60) {
   const fs::path scene = dir / (name + ".toml");
-  write_text(scene, "[clip]\nfps = 60\n[[bird]]\nname = \"p\"\nspecies = \"pigeon\"\n" + ends +
+  write_text(scene, "[clip]\nfps = " + std::to_string(fps) +
+                        "\n[[bird]]\nname = \"p\"\nspecies = \"pigeon\"\n" + ends +
                         "\nroute = [[0, 0, 0], [20, 4, 0], [40, 4, 0], [60, 1.5, 0]]\n");
   return scene;
 }
@@ -124,15 +126,18 @@ TEST(TakeoffLanding, TheDerivedClipIncludesBothEnds) {
   EXPECT_NEAR(extra, 2 * motion::kEndsSeconds / 3 + motion::kSettleSeconds, 1.5 / 60);
 }
 
-// Take-off → cruise → landing at 60 fps: no arm joint turns further between
+namespace {
+
+// Take-off → cruise → landing at `fps`: no arm joint turns further between
 // frames than it does in steady cruise flapping, scaled by how much faster
-// (phase advance) and harder (amplitude) it beats in that frame; the tail's
-// pitch and spread change by at most 3° a frame.
-TEST(TakeoffLanding, NoJointJumps) {
+// (phase advance) and harder (amplitude) it beats in that frame, nor in the
+// flare unscaled; the head's and tail's columns change by at most 180°/s.
+void expect_no_joint_jumps(int fps) {
   const fs::path dir = test_case_dir("takeoff_landing");
+  const std::string at = std::to_string(fps);
   const RecordTable rec =
-      motion_record(pigeon_scene(dir, "steps", "takeoff = true\nlanding = true"), dir);
-  const RecordTable steady = motion_record(pigeon_scene(dir, "steady", ""), dir);
+      motion_record(pigeon_scene(dir, "steps" + at, "takeoff = true\nlanding = true", fps), dir);
+  const RecordTable steady = motion_record(pigeon_scene(dir, "steady" + at, "", fps), dir);
   auto change = [](const RecordTable& r, std::size_t i, int joint) {
     const std::string f = joint == 1 ? "arm1_flap_deg" : "arm2_flap_deg";
     const std::string s = joint == 1 ? "arm1_sweep_deg" : "arm2_sweep_deg";
@@ -160,16 +165,37 @@ TEST(TakeoffLanding, NoJointJumps) {
           std::max(rec.num(i, "amplitude"), rec.num(i - 1, "amplitude")) / steady_amp;
       worst = std::max(worst, change(rec, i, joint) / (std::max(1.0, faster * harder)));
     }
-    std::printf("arm%d: largest scaled step %.2f deg, steady flapping %.2f deg\n", joint, worst,
-                most_steady);
+    // The flare blends the beat out: there the steps stay within steady
+    // flapping's without any scaling (an instant switch would not).
+    const double rest = rec.num(rec.rows.size() - 1, "time_s") - motion::kSettleSeconds;
+    double flare = 0;
+    for (std::size_t i = 1; i < rec.rows.size(); ++i)
+      if (rec.num(i, "time_s") >= rest - motion::kFlareSeconds)
+        flare = std::max(flare, change(rec, i, joint));
+    std::printf(
+        "arm%d: largest scaled step %.2f deg, in the flare %.2f deg, steady flapping "
+        "%.2f deg\n",
+        joint, worst, flare, most_steady);
     EXPECT_LE(worst, most_steady + 1e-6) << "arm" << joint;
+    EXPECT_LE(flare, most_steady) << "arm" << joint;
   }
   double tail = 0;
   for (std::size_t i = 1; i < rec.rows.size(); ++i)
     for (const char* c : {"tail_pitch_deg", "tail_spread_deg", "head_pitch_deg", "head_roll_deg"})
       tail = std::max(tail, std::abs(rec.num(i, c) - rec.num(i - 1, c)));
-  std::printf("largest head/tail column step %.2f deg\n", tail);
-  EXPECT_LE(tail, 3.0);
+  std::printf("largest head/tail column step %.2f deg at %d fps\n", tail, fps);
+  EXPECT_LE(tail, 180.0 / fps);
+}
+
+}  // namespace
+
+// At 60 fps (the rate), and at 240 fps, where a pigeon's steady beat
+// turns its joints 4× less a frame and so leaves less room to hide a jump.
+TEST(TakeoffLanding, NoJointJumpsAtSixtyFps) {
+  expect_no_joint_jumps(60);
+}
+TEST(TakeoffLanding, NoJointJumpsAtTwoHundredFortyFps) {
+  expect_no_joint_jumps(240);
 }
 
 // Gaze: on a banked circle the head's world roll stays within 20 % of the
