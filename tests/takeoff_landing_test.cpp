@@ -273,3 +273,28 @@ TEST(Tail, TheMeshFansByTheSpread) {
   EXPECT_EQ(geometry::tail_fan_index(m, 0), -1);
   EXPECT_EQ(geometry::tail_fan_index(m, spread * kDeg), static_cast<int>(m.tail_fans.size()) - 1);
 }
+
+// A flap-gliding gull (its own style) beats through its take-off and its
+// landing up to the flare: no run of ≥ 6 frames there holds the hand wing in
+// line (the glide pose's arm2 flap 0), while cruise still has its glides.
+TEST(TakeoffLanding, AGullGlidesOnlyInCruise) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const fs::path scene = dir / "gull_ends.toml";
+  write_text(scene,
+             "[clip]\nfps = 60\n[[bird]]\nspecies = \"gull\"\ntakeoff = true\nlanding = true\n"
+             "route = [[0, 20, 0], [30, 20, 0], [60, 20, 0], [90, 20, 0]]\n");
+  const RecordTable rec = motion_record(scene, dir);
+  const double rest = rec.num(rec.rows.size() - 1, "time_s") - motion::kSettleSeconds;
+  int run = 0, longest = 0, glides = 0;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+    glides += rec.text(i, "style") == "glide";
+    const bool end = rec.text(i, "style") != "glide" && rec.text(i, "style") != "flap" &&
+                     rec.num(i, "time_s") < rest - motion::kFlareSeconds;
+    run = end && std::abs(rec.num(i, "arm2_flap_deg")) < 0.5 ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  std::printf("%d glide rows in cruise; longest held hand in the ends %d frames\n", glides,
+              longest);
+  EXPECT_GT(glides, 0);
+  EXPECT_LT(longest, 6);
+}

@@ -127,6 +127,26 @@ void plan_bank(Flight& f, double t0, double t1, double step) {
   }
 }
 
+// No glide in a take-off or landing (src/motion/takeoff_landing.h): the bird
+// beats there. A glide goes with its blend back (events in pairs), so a pair
+// is kept only if it starts after the take-off and is flapping fully again
+// before the landing; the next pair then starts from flapping as before.
+void drop_glides_in_ends(Flight& f) {
+  std::vector<GlideEvent> kept;
+  const double landing = f.ends.landing ? f.ends.arrive - f.ends.decel : 1e300;
+  for (size_t i = 0; i < f.glides.size(); ++i) {
+    const GlideEvent& in = f.glides[i];
+    const bool paired = in.glide && i + 1 < f.glides.size() && !f.glides[i + 1].glide;
+    const double flapping = paired ? f.glides[i + 1].start + 1 / f.glides[i + 1].rate : 1e300;
+    if (!in.glide || (in.start >= f.ends.accel && flapping <= landing)) {
+      kept.push_back(in);
+      continue;
+    }
+    if (paired) ++i;  // the blend back goes with its glide
+  }
+  f.glides = std::move(kept);
+}
+
 }  // namespace
 
 std::string_view model_name(Model model) {
@@ -216,6 +236,7 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
         seed ^=
             std::bit_cast<std::uint64_t>(desc.route_points.front()[c]) + (seed << 6) + (seed >> 2);
     f.glides = plan_glides(f, seed);
+    if (f.ends.active()) drop_glides_in_ends(f);
     f.glide_arm1_flap = kGlideDihedral - desc.species.stroke_offset_rad;
   }
   return f;
