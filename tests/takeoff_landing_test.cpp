@@ -34,6 +34,14 @@ fs::path pigeon_scene(const fs::path& dir, const std::string& name, const std::s
   return scene;
 }
 
+// The record of a scene written as `name`.toml from `text` (60 fps, one bird).
+RecordTable record_of(const std::string& name, const std::string& bird) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  const fs::path scene = dir / (name + ".toml");
+  write_text(scene, "[clip]\nfps = 60\n[[bird]]\n" + bird);
+  return motion_record(scene, dir);
+}
+
 // The body's pitch (nose above the horizon) at each frame of a scene's clip,
 // from the posed body.
 std::vector<double> body_pitch_deg(const fs::path& scene) {
@@ -201,12 +209,10 @@ TEST(TakeoffLanding, NoJointJumpsAtTwoHundredFortyFps) {
 // Gaze: on a banked circle the head's world roll stays within 20 % of the
 // bank wherever |bank| > 10°, and the head looks a few degrees into the turn.
 TEST(Head, StabilisesTheGazeInATurn) {
-  const fs::path dir = test_case_dir("takeoff_landing");
-  const fs::path scene = dir / "circle.toml";
-  write_text(scene,
-             "[clip]\nfps = 60\n[[bird]]\nname = \"p\"\nspecies = \"pigeon\"\nspeed = 8\n"
-             "waypoints = [[6, 5, 0], [0, 5, 6], [-6, 5, 0], [0, 5, -6], [6, 5, 0], [0, 5, 6]]\n");
-  const RecordTable rec = motion_record(scene, dir);
+  const RecordTable rec = record_of(
+      "circle",
+      "species = \"pigeon\"\nspeed = 8\n"
+      "waypoints = [[6, 5, 0], [0, 5, 6], [-6, 5, 0], [0, 5, -6], [6, 5, 0], [0, 5, 6]]\n");
   int banked = 0, into = 0;
   double worst = 0;
   for (std::size_t i = 0; i < rec.rows.size(); ++i) {
@@ -229,12 +235,9 @@ TEST(Head, StabilisesTheGazeInATurn) {
 // The tail fans at low speed: a pigeon at 6 m/s (half its cruise) spreads it
 // more than at cruise, and lowers it in a climb.
 TEST(Tail, FansAtLowSpeedAndLowersInAClimb) {
-  const fs::path dir = test_case_dir("takeoff_landing");
-  const fs::path slow = dir / "slow.toml", cruise = dir / "cruise.toml";
   const std::string route = "route = [[0, 2, 0], [10, 5, 0], [20, 8, 0], [30, 11, 0]]\n";
-  write_text(slow, "[clip]\nfps = 60\n[[bird]]\nspecies = \"pigeon\"\nspeed = 6\n" + route);
-  write_text(cruise, "[clip]\nfps = 60\n[[bird]]\nspecies = \"pigeon\"\n" + route);
-  const RecordTable s = motion_record(slow, dir), c = motion_record(cruise, dir);
+  const RecordTable s = record_of("slow", "species = \"pigeon\"\nspeed = 6\n" + route);
+  const RecordTable c = record_of("cruise", "species = \"pigeon\"\n" + route);
   const std::size_t i = s.rows.size() / 2, j = c.rows.size() / 2;
   std::printf(
       "tail spread %.1f deg at 6 m/s, %.1f deg at 12 m/s; pitch %.1f deg in a %.1f deg "
@@ -278,12 +281,10 @@ TEST(Tail, TheMeshFansByTheSpread) {
 // landing up to the flare: no run of ≥ 6 frames there holds the hand wing in
 // line (the glide pose's arm2 flap 0), while cruise still has its glides.
 TEST(TakeoffLanding, AGullGlidesOnlyInCruise) {
-  const fs::path dir = test_case_dir("takeoff_landing");
-  const fs::path scene = dir / "gull_ends.toml";
-  write_text(scene,
-             "[clip]\nfps = 60\n[[bird]]\nspecies = \"gull\"\ntakeoff = true\nlanding = true\n"
-             "route = [[0, 20, 0], [30, 20, 0], [60, 20, 0], [90, 20, 0]]\n");
-  const RecordTable rec = motion_record(scene, dir);
+  const RecordTable rec =
+      record_of("gull_ends",
+                "species = \"gull\"\ntakeoff = true\nlanding = true\n"
+                "route = [[0, 20, 0], [30, 20, 0], [60, 20, 0], [90, 20, 0]]\n");
   const double rest = rec.num(rec.rows.size() - 1, "time_s") - motion::kSettleSeconds;
   int run = 0, longest = 0, glides = 0;
   for (std::size_t i = 0; i < rec.rows.size(); ++i) {
