@@ -6,6 +6,7 @@
 
 #include "motion/attitude.h"
 #include "motion/fast_math.h"
+#include "motion/head_tail.h"
 #include "motion/mode_choice.h"
 #include "motion/power.h"
 #include "motion/timing.h"
@@ -47,7 +48,7 @@ ArmJoints pure_joints(Mode mode, const Phase& ph, double amplitude) {
 
 // The pose of event e at blend weight alpha, recursively blending from the
 // pose that was shown when e began (spec §7: no jump on a change of target).
-// `target` is pure_joints(f.events[e].target, ph).
+// `target` is pure_joints(f.events[e].target, ph, amplitude).
 ArmJoints blended_joints(const Flight& f, int e, double alpha, const Phase& ph,
                          const ArmJoints& target, double amplitude, int depth = 0) {
   if (e == 0 || alpha >= 1) return target;
@@ -131,6 +132,26 @@ void plan_climb_limit(Flight& f, const std::vector<glm::dvec3>& directions) {
   }
 }
 
+// No glide in a take-off or landing (src/motion/takeoff_landing.h): the bird
+// beats there. A glide goes with its blend back (events in pairs), so a pair
+// is kept only if it starts after the take-off and is flapping fully again
+// before the landing; the next pair then starts from flapping as before.
+void drop_glides_in_ends(Flight& f) {
+  std::vector<GlideEvent> kept;
+  const double landing = f.ends.landing ? f.ends.arrive - f.ends.decel : 1e300;
+  for (size_t i = 0; i < f.glides.size(); ++i) {
+    const GlideEvent& in = f.glides[i];
+    const bool paired = in.glide && i + 1 < f.glides.size() && !f.glides[i + 1].glide;
+    const double flapping = paired ? f.glides[i + 1].start + 1 / f.glides[i + 1].rate : 1e300;
+    if (!in.glide || (in.start >= f.ends.accel && flapping <= landing)) {
+      kept.push_back(in);
+      continue;
+    }
+    if (paired) ++i;  // the blend back goes with its glide
+  }
+  f.glides = std::move(kept);
+}
+
 }  // namespace
 
 constexpr NameTable<Model, 3> kModelNames = {
@@ -163,9 +184,6 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
                                  desc.position + heading_step(desc.heading_rad, 2),
                                  desc.position + heading_step(desc.heading_rad, 3)})
                           : Route::make(desc.route_kind, desc.route_points, desc.route_tables);
-  // The route holds its points (f.route.control_points()): a second copy
-  // here would be 1.3 KB a bird of a 100 000-bird flock (issue 15's memory).
-  std::vector<glm::dvec3>().swap(f.desc.route_points);
   const double frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   // The arm1 joint's fixed dihedral offset (natural: the species' stroke
   // offset, else none), the same at every instant.
@@ -195,6 +213,10 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
   h.amplitude = desc.model == Model::Natural ? desc.species.stroke_amplitude : 1.0;
   h.model = desc.model;
   h.in_place = desc.in_place;
+  // Take-off and landing (natural, on a route): the speed as a function of
+  // time, planned before anything samples the route by time.
+  if (desc.model == Model::Natural && !desc.in_place && (desc.takeoff || desc.landing))
+    f.ends = plan_ends(desc.takeoff, desc.landing, f.route.length(), h.speed_mps);
   f.events = choose_modes(f);
   if (desc.model == Model::Natural) {
     // One second either side covers any shutter interval.
@@ -208,6 +230,16 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     if (follows_power(f)) h.phase_rate *= plan_power(f, directions);
   }
   plan_holds(f, effective_flight_style(desc));
+  // No hold in a take-off or landing: the bird beats there; a bounding bird's
+  // arcs follow the bounds that are left (plan_arcs takes them in pairs).
+  if (f.ends.active()) {
+    drop_glides_in_ends(f);
+    if (f.hold_style == Style::Bound) f.arcs = plan_arcs(f.glides);
+  }
+  // The route holds its points (f.route.control_points()): a second copy
+  // here would be 1.3 KB a bird of a 100 000-bird flock (issue 15's memory).
+  // Freed last: plan_holds seeds the bouts from the first point.
+  std::vector<glm::dvec3>().swap(f.desc.route_points);
   return f;
 }
 
@@ -253,7 +285,8 @@ namespace {
 }
 
 // The wing (spec §4, §7): event e's pure angles, blended from the pose shown
-// when e began while α < 1; `left_wing` gets the angles the record shows.
+// when e began while α < 1, the flaps times `amplitude`; `left_wing` gets the
+// angles the record shows.
 struct Wing {
   ArmJoints joints;
   WingAngles left_wing;
@@ -309,10 +342,23 @@ struct Kinematics {
           rotate_x_axis(right2, -h.arm2_length) + right2_at};
 }
 
+// A held pose blended over the flapping wing by weight g (eq. 4.10's nlerp);
+// g = 1 shows the held pose's angles.
+inline void apply_held(const WingAngles& pose, double g, Wing& wing) {
+  const ArmJoints held = joints_of(pose);
+  if (g >= 1) {
+    wing.joints = held;
+    wing.left_wing = pose;
+    return;
+  }
+  wing.joints = {nlerp(wing.joints.arm1, held.arm1, g), nlerp(wing.joints.arm2, held.arm2, g)};
+  decompose_joint(wing.joints.arm1, wing.left_wing.arm1_flap, wing.left_wing.arm1_sweep);
+  decompose_joint(wing.joints.arm2, wing.left_wing.arm2_flap, wing.left_wing.arm2_sweep);
+}
+
 // Intermittent flight (docs/motion-beyond.md): the held pose — eqs.
 // 4.4–4.5's held wings with a slight dihedral, or a bound's folded wings —
-// blended over the flapping wing by the hold weight g (spec §7's nlerp);
-// g = 1 shows the held pose's angles.
+// blended over the flapping wing by the hold weight g (spec §7's nlerp).
 inline void apply_glide(const Flight& f, const Phase& ph, double g, Wing& wing) {
   WingAngles glide;
   if (f.hold_style == Style::Bound) {
@@ -321,15 +367,50 @@ inline void apply_glide(const Flight& f, const Phase& ph, double g, Wing& wing) 
     glide = wing_angles(Mode::Descent, ph.phi, ph.sin_phi, ph.cos_phi);
     glide.arm1_flap = f.glide_arm1_flap;
   }
-  const ArmJoints held = joints_of(glide);
-  if (g >= 1) {
-    wing.joints = held;
-    wing.left_wing = glide;
-    return;
-  }
-  wing.joints = {nlerp(wing.joints.arm1, held.arm1, g), nlerp(wing.joints.arm2, held.arm2, g)};
-  decompose_joint(wing.joints.arm1, wing.left_wing.arm1_flap, wing.left_wing.arm1_sweep);
-  decompose_joint(wing.joints.arm2, wing.left_wing.arm2_flap, wing.left_wing.arm2_sweep);
+  apply_held(glide, g, wing);
+}
+
+// Take-off and landing (src/motion/takeoff_landing.h) at one instant: how
+// slow, which end, the flap amplitude's factor, the pitch-up and the flare.
+struct EndsNow {
+  double slowness = 0;  // w = 1 − v/U inside an end
+  int which = 0;        // 0 none, 1 take-off, 2 landing
+  double amplitude = 1, pitch_up = 0, flare = 0;
+};
+inline EndsNow ends_now(const Flight& f, double time) {
+  EndsNow n;
+  if (!f.ends.active()) return n;
+  n.slowness = ends_slowness(f.ends, time, n.which);
+  n.amplitude = 1 + (kEndsAmplitude - 1) * n.slowness;
+  // Take-off: the pitch falls with the slowness w; landing: it rises
+  // linearly in time over the deceleration, √w = 1 − r/T, to be high
+  // through the flare.
+  n.pitch_up = n.which == 1 ? kTakeoffPitch * n.slowness : kLandingPitch * std::sqrt(n.slowness);
+  n.flare = flare_weight(f.ends, time);
+  return n;
+}
+
+// The flare (docs/motion-beyond.md): wings spread forward and high, the hand
+// in line, as a landing bird brakes; its inner-wing flap before the stroke
+// offset, so that the wing stands kFlareElevation above the body's plane.
+inline constexpr double kFlareElevation = 0.8726646259971648;   // 50°
+inline constexpr double kFlareArm1Sweep = 0.5235987755982988;   // 30° forward
+inline constexpr double kFlareArm2Sweep = 0.17453292519943295;  // 10° forward
+inline WingAngles flare_pose(const Flight& f) {
+  return {kFlareElevation - f.desc.species.stroke_offset_rad, 0, kFlareArm1Sweep, kFlareArm2Sweep};
+}
+
+// Head and tail (src/motion/head_tail.h) for the natural model on a route:
+// the head's world rotation and the tail's joint replace the body's at
+// their pivots.
+inline void pose_head_and_tail(const Flight& f, const BodyMotion& m, const glm::dquat& body,
+                               Kinematics& k, BirdState& s) {
+  if (f.hot.model != Model::Natural || f.hot.in_place) return;
+  const HeadTail ht = head_and_tail(m);
+  k.part_to_world[index(Part::Head)].rotation = ht.head_world;
+  k.part_to_world[index(Part::Tail)].rotation = body * ht.tail_joint;
+  s.tail_pitch = ht.tail_pitch;
+  s.tail_spread = ht.tail_spread;
 }
 
 }  // namespace
@@ -340,9 +421,10 @@ Pose pose(const Flight& f, double time) {
   // first would store its 600 bytes twice.
   const PoseConstants& h = f.hot;
   // sample_route, its arc-length case on the constants above.
-  const RouteSample r = h.model != Model::Paper && !h.in_place
+  const RouteSample r = h.model != Model::Paper && !h.in_place && !f.ends.active()
                             ? sample_at_distance(f.route, h.speed_mps, time)
                             : sample_route(f, time);
+  const EndsNow ends = ends_now(f, time);
   // A unit vector's components cannot overflow: no need for hypot's care.
   const double horizontal =
       std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
@@ -353,15 +435,16 @@ Pose pose(const Flight& f, double time) {
   const bool steep = !f.climb_spans.empty() && climb > f.desc.species.max_climb_rad;
   if (steep) climb = f.desc.species.max_climb_rad;
   const double bank = bank_at(f, r, time);
-  const Phase ph = phase_at(h, time);
+  const Phase ph = phase_at(h, f.ends.active() ? ends_clock(f.ends, time) : time);
   // The event in force and its blend weight α (spec §7): the timeline runs in
   // frames for paper, seconds otherwise.
   double alpha = 1;
   const int e = event_at(f, time * h.timeline_scale, alpha);
   // The flap amplitude: the species' Strouhal factor, times the power
-  // required's where the beats follow it (power.h).
-  const double amplitude =
-      h.amplitude * power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
+  // required's where the beats follow it (power.h), times a take-off's or
+  // landing's harder beats (takeoff_landing.h).
+  const double amplitude = h.amplitude * ends.amplitude *
+                           power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
   Wing wing = wing_at(f, e, alpha, ph, amplitude);
   Style style = Style::Flap;
   if (!f.glides.empty()) {
@@ -370,16 +453,27 @@ Pose pose(const Flight& f, double time) {
     if (gliding) style = f.hold_style;
     if (g > 0) apply_glide(f, ph, g, wing);
   }
+  if (ends.which != 0) style = ends.which == 1 ? Style::Takeoff : Style::Landing;
+  if (ends.flare > 0) apply_held(flare_pose(f), ends.flare, wing);
   // Where the heading is the direction's own (not borrowed from a nearby
   // point of a vertical stretch), the rotation comes from the direction.
-  const glm::dquat body = horizontal > 1e-9 && !steep ? body_rotation(r.direction, horizontal, bank)
-                                                      : body_rotation(heading, climb, bank);
+  // A take-off or landing pitches the nose up beyond the climb.
+  const glm::dquat body = horizontal > 1e-9 && !steep && ends.pitch_up == 0
+                              ? body_rotation(r.direction, horizontal, bank)
+                              : body_rotation(heading, climb + ends.pitch_up, bank);
   // A bounding body's ballistic arc about the route (glide_plan.h).
   glm::dvec3 position = r.position;
   if (!f.arcs.empty()) position.y += arc_offset(f.arcs, time);
-  const Kinematics k = forward_kinematics(h, body, position, wing.joints);
+  Kinematics k = forward_kinematics(h, body, position, wing.joints);
   // Most flights have no limited stretch: no call for them.
   const bool limited = steep || (!f.limited_spans.empty() && limited_at(f, time));
+  BirdState head_tail_state;
+  const double slowness = std::max(0.0, 1 - r.speed / f.desc.species.cruise_mps);
+  pose_head_and_tail(
+      f,
+      {heading, climb, bank, ends.pitch_up, std::max(slowness, ends.slowness),
+       ends.which == 1 ? ends.slowness : 0, ends.which == 2 ? ends.slowness : 0, ends.flare},
+      body, k, head_tail_state);
   return Pose{BirdState{.time = time,
                         .u = r.u,
                         .position = position,
@@ -395,6 +489,8 @@ Pose pose(const Flight& f, double time) {
                         .left_wing = wing.left_wing,
                         .amplitude = amplitude,
                         .style = style,
+                        .tail_pitch = head_tail_state.tail_pitch,
+                        .tail_spread = head_tail_state.tail_spread,
                         .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};
 }
