@@ -330,6 +330,63 @@ TEST(ResumeScene, ADamagedPngIsReportedInOneLineOfOurOwn) {
   EXPECT_EQ(count_lines_with(r.output, "IDAT"), 1) << r.output;  // the reason is kept
 }
 
+// Issue 16: a PNG's pixels went through a display transform, so another
+// --view, --look or --ocio-config, or an edited LUT in the config, makes its
+// frames stale for `check` and --resume; an EXR, scene-linear, stays whole.
+TEST(ResumeScene, AnotherViewLookOrConfigMakesPngFramesStaleButNotExr) {
+  const fs::path dir = test_case_dir("farm");
+  std::string text = kScene;
+  text += "view = \"standard\"\n";
+  const fs::path scene = write_scene(dir, text);
+  const std::string pattern = (dir / "o/f.####.png").string();
+  const std::string render = "render " + scene.string() + " --out " + pattern + " --frames 1-2";
+  const std::string check = "check " + pattern + " --scene " + scene.string() + " --frames 1-2";
+  ASSERT_EQ(run_wingbeat(render + " --quiet").exit_code, 0);
+  EXPECT_EQ(run_wingbeat(check).exit_code, 0);
+
+  const CommandRun view = run_wingbeat(check + " --view filmic");
+  EXPECT_EQ(view.exit_code, 1);
+  EXPECT_EQ(count_lines_with(view.output, "other-settings " + (dir / "o/f.0001.png").string() +
+                                              ": it was made with the view \"sRGB / standard\", "
+                                              "not \"sRGB / filmic\""),
+            1)
+      << view.output;
+  const CommandRun resumed = run_wingbeat(render + " --resume --view filmic");
+  EXPECT_NE(resumed.output.find("2 frames rendered (2 of them stale"), std::string::npos)
+      << resumed.output;
+  EXPECT_EQ(run_wingbeat(check + " --view filmic").exit_code, 0);
+  EXPECT_EQ(run_wingbeat(check).exit_code, 1);  // the scene's own view is standard
+  EXPECT_EQ(run_wingbeat(check + " --view filmic --look 'plus one stop'").exit_code, 1);
+
+  // The same config elsewhere is the same transform; its LUT edited is not.
+  const fs::path config = dir / "studio/config.ocio";
+  fs::create_directories(dir / "studio/luts");
+  fs::copy_file(source_path("share/ocio/config.ocio"), config);
+  const fs::path lut = dir / "studio/luts/filmic_shoulder.spi1d";
+  fs::copy_file(source_path("share/ocio/luts/filmic_shoulder.spi1d"), lut);
+  const std::string studio = " --ocio-config " + config.string() + " --view filmic";
+  const CommandRun moved = run_wingbeat(check + studio);
+  EXPECT_EQ(moved.exit_code, 0) << moved.output;
+  std::string values = read_text(lut);
+  const std::size_t last = values.rfind("1.0");  // the shoulder's top: a little less bright
+  ASSERT_NE(last, std::string::npos);
+  values.replace(last, 3, "0.9");
+  write_text(lut, values);
+  const CommandRun edited = run_wingbeat(check + studio);
+  EXPECT_EQ(edited.exit_code, 1);
+  EXPECT_EQ(count_lines_with(edited.output, "it was made from another scene or other settings"), 2)
+      << edited.output;
+
+  // An EXR never goes through the view: another view keeps it.
+  const std::string exr = (dir / "o/f.####.exr").string();
+  ASSERT_EQ(
+      run_wingbeat("render " + scene.string() + " --out " + exr + " --frames 1 --quiet").exit_code,
+      0);
+  const CommandRun linear = run_wingbeat("check " + exr + " --scene " + scene.string() +
+                                         " --frames 1 --view filmic --look 'plus one stop'");
+  EXPECT_EQ(linear.exit_code, 0) << linear.output;
+}
+
 TEST(SceneHash, PixelHashFollowsEveryFlagThatChangesPixelsAndNoOther) {
   auto sc = wingbeat::scene::parse_scene(kScene, "a.toml");
   const std::string h = app::pixel_hash(sc);

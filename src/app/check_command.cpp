@@ -4,14 +4,15 @@
 #include <memory>
 
 #include "app/cli_error.h"
+#include "app/colour_flags.h"
 #include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_spec_format.h"
-#include "util/json_text.h"
 #include "frames/write_error.h"
+#include "util/json_text.h"
 
 namespace wingbeat::app {
 namespace {
@@ -25,6 +26,7 @@ struct CheckArgs {
   std::string scene;
   std::optional<std::string> frames;
   QualityFlags quality;
+  ColourFlags colour;  // the view the frames were rendered with
   std::optional<std::string> json;
   bool quiet = false;  // the summary only
 };
@@ -65,16 +67,18 @@ int run_check(const CheckArgs& args) {
                      "' (use .exr, .png, .tif or .jpg)");
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   if (args.json) check_output_folder(*args.json);  // a bad path is exit 2, before the work
-  return check_sequence(sc, frames, args.pattern, args.quiet, args.json);
+  const image::DisplayTransform display = args.colour.resolve(sc);
+  return check_sequence(sc, frames, args.pattern, display, args.quiet, args.json);
 }
 
 }  // namespace
 
 int check_sequence(const scene::SceneDesc& sc, const std::vector<int>& frames,
-                   const std::string& out_pattern, bool quiet,
-                   const std::optional<std::string>& json) {
+                   const std::string& out_pattern, const image::DisplayTransform& display,
+                   bool quiet, const std::optional<std::string>& json) {
   const std::string pattern = image::with_frame_placeholder(out_pattern);
-  const std::string hash = pixel_hash(sc);
+  const FrameKey key =
+      frame_key(sc, display_key(image::output_format(pattern).value_or("png"), display));
   const std::optional<std::string> isa =
       sc.render.isa.empty() ? std::nullopt : std::optional(sc.render.isa);
 
@@ -83,7 +87,7 @@ int check_sequence(const scene::SceneDesc& sc, const std::vector<int>& frames,
   std::vector<int> redo;
   for (const int frame : frames) {
     const std::string path = image::expand_pattern(pattern, frame);
-    Checked c{frame, path, inspect_frame(path, sc, frame, hash, isa)};
+    Checked c{frame, path, inspect_frame(path, sc, frame, key, isa)};
     ++counts[static_cast<int>(c.state.kind)];
     if (c.state.kind != Kind::Whole) {
       redo.push_back(frame);
@@ -120,6 +124,7 @@ std::function<int()> add_check_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "the scene they were rendered from")->required();
   cmd->add_option("--frames", args->frames, "frames to check (default: the whole clip)");
   args->quality.add_to(*cmd);
+  args->colour.add_to(*cmd);
   cmd->add_option("--json", args->json, "also write the result as JSON to FILE");
   cmd->add_flag("--quiet", args->quiet, "print the summary line only");
   return [args, cmd]() -> int { return cmd->parsed() ? run_check(*args) : -1; };

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/frame_check.h"
 #include "scene/scene_desc.h"
 
 namespace wingbeat::app {
@@ -18,7 +19,9 @@ std::function<int()> add_check_command(CLI::App& app);
 // The check itself, for `farm --wait` too: one line per frame that is not
 // whole (unless `quiet`), a summary line naming the frames to render again,
 // the JSON report when asked. kOk when every frame is whole, kFailed if not.
+// `display`: the view PNG/TIFF/JPEG frames must have gone through.
 int check_sequence(const scene::SceneDesc& scene, const std::vector<int>& frames,
-                   const std::string& pattern, bool quiet, const std::optional<std::string>& json);
+                   const std::string& pattern, const image::DisplayTransform& display, bool quiet,
+                   const std::optional<std::string>& json);
 
 }  // namespace wingbeat::app

@@ -6,6 +6,7 @@
 
 #include "app/check_command.h"
 #include "app/cli_error.h"
+#include "app/colour_flags.h"
 #include "app/farm_script.h"
 #include "app/farm_slurm.h"
 #include "app/preflight.h"
@@ -122,7 +123,9 @@ int submit(const FarmArgs& a, const FarmScript& f, const std::string& array_path
                  "wingbeat: farm: a task of job %s failed or was cancelled, so check job %s "
                  "could not run; checking here\n",
                  array_id.c_str(), check_id.c_str());
-  const int rc = check_sequence(sc, frames, f.pattern, false, std::nullopt);
+  // The tasks render with the scene's view ($OCIO as this machine has it).
+  const int rc =
+      check_sequence(sc, frames, f.pattern, ColourFlags{}.resolve(sc), false, std::nullopt);
   if (rc != kOk)
     std::fprintf(stderr,
                  "wingbeat: farm: not every frame is whole; submit again to render the "

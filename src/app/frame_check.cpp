@@ -48,7 +48,7 @@ std::string with_captured(std::string reason, const std::string& captured) {
 
 std::optional<std::string> settings_differ(const image::FrameMetadata& m,
                                            const scene::SceneDesc& sc, int frame,
-                                           const std::string& hash,
+                                           const FrameKey& key,
                                            const std::optional<std::string>& isa) {
   if (m.frame && *m.frame != frame) return "it holds frame " + text(*m.frame);
   if (m.spp && *m.spp != sc.render.spp)
@@ -62,15 +62,24 @@ std::optional<std::string> settings_differ(const image::FrameMetadata& m,
   const std::string software = "wingbeat " WINGBEAT_VERSION;
   if (m.software.rfind("wingbeat ", 0) == 0 && m.software != software)
     return "it was made by " + m.software + ", this is " + software;
-  if (!m.scene_hash.empty() && m.scene_hash != hash)
+  // The view by name first, as a user set it; the hash then also sees another
+  // config, or the same view's curve edited.
+  if (!m.view.empty() && m.view != key.view)
+    return "it was made with the view \"" + m.view + "\", not \"" + key.view + "\"";
+  if (!m.scene_hash.empty() && m.scene_hash != key.hash)
     return "it was made from another scene or other settings (scene hash " + m.scene_hash +
-           ", now " + hash + ")";
+           ", now " + key.hash + ")";
   return std::nullopt;
 }
 
 }  // namespace
 
-std::string pixel_hash(const scene::SceneDesc& sc) {
+DisplayKey display_key(const std::string& format, const image::DisplayTransform& display) {
+  if (format == "exr") return {};
+  return {display.view_name(), display.identity()};
+}
+
+std::string pixel_hash(const scene::SceneDesc& sc, const DisplayKey& display) {
   std::uint64_t h = sc.content_hash;
   // FNV-1a over the resolved values, continuing from the file's hash.
   const auto mix = [&h](std::uint64_t v) {
@@ -86,12 +95,25 @@ std::string pixel_hash(const scene::SceneDesc& sc) {
   mix(sc.output.alpha ? 1 : 0);
   // --cryptomatte-levels (the passes themselves are in the file's hash).
   if (sc.render.passes.cryptomatte) mix(static_cast<std::uint64_t>(sc.render.cryptomatte_levels));
+  // The display transform: empty for an EXR, so its hash is what it was.
+  for (const char c : display.identity) mix(static_cast<unsigned char>(c));
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
 
-image::FrameMetadata frame_metadata(const scene::SceneDesc& sc, int frame,
+scene::PassSet passes_for_format(const scene::PassSet& selected, const std::string& format) {
+  if (format == "exr") return selected;
+  scene::PassSet beauty;
+  beauty.depth = beauty.normal = beauty.id = false;
+  return beauty;
+}
+
+FrameKey frame_key(const scene::SceneDesc& sc, const DisplayKey& display) {
+  return {pixel_hash(sc, display), display.view};
+}
+
+image::FrameMetadata frame_metadata(const scene::SceneDesc& sc, int frame, const FrameKey& key,
                                     const std::string& embree_version, const std::string& isa) {
   image::FrameMetadata meta;
   meta.scene = sc.path;
@@ -100,7 +122,8 @@ image::FrameMetadata frame_metadata(const scene::SceneDesc& sc, int frame,
   meta.seed = sc.render.seed;
   meta.embree_version = embree_version;
   meta.embree_isa = isa;
-  meta.scene_hash = pixel_hash(sc);
+  meta.scene_hash = key.hash;
+  meta.view = key.view;
   return meta;
 }
 
@@ -121,7 +144,7 @@ const char* kind_name(FrameState::Kind kind) {
 }
 
 FrameState inspect_frame(const std::string& path, const scene::SceneDesc& sc, int frame,
-                         const std::string& hash, const std::optional<std::string>& isa,
+                         const FrameKey& key, const std::optional<std::string>& isa,
                          image::FrameImage* keep) {
   using Kind = FrameState::Kind;
   struct ::stat st {};
@@ -161,7 +184,7 @@ FrameState inspect_frame(const std::string& path, const scene::SceneDesc& sc, in
   if (img.width != sc.render.width || img.height != sc.render.height)
     return {Kind::OtherSettings, "it is " + text(img.width) + "x" + text(img.height) + ", not " +
                                      text(sc.render.width) + "x" + text(sc.render.height)};
-  if (const auto why = settings_differ(m, sc, frame, hash, isa)) return {Kind::OtherSettings, *why};
+  if (const auto why = settings_differ(m, sc, frame, key, isa)) return {Kind::OtherSettings, *why};
   if (keep) *keep = std::move(img);
   return {Kind::Whole, ""};
 }

@@ -74,13 +74,11 @@ DisplayTransform DisplayTransform::make(const DisplayChoice& choice) {
                                 join(looks_of(*config)) + ")");
 
   DisplayTransform t;
-  t.description_ = std::string(display) + " / " + view +
-                   (choice.look.empty() ? "" : " + " + choice.look) + " (" + path + ")";
   // The project config's standard view is exactly frames/srgb.h: keep that path.
-  if (project && view == "standard" && choice.look.empty()) {
-    t.description_ = "sRGB / standard (built-in)";
-    return t;
-  }
+  if (project && view == "standard" && choice.look.empty()) return t;
+  t.view_name_ =
+      std::string(display) + " / " + view + (choice.look.empty() ? "" : " + " + choice.look);
+  t.description_ = t.view_name_ + " (" + path + ")";
   try {
     auto group = OCIO::GroupTransform::Create();
     std::string src = OCIO::ROLE_SCENE_LINEAR;
@@ -97,7 +95,9 @@ DisplayTransform DisplayTransform::make(const DisplayChoice& choice) {
     dv->setView(view.c_str());
     group->appendTransform(dv);
     t.impl_ = std::make_unique<Impl>();
-    t.impl_->cpu = config->getProcessor(group)->getDefaultCPUProcessor();
+    const OCIO::ConstProcessorRcPtr processor = config->getProcessor(group);
+    t.impl_->cpu = processor->getDefaultCPUProcessor();
+    t.identity_ = std::string("OpenColorIO processor ") + processor->getCacheID();
   } catch (const OCIO::Exception& e) {
     throw DisplayTransformError("OpenColorIO config " + path + ", view \"" + view +
                                 "\": " + e.what());

@@ -44,11 +44,22 @@ class DisplayTransform {
   bool exact_srgb() const { return !impl_; }
   // "sRGB / filmic (config: ...)", for messages.
   const std::string& description() const { return description_; }
+  // "sRGB / filmic", "sRGB / filmic + plus one stop": the display, view and
+  // look without the config's path, as a frame records it.
+  const std::string& view_name() const { return view_name_; }
+  // What the transform does to a pixel, as text: the built-in curve's name,
+  // or OpenColorIO's cache ID of the processor, which hashes its operators'
+  // values (a LUT's entries, a matrix, an exponent), so an edited config or
+  // LUT file changes it and a moved or re-commented one does not. Frames
+  // carry it in their hash (app/frame_check.h).
+  const std::string& identity() const { return identity_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string description_ = "sRGB / standard (built-in)";
+  std::string view_name_ = "sRGB / standard";
+  std::string identity_ = "built-in sRGB curve (IEC 61966-2-1)";
 };
 
 // The project's own config file: next to the binary

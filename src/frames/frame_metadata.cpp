@@ -24,6 +24,7 @@ std::vector<std::pair<std::string, std::string>> metadata_fields(const FrameMeta
   if (!m.embree_version.empty()) fields.emplace_back("wingbeat:embree_version", m.embree_version);
   if (!m.embree_isa.empty()) fields.emplace_back("wingbeat:embree_isa", m.embree_isa);
   if (!m.scene_hash.empty()) fields.emplace_back("wingbeat:scene_hash", m.scene_hash);
+  if (!m.view.empty()) fields.emplace_back("wingbeat:view", m.view);
   return fields;
 }
 
@@ -35,6 +36,7 @@ void set_metadata_field(FrameMetadata& m, std::string_view name, std::string_vie
   if (name == "wingbeat:embree_version") m.embree_version = text;
   if (name == "wingbeat:embree_isa") m.embree_isa = text;
   if (name == "wingbeat:scene_hash") m.scene_hash = text;
+  if (name == "wingbeat:view") m.view = text;
 }
 
 }  // namespace wingbeat::image

@@ -34,6 +34,9 @@ struct FrameMetadata {
   std::string embree_isa;             // wingbeat:embree_isa
   // The scene and every flag that changes a pixel, hashed (app/frame_check.h).
   std::string scene_hash;  // wingbeat:scene_hash
+  // The display / view (+ look) the pixels went through; not in an EXR,
+  // which stays scene-linear (frames/display_transform.h).
+  std::string view;                    // wingbeat:view
   std::optional<CameraHeader> camera;  // EXR only
   // Read back only: the `Software` attribute every frame gets.
   std::string software;
@@ -41,8 +44,8 @@ struct FrameMetadata {
 
 // Every attribute name a FrameMetadata field is written under.
 inline constexpr std::string_view kMetadataNames[] = {
-    "wingbeat:scene",          "wingbeat:frame",      "wingbeat:spp",       "wingbeat:seed",
-    "wingbeat:embree_version", "wingbeat:embree_isa", "wingbeat:scene_hash"};
+    "wingbeat:scene",          "wingbeat:frame",      "wingbeat:spp",        "wingbeat:seed",
+    "wingbeat:embree_version", "wingbeat:embree_isa", "wingbeat:scene_hash", "wingbeat:view"};
 
 // The set fields as (attribute name, text) pairs, in the order above. The seed
 // is text in every format: none has a 64-bit integer attribute, and a seed cut

@@ -18,7 +18,10 @@ std::uint64_t content_hash(const toml::table& root) {
   toml::table copy = root;
   erase_keys(copy, "clip", {"name"});
   erase_keys(copy, "output", {"pattern"});
-  erase_keys(copy, "render", {"threads", "resolution", "spp", "seed", "isa"});
+  // render.view: the frame's hash takes the resolved display transform instead
+  // (app/frame_check.h), which --view, --look, --ocio-config and $OCIO also
+  // change, and which an EXR never goes through.
+  erase_keys(copy, "render", {"threads", "resolution", "spp", "seed", "isa", "view"});
   std::ostringstream text;
   text << toml::toml_formatter(copy);
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a offset basis
