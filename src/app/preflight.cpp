@@ -65,13 +65,18 @@ MemoryEstimate estimate_memory(const MemoryRequest& r) {
   // copy and the compressed bytes, as the 64 B above for 9 channels).
   // Vector: the nearest surface per pixel (28 B) while rendering and 4 floats
   // of motion in the frame. Every frame the writer thread holds is a whole one.
-  const std::uint64_t ranks = std::uint64_t(std::max(r.cryptomatte_levels, 0));
+  // A PNG, TIFF or JPEG frame is rendered without the compositing passes, and
+  // holds only its 16 B of RGBA once rendered (app::passes_for_format).
+  const bool exr = r.format == "exr";
+  const std::uint64_t ranks = exr ? std::uint64_t(std::max(r.cryptomatte_levels, 0)) : 0;
+  const bool vector = exr && r.vector;
   const std::uint64_t crypto_channels = 2 * 4 * ((ranks + 1) / 2);
-  const std::uint64_t frame = px * (36 + 16 * ranks + (r.vector ? 16 : 0));
-  const std::uint64_t rendering = px * (16 * ranks + (r.vector ? 28 : 0));
-  e.film = frame * std::uint64_t(1 + std::max(r.frames_in_writer, 0)) + rendering;
+  const std::uint64_t frame = px * (36 + 16 * ranks + (vector ? 16 : 0));
+  const std::uint64_t held = exr ? frame : px * 16;
+  const std::uint64_t rendering = px * (16 * ranks + (vector ? 28 : 0));
+  e.film = frame + held * std::uint64_t(std::max(r.frames_in_writer, 0)) + rendering;
   e.encode = px * encode_bytes_per_pixel(r.format);
-  if (r.format == "exr") e.encode += px * 8 * (crypto_channels + (r.vector ? 4 : 0));
+  if (exr) e.encode += px * 8 * (crypto_channels + (vector ? 4 : 0));
   // Libraries, Embree's device and one species' meshes (136 MiB measured),
   // then per bird its flight plan, instances and poses (20 KiB measured with
   // 20,000 birds at 5 time steps).
@@ -109,9 +114,10 @@ void check_output_folder(const std::string& path) {
   // pipe there (/dev/null, a FIFO) would be replaced, not written to.
   const fs::file_status target = fs::symlink_status(path, ec);
   if (fs::exists(target) && !fs::is_regular_file(target))
-    throw UsageError("output '" + path +
-                     "' exists and is not a regular file; wingbeat writes whole files and "
-                     "renames them into place, so it never replaces a device, pipe, link or folder");
+    throw UsageError(
+        "output '" + path +
+        "' exists and is not a regular file; wingbeat writes whole files and "
+        "renames them into place, so it never replaces a device, pipe, link or folder");
   fs::create_directories(folder, ec);
   if (ec) refuse("cannot be created: " + ec.message());
   if (!fs::is_directory(folder, ec)) refuse("cannot be created: a file is in the way");

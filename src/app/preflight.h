@@ -20,7 +20,8 @@ struct MemoryRequest {
   // one rendering; each is a whole film, and the one encoding its encoder copy.
   int frames_in_writer = 0;
   // The compositing passes ([render] passes): each adds to the film and, in
-  // an EXR, to the encoding.
+  // an EXR, to the encoding. Only an EXR holds them: for other formats they
+  // are not rendered (app::passes_for_format) and not counted.
   int cryptomatte_levels = 0;  // 0 without the cryptomatte pass
   bool vector = false;
 };

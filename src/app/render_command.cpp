@@ -53,7 +53,7 @@ struct RenderPlan {
   scene::SceneDesc scene;
   std::vector<int> frames;
   std::vector<std::string> paths;  // parallel to frames
-  std::string hash;                // pixel_hash(scene)
+  FrameKey key;                    // pixel_hash(scene, display) and the view
   std::unique_ptr<image::Preview> preview;
   image::DisplayTransform display;  // PNG/JPEG/GIF's view
   UserModels user_models;           // the birds' own mesh files, read once
@@ -123,7 +123,6 @@ RenderPlan plan_render(const RenderArgs& args) {
   plan.frames = frames_or_throw(sc, args.frames);
   const std::string pattern = image::with_frame_placeholder(sc.output.pattern);
   for (int frame : plan.frames) plan.paths.push_back(image::expand_pattern(pattern, frame));
-  plan.hash = pixel_hash(sc);
 
   MemoryRequest memory;
   memory.width = sc.render.width;
@@ -131,11 +130,13 @@ RenderPlan plan_render(const RenderArgs& args) {
   memory.birds = static_cast<int>(sc.birds.size());
   memory.format = image::output_format(pattern).value_or("png");
   memory.frames_in_writer = static_cast<int>(kFramesInWriter);
-  if (memory.format == "exr") {
-    memory.cryptomatte_levels = sc.render.passes.cryptomatte ? sc.render.cryptomatte_levels : 0;
-    memory.vector = sc.render.passes.vector;
-  }
   plan.display = args.colour.resolve(sc);
+  // The key from the passes as selected, as `check` makes it; then only what
+  // the file can hold is rendered.
+  plan.key = frame_key(sc, display_key(memory.format, plan.display));
+  sc.render.passes = passes_for_format(sc.render.passes, memory.format);
+  memory.cryptomatte_levels = sc.render.passes.cryptomatte ? sc.render.cryptomatte_levels : 0;
+  memory.vector = sc.render.passes.vector;
   plan.preview = plan_preview(args, sc, plan.frames, memory);
   if (plan.preview) plan.preview->set_display(&plan.display);
   check_memory(memory);
@@ -150,7 +151,7 @@ bool keep_frame_on_disk(RenderPlan& plan, std::size_t i, image::Progress& progre
   const std::string& path = plan.paths[i];
   image::FrameImage on_disk;
   const FrameState state =
-      inspect_frame(path, plan.scene, plan.frames[i], plan.hash, std::nullopt, &on_disk);
+      inspect_frame(path, plan.scene, plan.frames[i], plan.key, std::nullopt, &on_disk);
   if (state.kind == FrameState::Kind::Whole) {
     progress.frame_skipped(plan.frames[i], path);
     ++counts.kept;
@@ -272,7 +273,7 @@ int render_frames(RenderPlan& plan, const RenderArgs& args, image::Progress& pro
     image::FrameImage img = render_one(renderer, plan.scene, frame, shared, timing);
     if (interrupted()) return stop("during frame " + std::to_string(frame) + " (not written)");
     image::FrameMetadata meta =
-        frame_metadata(plan.scene, frame, renderer.embree_version(), renderer.isa());
+        frame_metadata(plan.scene, frame, plan.key, renderer.embree_version(), renderer.isa());
     if (exr) meta.camera = render::camera_header(renderer.camera_for_frame(frame));
     writer.push(
         write_later(plan, i, std::move(img), std::move(meta), options, timing, shared, counts));

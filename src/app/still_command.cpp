@@ -9,6 +9,7 @@
 
 #include "app/cli_error.h"
 #include "app/colour_flags.h"
+#include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
 #include "app/user_birds.h"
@@ -239,6 +240,8 @@ StillPlan plan_still(StillArgs& a) {
   for (const std::string& path : a.scenes) {
     scenes.push_back(load_scene_or_throw(path));
     a.quality.apply(scenes.back());
+    scene::PassSet& passes = scenes.back().render.passes;
+    passes = passes_for_format(passes, image::output_format(a.out).value_or("png"));
     scene::SceneDesc checked = scenes.back();
     (void)load_user_birds(checked);  // a bad mesh file fails now, not after other panels
     (void)load_user_props(checked);
@@ -269,6 +272,7 @@ StillPlan plan_still(StillArgs& a) {
   }
   check_output_folder(a.out);
   plan.display = a.colour.resolve(first);
+  plan.meta.view = display_key(image::output_format(a.out).value_or("png"), plan.display).view;
   plan.meta.scene = first.path;
   plan.meta.spp = first.render.spp;
   plan.meta.seed = first.render.seed;

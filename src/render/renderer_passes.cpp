@@ -8,9 +8,10 @@ namespace wingbeat::render {
 
 void Renderer::finish_passes(int frame, const CompositingFilm* film, image::FrameImage& img) const {
   const scene::PassSet& passes = scene_.render.passes;
-  if (!passes.depth) img.depth.clear();
-  if (!passes.normal) img.normal.clear();
-  if (!passes.id) img.id.clear();
+  // Freed, not just emptied: a frame waiting for the writer holds only these.
+  if (!passes.depth) img.depth = {};
+  if (!passes.normal) img.normal = {};
+  if (!passes.id) img.id = {};
   if (!film) return;
   if (passes.cryptomatte) img.cryptomatte = cryptomatte_layers(*film, scene_.bird_names);
   if (passes.vector && variant_.strobe_times.empty()) {

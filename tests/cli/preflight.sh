@@ -27,11 +27,12 @@ nothing_written() {
 }
 
 # Memory: the limit is pinned so the test does not depend on the machine. Two
-# films: the frame rendering and the one its writer thread encodes.
+# films: the frame rendering (36 B a pixel) and the one its writer thread
+# encodes (a PNG's holds its RGBA only, 16 B: 52 B x 16384^2 = 13.0 GiB).
 run WINGBEAT_MEMORY_LIMIT_MB=200 "$bin" render "$scene" --resolution 16384x16384 \
   --out "$work/x/frame.####.png"
 [[ $rc == 2 ]] || fail "16384x16384 under 200 MiB: exit $rc, expected 2: $err"
-for part in "not enough memory: rendering 16384x16384 frames needs about" "GiB" "film and AOVs 18.0 GiB" \
+for part in "not enough memory: rendering 16384x16384 frames needs about" "GiB" "film and AOVs 13.0 GiB" \
   "PNG encoding" "scene" "but only 200 MiB is available (WINGBEAT_MEMORY_LIMIT_MB)"; do
   [[ "$err" == *"$part"* ]] || fail "memory refusal lacks '$part': $err"
 done
