@@ -4,6 +4,9 @@
 // that puts the record's wingtips on the hand wings.
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -248,7 +251,7 @@ TEST(MotionVectors, CarryFrameNOntoFrameNPlusOne) {
 }
 
 // The hand wing's outermost vertex (largest |x| in the part's frame: the
-// wings reach along ±X), the point of the mesh the record's wingtip names.
+// wings reach along ±X), for the message only.
 glm::dvec3 mesh_tip(const geometry::Mesh& hand) {
   glm::dvec3 tip(0);
   for (const glm::vec3& v : hand.positions)
@@ -256,13 +259,18 @@ glm::dvec3 mesh_tip(const geometry::Mesh& hand) {
   return tip;
 }
 
-TEST(CameraHeader, WorldToNdcPutsTheWingtipsOnTheHandWings) {
+// The record's wingtips (motion::Pose::tip_left/right, `wingbeat motion`'s
+// tip_l_*, tip_r_* columns), projected with the worldToNDC the EXR header
+// holds, land on the hand wing the ID pass shows. Before the hand's tip was
+// put on the rig's (geometry/wing_planform.h) they missed it by 2-3 px.
+TEST(CameraHeader, WorldToNdcPutsTheRecordsWingtipsOnTheHandWings) {
   const fs::path dir = testing::test_case_dir("compositing");
   scene::SceneDesc sc = turn_scene(0, 0.0);  // sharp: the tips are where the pose says
   render::Renderer r(sc);
   const geometry::BirdModel model = geometry::build_bird(r.flights()[0].desc.species);
   int checked = 0;
-  for (int frame : {10, 12, 18}) {
+  double worst = 0;
+  for (int frame : {8, 10, 12, 14, 16, 18}) {
     const image::FrameImage img = render(r, frame);
     image::FrameMetadata meta;
     meta.camera = render::camera_header(r.camera_for_frame(frame));
@@ -277,8 +285,8 @@ TEST(CameraHeader, WorldToNdcPutsTheWingtipsOnTheHandWings) {
     std::memcpy(m.data(), p->data(), sizeof m);
     const motion::Pose pose = motion::pose(r.flights()[0], sc.clip.time_of_frame(frame));
     for (const int part : {4, 6}) {  // LeftArm2, RightArm2
-      const glm::dvec3 tip = pose.part_to_world[part].apply(mesh_tip(model.parts[part]));
-      const glm::dvec3 record_tip = part == 4 ? pose.tip_left : pose.tip_right;
+      const glm::dvec3 tip = part == 4 ? pose.tip_left : pose.tip_right;
+      const glm::dvec3 mesh = pose.part_to_world[part].apply(mesh_tip(model.parts[part]));
       // Imath's multVecMatrix: row vector times M, then the homogeneous divide.
       double v[4];
       for (int j = 0; j < 4; ++j)
@@ -295,13 +303,68 @@ TEST(CameraHeader, WorldToNdcPutsTheWingtipsOnTheHandWings) {
                        dy = std::max(0.0, std::abs(y + 0.5 - py) - 0.5);
           best = std::min(best, std::hypot(dx, dy));
         }
-      EXPECT_LE(best, 1.0) << "frame " << frame << " part " << part << " tip at " << px << ", "
-                           << py << "; the record's tip is " << glm::length(record_tip - tip)
-                           << " m from the mesh's";
+      EXPECT_LE(best, 1.0) << "frame " << frame << " part " << part << " record's tip at " << px
+                           << ", " << py << "; the mesh's outermost vertex is "
+                           << glm::length(mesh - tip) << " m from it";
+      worst = std::max(worst, best);
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 6);
+  EXPECT_EQ(checked, 12);
+  std::printf("record's wingtips: farthest %.3f px from a hand-wing pixel of the ID pass\n", worst);
+}
+
+// Peak resident memory of one `wingbeat ARGS...` run, in MiB (wait4's rusage
+// of that child alone); -1 when it did not exit 0.
+double peak_mib_of_run(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string binary = WINGBEAT_BINARY;
+  argv.push_back(binary.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (pid < 0 || wait4(pid, &status, 0, &ru) != pid) return -1;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return double(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
+}
+
+// Issue 17: a PNG holds no Cryptomatte or vectors, so a render to PNG must
+// not build their films. At 640x360 with 16 ranks they are ~130 MB (16 B a
+// rank while rendering, 16 B a rank in the frame, 44 B of vectors a pixel).
+TEST(Preflight, APngFrameBuildsNoPassesItCannotHold) {
+  const fs::path dir = testing::test_case_dir("compositing");
+  const fs::path scene = dir / "turn.toml";
+  testing::write_text(scene, kTurn);  // passes: all six
+  testing::write_text(dir / "plain.toml", std::string(kTurn).replace(
+                                              std::string(kTurn).find("passes ="), 6, "# passes"));
+  const auto run = [&](const fs::path& file, const std::string& out) {
+    return peak_mib_of_run({"render", file.string(), "--frames", "12", "--resolution", "640x360",
+                            "--spp", "1", "--threads", "1", "--cryptomatte-levels", "16", "--quiet",
+                            "--out", (dir / out).string()});
+  };
+  const double plain = run(dir / "plain.toml", "plain.####.png");
+  const double png = run(scene, "passes.####.png");
+  const double exr = run(scene, "passes.####.exr");
+  std::printf("peak RSS: PNG without passes %.1f MiB, PNG with all six %.1f MiB, EXR %.1f MiB\n",
+              plain, png, exr);
+  ASSERT_GT(plain, 0);
+  ASSERT_GT(png, 0);
+  ASSERT_GT(exr, 0);
+  EXPECT_LT(png - plain, 16.0);  // the films are ~124 MiB: none of them
+  EXPECT_GT(exr - plain, 90.0);  // and the measurement sees them where they are made
+  // The preflight says the same.
+  app::MemoryRequest r{640, 360, 1, "png", 0, 0, 0, 1, 16, true};
+  const app::MemoryEstimate with = app::estimate_memory(r);
+  r.cryptomatte_levels = 0;
+  r.vector = false;
+  EXPECT_EQ(with.total(), app::estimate_memory(r).total());
 }
 
 TEST(Preflight, CompositingPassesCountInTheMemoryEstimate) {

@@ -476,6 +476,33 @@ TEST(BirdMesh, GullHandTipIsOnePiece) {
   EXPECT_EQ(outer_hand_components(model_of("gull"), preset("gull")), 1);
 }
 
+// Issue 17: the record's wingtip (`wingbeat motion`'s tip_l_*, tip_r_*) is
+// the rig's (±arm2, 0, 0) in the hand's frame; the hand mesh's outermost
+// vertex must be there, not 9 cm behind it as the gull's swept hand was.
+// Hands that end in separated fingers (buzzard) fan out around it instead.
+TEST(BirdMesh, TheHandsOutermostVertexIsTheRigsWingtip) {
+  for (size_t b = 0; b < birds().size(); ++b) {
+    const Species& s = birds()[b];
+    if (s.group == wingbeat::motion::WingGroup::BroadSlotted) continue;
+    for (const Part part : {Part::LeftArm2, Part::RightArm2}) {
+      const Mesh& hand = models()[b].parts[index(part)];
+      glm::vec3 tip(0);
+      for (const glm::vec3& v : hand.positions)
+        if (std::abs(v.x) > std::abs(tip.x)) tip = v;
+      const double side = part == Part::LeftArm2 ? 1 : -1;
+      const glm::dvec3 rig_tip(side * s.rig.arm2_length, 0, 0);
+      const double span = 2 * (s.rig.arm1_length + s.rig.arm2_length);
+      const double miss = glm::length(glm::dvec3(tip) - rig_tip);
+      // 1 % of the span: the tip cap's outermost vertex lies on its chord a
+      // few mm off the centre (a sparrow's 1.6 mm, 0.7 %); the gull's old
+      // swept hand missed by 6.9 %, the pigeon's elliptical one by ~8 %.
+      EXPECT_LT(miss, 0.01 * span)
+          << s.name << " part " << index(part) << ": the mesh's tip (" << tip.x << ", " << tip.y
+          << ", " << tip.z << ") is " << miss << " m from the rig's";
+    }
+  }
+}
+
 TEST(BirdMesh, GullHasBlackWingtipsAndLightArmWings) {
   const Species& s = preset("gull");
   const BirdModel& m = model_of("gull");

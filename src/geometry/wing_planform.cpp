@@ -51,6 +51,11 @@ Planform::Planform(const BirdLook& look, const motion::Rig& rig, double span_m, 
   const double unit_area = 2 * wing + 2 * shoulder_x * unit_station(0).chord() + finger_area_unit();
   const double target = span_m * span_m / aspect_ratio;
   c0_ = static_cast<float>(target / unit_area);
+  // A shear along the chord changes no chord, so the area above holds.
+  if (look.group != motion::WingGroup::BroadSlotted) {
+    const WingStation tip = station(span());
+    tip_shift_ = 0.5f * (tip.le + tip.te);
+  }
 }
 
 float Planform::hand_end() const {
@@ -165,6 +170,15 @@ WingStation Planform::station(float X) const {
     const float back = std::tan(look_.hand_sweep_deg * kDeg) * arm2_ * std::pow(u, 1.4f);
     s.le -= back;
     s.te -= back;
+  }
+  if (X > arm1_) {
+    // The hand turns about the wrist until its tip lies on the hinge line:
+    // a shear, zero at the wrist (whose caps must match the arm wing's) and
+    // linear out to the tip, so the sweep's curve (the u^1.4 above) and the
+    // elliptical outline keep their shape relative to the wrist-tip line.
+    const float u = std::min((X - arm1_) / arm2_, 1.0f);
+    s.le -= tip_shift_ * u;
+    s.te -= tip_shift_ * u;
   }
   return s;
 }

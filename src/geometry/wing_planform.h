@@ -30,7 +30,11 @@ class Planform {
   Planform(const BirdLook& look, const motion::Rig& rig, double span_m, double aspect_ratio);
 
   // X is the distance along the span from the shoulder (0) to the tip
-  // (arm1 + arm2); X < 0 is the root buried in the body.
+  // (arm1 + arm2); X < 0 is the root buried in the body. The tip's section
+  // is centred on the hinge line, at the rig's wingtip (arm2, 0, 0 in the
+  // hand's frame), the point `wingbeat motion` records as tip_l/tip_r: the
+  // mesh's outermost point is the record's wingtip. Not for a hand that ends
+  // in separated fingers, whose tips fan out around it.
   WingStation station(float X) const;
 
   float arm1() const { return arm1_; }
@@ -57,6 +61,10 @@ class Planform {
 
   BirdLook look_;
   float arm1_ = 0, arm2_ = 0, c0_ = 1;
+  // How far back of the hinge line the tip's mid-chord would lie (the hand's
+  // sweep, the elliptical outline's curve); station() shears the hand
+  // forward by tip_shift_ · u, so the tip sits on the rig's wrist-tip line.
+  float tip_shift_ = 0;
   int finger_count_ = 0;
   FingerLayout fingers_;
 };
