@@ -121,9 +121,10 @@ struct RenderDesc {
   PassSet passes;
   int cryptomatte_levels = 6;  // ranks per Cryptomatte layer (two per EXR layer)
   Filter filter = Filter::BlackmanHarris;
-  // The display view of PNG/JPEG/GIF in the project's OCIO config: "standard"
-  // (the sRGB curve) or "filmic" (docs/colour.md). EXR stays scene-linear.
-  std::string view = "standard";
+  // The display view of PNG/JPEG/GIF in the project's OCIO config: "filmic"
+  // (a soft shoulder over the sRGB curve) or "standard" (the sRGB curve,
+  // clipping above 1); docs/colour.md says why filmic. EXR stays scene-linear.
+  std::string view = "filmic";
   double noise_threshold = 0;  // adaptive sampling (render/adaptive.h); 0 = off
   int min_spp = 0;             // 0 = 16
 
