@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <map>
 #include <numbers>
@@ -479,11 +480,12 @@ TEST(BirdMesh, GullHandTipIsOnePiece) {
 // Issue 17: the record's wingtip (`wingbeat motion`'s tip_l_*, tip_r_*) is
 // the rig's (±arm2, 0, 0) in the hand's frame; the hand mesh's outermost
 // vertex must be there, not 9 cm behind it as the gull's swept hand was.
-// Hands that end in separated fingers (buzzard) fan out around it instead.
+// Hands that end in separated fingers (buzzard) fan out around it instead:
+// their distance is printed, not asserted.
 TEST(BirdMesh, TheHandsOutermostVertexIsTheRigsWingtip) {
   for (size_t b = 0; b < birds().size(); ++b) {
     const Species& s = birds()[b];
-    if (s.group == wingbeat::motion::WingGroup::BroadSlotted) continue;
+    const bool fingers = s.group == wingbeat::motion::WingGroup::BroadSlotted;
     for (const Part part : {Part::LeftArm2, Part::RightArm2}) {
       const Mesh& hand = models()[b].parts[index(part)];
       glm::vec3 tip(0);
@@ -496,9 +498,14 @@ TEST(BirdMesh, TheHandsOutermostVertexIsTheRigsWingtip) {
       // 1 % of the span: the tip cap's outermost vertex lies on its chord a
       // few mm off the centre (a sparrow's 1.6 mm, 0.7 %); the gull's old
       // swept hand missed by 6.9 %, the pigeon's elliptical one by ~8 %.
-      EXPECT_LT(miss, 0.01 * span)
-          << s.name << " part " << index(part) << ": the mesh's tip (" << tip.x << ", " << tip.y
-          << ", " << tip.z << ") is " << miss << " m from the rig's";
+      if (!fingers)
+        EXPECT_LT(miss, 0.01 * span)
+            << s.name << " part " << index(part) << ": the mesh's tip (" << tip.x << ", " << tip.y
+            << ", " << tip.z << ") is " << miss << " m from the rig's";
+      if (part == Part::LeftArm2)
+        std::printf("%s: the hand mesh's tip is %.4f m (%.2f %% of the span) from the rig's%s\n",
+                    s.name.c_str(), miss, 100 * miss / span,
+                    fingers ? " (separated fingers: not asserted)" : "");
     }
   }
 }
