@@ -22,9 +22,13 @@ std::string source_path(const std::string& rel) {
   return std::string(WINGBEAT_SOURCE_DIR) + "/" + rel;
 }
 
-// The issue's frame: fig5_2_natural frame 20 at 480×270.
+// The issue's frame: fig5_2_natural frame 20 at 480×270, under the lights
+// the issue measured it in (sun 2, sky 0.5): its RMS targets are absolute,
+// and the scene's physical levels (sun 4) make every value 1.6 times larger.
 scene::SceneDesc horizon_scene(int spp) {
   scene::SceneDesc sc = scene::load_scene(source_path("scenes/fig5_2_natural.toml"));
+  sc.sun.intensity = 2.0;
+  sc.sky.intensity = 0.5;
   sc.render.width = 480;
   sc.render.height = 270;
   sc.render.spp = spp;
