@@ -498,10 +498,11 @@ TEST(BirdMesh, TheHandsOutermostVertexIsTheRigsWingtip) {
       // 1 % of the span: the tip cap's outermost vertex lies on its chord a
       // few mm off the centre (a sparrow's 1.6 mm, 0.7 %); the gull's old
       // swept hand missed by 6.9 %, the pigeon's elliptical one by ~8 %.
-      if (!fingers)
+      if (!fingers) {
         EXPECT_LT(miss, 0.01 * span)
             << s.name << " part " << index(part) << ": the mesh's tip (" << tip.x << ", " << tip.y
             << ", " << tip.z << ") is " << miss << " m from the rig's";
+      }
       if (part == Part::LeftArm2)
         std::printf("%s: the hand mesh's tip is %.4f m (%.2f %% of the span) from the rig's%s\n",
                     s.name.c_str(), miss, 100 * miss / span,
