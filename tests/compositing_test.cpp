@@ -270,7 +270,7 @@ TEST(CameraHeader, WorldToNdcPutsTheRecordsWingtipsOnTheHandWings) {
   const geometry::BirdModel model = geometry::build_bird(r.flights()[0].desc.species);
   int checked = 0;
   double worst = 0;
-  for (int frame : {8, 10, 12, 14, 16, 18}) {
+  for (int frame : {10, 11, 12, 14, 16, 18}) {
     const image::FrameImage img = render(r, frame);
     image::FrameMetadata meta;
     meta.camera = render::camera_header(r.camera_for_frame(frame));
