@@ -496,8 +496,8 @@ TEST(BirdMesh, TheHandsOutermostVertexIsTheRigsWingtip) {
       const double span = 2 * (s.rig.arm1_length + s.rig.arm2_length);
       const double miss = glm::length(glm::dvec3(tip) - rig_tip);
       // 1 % of the span: the tip cap's outermost vertex lies on its chord a
-      // few mm off the centre (a sparrow's 1.6 mm, 0.7 %); the gull's old
-      // swept hand missed by 6.9 %, the pigeon's elliptical one by ~8 %.
+      // few mm off the centre (a sparrow's 1.6 mm, 0.75 %); the old hands
+      // missed by 4.7-8.1 % (gull 8.96 cm, 7.0 %; elliptical pigeon 5.1 %).
       if (!fingers) {
         EXPECT_LT(miss, 0.01 * span)
             << s.name << " part " << index(part) << ": the mesh's tip (" << tip.x << ", " << tip.y
