@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <map>
 #include <numbers>
@@ -474,6 +475,40 @@ TEST(BirdMesh, BuzzardHandEndsInSeparateFingers) {
 
 TEST(BirdMesh, GullHandTipIsOnePiece) {
   EXPECT_EQ(outer_hand_components(model_of("gull"), preset("gull")), 1);
+}
+
+// Issue 17: the record's wingtip (`wingbeat motion`'s tip_l_*, tip_r_*) is
+// the rig's (±arm2, 0, 0) in the hand's frame; the hand mesh's outermost
+// vertex must be there, not 9 cm behind it as the gull's swept hand was.
+// Hands that end in separated fingers (buzzard) fan out around it instead:
+// their distance is printed, not asserted.
+TEST(BirdMesh, TheHandsOutermostVertexIsTheRigsWingtip) {
+  for (size_t b = 0; b < birds().size(); ++b) {
+    const Species& s = birds()[b];
+    const bool fingers = s.group == wingbeat::motion::WingGroup::BroadSlotted;
+    for (const Part part : {Part::LeftArm2, Part::RightArm2}) {
+      const Mesh& hand = models()[b].parts[index(part)];
+      glm::vec3 tip(0);
+      for (const glm::vec3& v : hand.positions)
+        if (std::abs(v.x) > std::abs(tip.x)) tip = v;
+      const double side = part == Part::LeftArm2 ? 1 : -1;
+      const glm::dvec3 rig_tip(side * s.rig.arm2_length, 0, 0);
+      const double span = 2 * (s.rig.arm1_length + s.rig.arm2_length);
+      const double miss = glm::length(glm::dvec3(tip) - rig_tip);
+      // 1 % of the span: the tip cap's outermost vertex lies on its chord a
+      // few mm off the centre (a sparrow's 1.6 mm, 0.75 %); the old hands
+      // missed by 4.7-8.1 % (gull 8.96 cm, 7.0 %; elliptical pigeon 5.1 %).
+      if (!fingers) {
+        EXPECT_LT(miss, 0.01 * span)
+            << s.name << " part " << index(part) << ": the mesh's tip (" << tip.x << ", " << tip.y
+            << ", " << tip.z << ") is " << miss << " m from the rig's";
+      }
+      if (part == Part::LeftArm2)
+        std::printf("%s: the hand mesh's tip is %.4f m (%.2f %% of the span) from the rig's%s\n",
+                    s.name.c_str(), miss, 100 * miss / span,
+                    fingers ? " (separated fingers: not asserted)" : "");
+    }
+  }
 }
 
 TEST(BirdMesh, GullHasBlackWingtipsAndLightArmWings) {

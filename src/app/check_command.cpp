@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "app/cli_error.h"
+#include "app/colour_flags.h"
 #include "app/frame_check.h"
 #include "app/preflight.h"
 #include "app/scene_options.h"
@@ -26,6 +27,7 @@ struct CheckArgs {
   std::string scene;
   std::optional<std::string> frames;
   QualityFlags quality;
+  ColourFlags colour;  // the view the frames were rendered with
   std::optional<std::string> json;
   bool quiet = false;  // the summary only
 };
@@ -66,16 +68,18 @@ int run_check(const CheckArgs& args) {
                      "' (use .exr, .png, .tif or .jpg)");
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   if (args.json) check_output_folder(*args.json);  // a bad path is exit 2, before the work
-  return check_sequence(sc, frames, args.pattern, args.quiet, args.json);
+  const image::DisplayTransform display = args.colour.resolve(sc);
+  return check_sequence(sc, frames, args.pattern, display, args.quiet, args.json);
 }
 
 }  // namespace
 
 int check_sequence(const scene::SceneDesc& sc, const std::vector<int>& frames,
-                   const std::string& out_pattern, bool quiet,
-                   const std::optional<std::string>& json) {
+                   const std::string& out_pattern, const image::DisplayTransform& display,
+                   bool quiet, const std::optional<std::string>& json) {
   const std::string pattern = image::with_frame_placeholder(out_pattern);
-  const std::string hash = pixel_hash(sc);
+  const FrameKey key =
+      frame_key(sc, display_key(image::output_format(pattern).value_or("png"), display));
   const std::optional<std::string> isa =
       sc.render.isa.empty() ? std::nullopt : std::optional(sc.render.isa);
 
@@ -84,7 +88,7 @@ int check_sequence(const scene::SceneDesc& sc, const std::vector<int>& frames,
   std::vector<int> redo;
   for (const int frame : frames) {
     const std::string path = image::expand_pattern(pattern, frame);
-    Checked c{frame, path, inspect_frame(path, sc, frame, hash, isa)};
+    Checked c{frame, path, inspect_frame(path, sc, frame, key, isa)};
     ++counts[static_cast<int>(c.state.kind)];
     if (c.state.kind != Kind::Whole) {
       redo.push_back(frame);
@@ -121,6 +125,7 @@ std::function<int()> add_check_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "the scene they were rendered from")->required();
   cmd->add_option("--frames", args->frames, "frames to check (default: the whole clip)");
   args->quality.add_to(*cmd);
+  args->colour.add_to(*cmd);
   cmd->add_option("--json", args->json, "also write the result as JSON to FILE");
   cmd->add_flag("--quiet", args->quiet, "print the summary line only");
   return run_if_given(cmd, args, run_check);
