@@ -307,9 +307,9 @@ double peak_mib_of_run(const std::vector<std::string>& args) {
 TEST(Preflight, APngFrameBuildsNoPassesItCannotHold) {
   const fs::path dir = testing::test_case_dir("compositing");
   const fs::path scene = dir / "turn.toml";
-  testing::write_text(scene, kTurn);  // passes: all six
-  testing::write_text(dir / "plain.toml", std::string(kTurn).replace(
-                                              std::string(kTurn).find("passes ="), 6, "# passes"));
+  std::string turn = testing::read_text(testing::source_path("tests/compositing/turn.toml"));
+  testing::write_text(scene, turn);  // passes: all six
+  testing::write_text(dir / "plain.toml", turn.replace(turn.find("passes ="), 6, "# passes"));
   const auto run = [&](const fs::path& file, const std::string& out) {
     return peak_mib_of_run({"render", file.string(), "--frames", "12", "--resolution", "640x360",
                             "--spp", "1", "--threads", "1", "--cryptomatte-levels", "16", "--quiet",
