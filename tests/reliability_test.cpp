@@ -101,8 +101,14 @@ TEST(MemoryEstimate, AFrameHeldByTheWriterThreadIsAnotherFilm) {
   MemoryRequest r{1920, 1080, 1, "png"};
   const std::uint64_t one = estimate_memory(r).film;
   r.frames_in_writer = 1;  // render's writer thread: a frame encoding while the next renders
-  EXPECT_EQ(estimate_memory(r).film, 2 * one);
+  // A PNG frame waiting for its writer holds its RGBA only (16 B a pixel);
+  // an EXR one every pass it writes, a whole film.
+  EXPECT_EQ(estimate_memory(r).film, one + 1920ull * 1080 * 16);
   EXPECT_EQ(one, 1920ull * 1080 * 36);
+  MemoryRequest e{1920, 1080, 1, "exr"};
+  const std::uint64_t one_exr = estimate_memory(e).film;
+  e.frames_in_writer = 1;
+  EXPECT_EQ(estimate_memory(e).film, 2 * one_exr);
 }
 
 TEST(CheckMemory, RefusesWithTheEstimateAndWhatIsAvailable) {

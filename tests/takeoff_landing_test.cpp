@@ -143,9 +143,13 @@ namespace {
 void expect_no_joint_jumps(int fps) {
   const fs::path dir = test_case_dir("takeoff_landing");
   const std::string at = std::to_string(fps);
-  const RecordTable rec =
-      motion_record(pigeon_scene(dir, "steps" + at, "takeoff = true\nlanding = true", fps), dir);
-  const RecordTable steady = motion_record(pigeon_scene(dir, "steady" + at, "", fps), dir);
+  // flight_style = "flap": the beats do not follow the power required
+  // (power.h), whose amplitude rises and falls with this route's climbs and
+  // has its own no-jump test (motion_styles_test); here only the ends blend.
+  const std::string flap = "flight_style = \"flap\"\n";
+  const RecordTable rec = motion_record(
+      pigeon_scene(dir, "steps" + at, flap + "takeoff = true\nlanding = true", fps), dir);
+  const RecordTable steady = motion_record(pigeon_scene(dir, "steady" + at, flap, fps), dir);
   auto change = [](const RecordTable& r, std::size_t i, int joint) {
     const std::string f = joint == 1 ? "arm1_flap_deg" : "arm2_flap_deg";
     const std::string s = joint == 1 ? "arm1_sweep_deg" : "arm2_sweep_deg";

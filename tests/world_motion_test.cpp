@@ -87,6 +87,11 @@ TEST(WorldMotion, FastTurningPartsAreHitAtEveryTimeInsideTheShutter) {
     // honestly disagree), where it is at that time,
     const glm::uvec3 tri =
         mesh.triangles[static_cast<size_t>(unit(rng) * float(mesh.triangles.size() - 1))];
+    // A sliver (the hand's tip closes to a point: 4e-8 m² there) is all
+    // edge: its middle is no interior either tracer must find.
+    const float area = glm::length(glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
+                                              mesh.positions[tri.z] - mesh.positions[tri.x])) / 2;
+    if (area < 1e-6f) continue;
     const glm::vec3 centre =
         (mesh.positions[tri.x] + mesh.positions[tri.y] + mesh.positions[tri.z]) / 3.0f;
     const glm::vec3 target = q * centre + t;

@@ -1,5 +1,6 @@
 #include "app/render_command.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -114,6 +115,11 @@ RenderPlan plan_render(const RenderArgs& args) {
     check_output_folder(*args.camera_track);
   }
   plan.user_models = load_user_birds(sc);
+  // A bird's own mesh file brings its rig (pivots, wing lengths), which the
+  // plans made while loading did not know: the renderer plans those again.
+  if (std::any_of(plan.user_models.begin(), plan.user_models.end(),
+                  [](const auto& model) { return model != nullptr; }))
+    plan.flights.clear();
   plan.props = load_user_props(sc);
   if (args.out) {
     if (!image::output_format(*args.out))

@@ -161,6 +161,7 @@ scene::SceneDesc load_scene_or_throw(const std::string& path,
   }
   planned = render::plan_flights(scene, progress);
   print_scene_warnings(scene, planned);
+  hash_mesh_files(scene);
   return scene;
 }
 

@@ -172,13 +172,15 @@ WingStation Planform::station(float X) const {
     s.te -= back;
   }
   if (X > arm1_) {
-    // The hand turns about the wrist until its tip lies on the hinge line:
-    // a shear, zero at the wrist (whose caps must match the arm wing's) and
-    // linear out to the tip, so the sweep's curve (the u^1.4 above) and the
-    // elliptical outline keep their shape relative to the wrist-tip line.
+    // The hand is sheared until its tip lies on the hinge line: zero at the
+    // wrist (whose caps must match the arm wing's) and flat there too — a
+    // smoothstep, so the hand's outline leaves the wrist in the arm wing's
+    // direction and a swept hand opens no gap at the joint — reaching the
+    // whole shift at the tip.
     const float u = std::min((X - arm1_) / arm2_, 1.0f);
-    s.le -= tip_shift_ * u;
-    s.te -= tip_shift_ * u;
+    const float w = u * u * (3 - 2 * u);
+    s.le -= tip_shift_ * w;
+    s.te -= tip_shift_ * w;
   }
   return s;
 }

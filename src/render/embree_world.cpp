@@ -262,6 +262,7 @@ void World::update(const std::vector<std::array<PartSteps, motion::kPartCount>>&
     throw std::logic_error("World::update: pose count does not match the birds");
   for (size_t b = 0; tail_spread && b < tail_spread->size() && b < w.tail_fans.size(); ++b) {
     const Impl::TailFans& t = w.tail_fans[b];
+    if (t.model->skin) continue;  // a skin has no part prototypes to swap (embree_skins.cpp)
     const int k = geometry::tail_fan_index(*t.model, (*tail_spread)[b]);
     w.instances[part_primitive(static_cast<int>(b), motion::index(motion::Part::Tail))].prototype =
         k < 0 ? t.closed : t.first_fan + k;

@@ -52,7 +52,7 @@ render_to() {  # render_to FILE ARGS...: frame 1 as a PNG
     fail "render $* failed"
 }
 mkdir -p "$work"
-render_to "$work/std.png"
+render_to "$work/std.png" --view standard
 render_to "$work/filmic.png" --view filmic
 OCIO="$studio" render_to "$work/studio.png"
 render_to "$work/studio_flag.png" --ocio-config "$studio"
