@@ -63,39 +63,24 @@ struct Packet<1> {
     rtcOccluded1(s, c, p);
   }
 };
-template <>
-struct Packet<4> {
-  using Hit = RTCRayHit4;
-  using Shadow = RTCRay4;
+// The 4-, 8- and 16-wide calls: the same shape, the valid mask first.
+template <class HitPacket, class ShadowPacket, auto kIntersect, auto kOccluded>
+struct WidePacket {
+  using Hit = HitPacket;
+  using Shadow = ShadowPacket;
   static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect4(v, s, c, p);
+    kIntersect(v, s, c, p);
   }
   static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded4(v, s, c, p);
+    kOccluded(v, s, c, p);
   }
 };
 template <>
-struct Packet<8> {
-  using Hit = RTCRayHit8;
-  using Shadow = RTCRay8;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect8(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded8(v, s, c, p);
-  }
-};
+struct Packet<4> : WidePacket<RTCRayHit4, RTCRay4, &rtcIntersect4, &rtcOccluded4> {};
 template <>
-struct Packet<16> {
-  using Hit = RTCRayHit16;
-  using Shadow = RTCRay16;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, Hit* p) {
-    rtcIntersect16(v, s, c, p);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Shadow* p) {
-    rtcOccluded16(v, s, c, p);
-  }
-};
+struct Packet<8> : WidePacket<RTCRayHit8, RTCRay8, &rtcIntersect8, &rtcOccluded8> {};
+template <>
+struct Packet<16> : WidePacket<RTCRayHit16, RTCRay16, &rtcIntersect16, &rtcOccluded16> {};
 
 // Each bird part is one primitive of a single user geometry, not an Embree
 // instance: Embree bounds a quaternion-interpolated instance by root-finding

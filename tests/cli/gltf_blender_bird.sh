@@ -6,9 +6,8 @@
 # (1e-4 m, 0.05°). Label real_tool: never skipped. Arguments: binary, source
 # dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" out
+cli_test "$@" out
 cd "$scratch" || exit 1
 need_tool blender
 timeout 300 blender -b --factory-startup -noaudio --python-exit-code 1 \

@@ -13,13 +13,10 @@
 #   IoU >= 0.9 at an upstroke and a downstroke frame.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
-bin=$1 src=$2 scratch=$3
 source "$(dirname "$0")/lib/setup.sh"
-fresh_scratch "$scratch" out
+cli_test "$@" out
 cd "$scratch" || exit 1
-need_tool blender
-need_tool node
-need_tool oiiotool
+need_tool blender node oiiotool
 blend() { timeout 600 blender -b --factory-startup -noaudio --python-exit-code 1 "$@"; }
 blend -P "$src/tests/gltf/make_blender_skinned_bird.py" -- "$scratch/hawk.glb" >make.log 2>&1 ||
   fail "Blender could not make the skinned bird: $(tail -n 3 make.log)"
