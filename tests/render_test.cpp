@@ -10,6 +10,7 @@
 
 #include "frames/frame_reader.h"
 #include "frames/frame_writer.h"
+#include "render/ground_texture.h"
 #include "render/part_ids.h"
 #include "render/renderer.h"
 #include "render/sample_rays.h"
@@ -204,27 +205,72 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
   render::IntegratorSettings st;
   st.width = 97;
   st.height = 45;
-  for (bool moving : {true, false})
-    for (bool blur : {true, false}) {
-      cams.moving = moving;
-      st.motion_blur = blur;
-      for (int y = 0; y < st.height; y += 11)
-        for (int x = 0; x < st.width; x += 16) {  // a tile row's run
-          const int count = std::min(16, st.width - x);
-          std::vector<render::PixelSampler> samplers;
-          for (int i = 0; i < count; ++i)
-            samplers.emplace_back(7u, 3u, std::uint32_t(x + i), std::uint32_t(y));
-          for (std::uint32_t s = 0; s < 5; ++s) {
-            render::Ray batch[16];
-            render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
-            for (int i = 0; i < count; ++i) {
-              const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);
-              ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(render::Ray)), 0)
-                  << x + i << ", " << y << ", " << s;
+  // The box and a filter that reaches into the neighbours (its table, inlined into both).
+  for (auto filter : {scene::RenderDesc::Filter::Box, scene::RenderDesc::Filter::Gaussian})
+    for (bool moving : {true, false})
+      for (bool blur : {true, false}) {
+        st.filter = filter;
+        cams.moving = moving;
+        st.motion_blur = blur;
+        for (int y = 0; y < st.height; y += 11)
+          for (int x = 0; x < st.width; x += 16) {  // a tile row's run
+            const int count = std::min(16, st.width - x);
+            std::vector<render::PixelSampler> samplers;
+            for (int i = 0; i < count; ++i)
+              samplers.emplace_back(7u, 3u, std::uint32_t(x + i), std::uint32_t(y));
+            for (std::uint32_t s = 0; s < 5; ++s) {
+              render::Ray batch[16];
+              render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
+              for (int i = 0; i < count; ++i) {
+                const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);
+                ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(render::Ray)), 0)
+                    << x + i << ", " << y << ", " << s;
+              }
             }
           }
-        }
+      }
+}
+
+// The checker filtered four lanes at once gives each lane what it gives
+// that lane alone: rays from a camera 3 m up to points from under the
+// camera to past the horizon, so footprints inside one square, across
+// several, and reaching the horizon (a lane's data must not leak into
+// another's).
+TEST(Render, BatchedGroundAlbedoMatchesOneLaneAtATime) {
+  scene::SceneDesc sc = side_view();
+  sc.ground.kind = scene::GroundDesc::Kind::Checker;
+  sc.ground.checker_size = 0.7;
+  const render::Environment env = render::Environment::from(sc);
+  const render::Camera cam =
+      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
+  const render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+  std::vector<render::Ray> rays;
+  std::vector<glm::vec3> points;
+  for (int i = 0; i < 61; ++i) {
+    const float a = 0.05f * float(i) - 1.5f, b = -0.02f - 0.013f * float(i % 17);
+    render::Ray r;
+    r.org = glm::vec3(cam.position);
+    r.dir = glm::normalize(glm::vec3(std::sin(a), b, -std::cos(a)));
+    rays.push_back(r);
+    points.push_back(r.org + r.dir * ((env.ground_height - r.org.y) / r.dir.y));
+  }
+  int mixed = 0;
+  for (int n = 1; n <= 4; ++n)
+    for (size_t first = 0; first + n <= rays.size(); first += n) {
+      const render::Ray* rp[4];
+      const glm::vec3* pp[4];
+      glm::vec3 got[4], *out[4];
+      for (int i = 0; i < n; ++i)
+        rp[i] = &rays[first + i], pp[i] = &points[first + i], out[i] = &got[i];
+      render::filtered_ground_albedo4(env, fp, rp, pp, n, out);
+      for (int i = 0; i < n; ++i) {
+        const glm::vec3 one =
+            render::filtered_ground_albedo(env, fp, rays[first + i], points[first + i]);
+        ASSERT_EQ(std::memcmp(&one, &got[i], sizeof one), 0) << first + i << " of " << n;
+        mixed += one != env.ground_color && one != env.ground_color2;
+      }
     }
+  EXPECT_GT(mixed, 20);  // footprints across squares, not only single squares
 }
 
 TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {

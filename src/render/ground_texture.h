@@ -41,4 +41,10 @@ double odd_fraction(double x, double r);
 glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& fp, const Ray& prim,
                                  const glm::vec3& p);
 
+// filtered_ground_albedo of n ≤ 4 points at once, to the bit: *out[i] for
+// the ray *prim[i] meeting the ground at *p[i].
+void filtered_ground_albedo4(const Environment& env, const PixelFootprint& fp,
+                             const Ray* const* prim, const glm::vec3* const* p, int n,
+                             glm::vec3* const* out);
+
 }  // namespace wingbeat::render

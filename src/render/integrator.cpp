@@ -178,8 +178,25 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
   }
 }
 
+// The filtered checker of every lit item on the ground, four at a time
+// (filtered_ground_albedo4); shading reads it, the shadow rays do not.
+void ground_albedos(const Environment& env, const PixelFootprint& fp, size_t shadows, RowWork& w) {
+  const Ray* prim[4];
+  const glm::vec3* p[4];
+  glm::vec3* out[4];
+  int n = 0;
+  for (size_t r = 0; r < shadows; ++r) {
+    const size_t k = static_cast<size_t>(w.lit[r]);
+    Lane& l = w.lanes[k];
+    if (!l.ground) continue;
+    prim[n] = &w.prim[k], p[n] = &l.position, out[n] = &l.surface.albedo;
+    if (++n == 4) filtered_ground_albedo4(env, fp, prim, p, n, out), n = 0;
+  }
+  if (n > 0) filtered_ground_albedo4(env, fp, prim, p, n, out);
+}
+
 // The items whose primary ray found a surface, given their sun and sky
-// shadow rays; returns how many.
+// shadow rays and, on the ground, its albedo; returns how many.
 size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const RowSpan& row,
                          RowWork& w) {
   size_t shadows = 0;
@@ -202,7 +219,7 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
       for (int i = 0; i < count; ++i) {
         const size_t k = row.item(x, count, s, i);
         w.shadow[k] = -1;
-        if (!visible_surface(env, w.prim[k], w.hits[k], w.lanes[k], fp)) continue;
+        if (!find_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
         w.shadow[k] = static_cast<int>(shadows);
         w.lit[shadows] = static_cast<int>(k);
         batch_lane[batched] = &w.lanes[k];
@@ -215,6 +232,7 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
       }
   }
   if (batched > 0) flush();
+  ground_albedos(env, fp, shadows, w);
   return shadows;
 }
 

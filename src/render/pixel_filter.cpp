@@ -10,8 +10,7 @@ namespace {
 
 constexpr double kRadius = 1.5;  // pbrt-v4's Gaussian default, ~Cycles' 1.5 px
 constexpr double kSigma = 0.5;   // pbrt-v4's Gaussian default
-constexpr int kBins = 512;       // of the tabulated 1D distribution over [−r, r]
-constexpr int kGuide = 2048;     // guide-table cells over u ∈ [0, 1), a power of two
+constexpr int kBins = 4096;      // of the tabulated 1D distribution over [−r, r]
 
 double gaussian(double x) {
   return std::exp(-x * x / (2 * kSigma * kSigma));
@@ -33,43 +32,44 @@ struct Table {
       cdf[i + 1] = cdf[i] + mass;
     }
     for (double& c : cdf) c /= cdf[kBins];
-    make_guide();
   }
-  // guide[c]: the bin holding u = c / kGuide (Devroye's guide table), where
-  // the search for any u in [c, c + 1) / kGuide starts.
-  std::array<int, kGuide> guide{};
-  void make_guide() {
-    for (int c = 0; c < kGuide; ++c) guide[c] = bin_by_search(double(c) / kGuide);
-  }
-  // The last i with cdf[i] ≤ u, within [0, kBins − 1] (binary search).
-  int bin_by_search(double u) const {
+  // The last i with cdf[i] ≤ u, within [0, kBins − 1].
+  int bin(double u) const {
     const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
     return std::clamp(static_cast<int>(it - cdf.begin()) - 1, 0, kBins - 1);
   }
-  // The same bin from the guide and a step or two forward: the binary
-  // search's ten unpredictable branches were a visible part of every camera
-  // ray. kGuide is a power of two, so c / kGuide ≤ u holds exactly and the
-  // walk starts at or before the bin.
-  int bin(double u) const {
-    int i = guide[std::clamp(static_cast<int>(u * kGuide), 0, kGuide - 1)];
-    while (i < kBins - 1 && cdf[i + 1] <= u) ++i;
-    return i;
-  }
-  // An offset in [−r, r) for u in [0, 1): the bin, then linear inside it.
+  // The exact inverse of the piecewise-linear CDF at u ∈ [0, 1]: an
+  // offset in [−r, r].
   double sample(double u) const {
     const int i = bin(u);
     const double width = cdf[i + 1] - cdf[i];
-    const double f = width > 0 ? (u - cdf[i]) / width : 0.5;
+    const double f = width > 0 ? std::min(1.0, (u - cdf[i]) / width) : 0.5;
     return -kRadius + 2 * kRadius * (i + f) / kBins;
   }
 };
 
-const Table& table(FilterKind kind) {
-  static const Table gauss(FilterKind::Gaussian), bh(FilterKind::BlackmanHarris);
-  return kind == FilterKind::Gaussian ? gauss : bh;
+// Table::sample at kCells + 1 even steps of u. The table in x is finer
+// than the cells in u (4096 bins over 3 px), so the cells' straight lines
+// follow the inverse closely where samples are dense.
+InverseFilter make_inverse(FilterKind kind) {
+  const Table t(kind);
+  InverseFilter inv{};
+  constexpr int n = InverseFilter::kCells;
+  for (int k = 0; k < n; ++k) inv.value[k] = static_cast<float>(t.sample(double(k) / n));
+  // u < 1 has 24 bits, so u · kCells stops 2⁻¹³ short of the last cell's
+  // end: offsets stay below r by far more than a float's rounding.
+  inv.value[n] = static_cast<float>(kRadius);
+  return inv;
 }
 
 }  // namespace
+
+const InverseFilter* inverse_filter(FilterKind kind) {
+  static const InverseFilter gauss = make_inverse(FilterKind::Gaussian),
+                             bh = make_inverse(FilterKind::BlackmanHarris);
+  if (kind == FilterKind::Box) return nullptr;
+  return kind == FilterKind::Gaussian ? &gauss : &bh;
+}
 
 double filter_radius(FilterKind kind) {
   return kind == FilterKind::Box ? 0.5 : kRadius;
@@ -92,12 +92,6 @@ double filter_value(FilterKind kind, double x) {
     }
   }
   return 0;
-}
-
-glm::vec2 filter_sample(FilterKind kind, glm::vec2 u) {
-  if (kind == FilterKind::Box) return u;
-  const Table& t = table(kind);
-  return {static_cast<float>(0.5 + t.sample(u.x)), static_cast<float>(0.5 + t.sample(u.y))};
 }
 
 }  // namespace wingbeat::render

@@ -48,11 +48,12 @@ template <bool kAvx>
                                          const PixelSampler* samplers, int x, const int* xs, int y,
                                          std::uint32_t s, int count, Ray* out) {
   const FloatCamera c(cams, st);
+  const InverseFilter* filter = inverse_filter(st.filter);
   for (int i = 0; i < count; i += 8) {
     F8 sx, sy, t;
     for (int l = 0; l < 8; ++l) {
       const int k = std::min(i + l, count - 1);  // lanes past the end repeat the last pixel
-      const glm::vec2 j = filter_sample(st.filter, samplers[k].get2(s, dim2::kPixel));
+      const glm::vec2 j = filter_sample(filter, samplers[k].get2(s, dim2::kPixel));
       t[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
       // (2·(x + j) / w − 1)·tan·aspect with the integer part exact.
       sx[l] = (float(2 * (xs ? xs[k] : x + k) - st.width) + 2 * j.x) * c.kx;

@@ -79,10 +79,9 @@ void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
                   const int* xs = nullptr);
 
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
-// whichever is nearer. False where it sees the sky. The ground's checker is
-// filtered over `fp` (ground_texture.h); the default is a point sample.
-inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit, Lane& l,
-                            const PixelFootprint& fp = {}) {
+// whichever is nearer. False where it sees the sky. The ground's albedo is
+// left to the caller (l.ground), who filters it for many lanes at once.
+inline bool find_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit, Lane& l) {
   l = Lane{};
   const float tg = env.intersect_ground(prim.org, prim.dir);
   const bool scene = hit.kind != SurfaceHit::Kind::None;
@@ -98,6 +97,14 @@ inline bool visible_surface(const Environment& env, const Ray& prim, const Surfa
   }
   if (!l.hit) return false;
   l.position = prim.org + l.surface.t * prim.dir;
+  return true;
+}
+
+// find_surface with the ground's albedo: its checker filtered over `fp`
+// (ground_texture.h); the default is a point sample.
+inline bool visible_surface(const Environment& env, const Ray& prim, const SurfaceHit& hit, Lane& l,
+                            const PixelFootprint& fp = {}) {
+  if (!find_surface(env, prim, hit, l)) return false;
   if (l.ground) l.surface.albedo = filtered_ground_albedo(env, fp, prim, l.position);
   return true;
 }
