@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <limits>
@@ -379,6 +380,59 @@ void World::occluded_many(const Ray* rays, size_t count, unsigned char* blocked)
       impl_->occluded_packet<16>(rays + first, n, blocked + first);
     else
       impl_->occluded_packet<8>(rays + first, n, blocked + first);
+  }
+}
+
+// RayBlock is RTCRay16, field by field.
+static_assert(sizeof(RayBlock) == sizeof(RTCRay16) && alignof(RayBlock) == alignof(RTCRay16));
+static_assert(offsetof(RayBlock, org_x) == offsetof(RTCRay16, org_x) &&
+              offsetof(RayBlock, tnear) == offsetof(RTCRay16, tnear) &&
+              offsetof(RayBlock, dir_x) == offsetof(RTCRay16, dir_x) &&
+              offsetof(RayBlock, time) == offsetof(RTCRay16, time) &&
+              offsetof(RayBlock, tfar) == offsetof(RTCRay16, tfar) &&
+              offsetof(RayBlock, mask) == offsetof(RTCRay16, mask) &&
+              offsetof(RayBlock, id) == offsetof(RTCRay16, id) &&
+              offsetof(RayBlock, flags) == offsetof(RTCRay16, flags));
+
+namespace {
+
+// Lanes [first, first + 8) of a block as an RTCRay8: every field's eight
+// floats copied whole (Embree takes 16-wide packets on AVX-512 only).
+void half_block(const RayBlock& b, int first, RTCRay8& r) {
+  const auto copy = [first](const auto& from, auto& to) {
+    std::copy(from + first, from + first + 8, to);
+  };
+  copy(b.org_x, r.org_x), copy(b.org_y, r.org_y), copy(b.org_z, r.org_z);
+  copy(b.tnear, r.tnear), copy(b.dir_x, r.dir_x), copy(b.dir_y, r.dir_y);
+  copy(b.dir_z, r.dir_z), copy(b.time, r.time), copy(b.tfar, r.tfar);
+  copy(b.mask, r.mask), copy(b.id, r.id), copy(b.flags, r.flags);
+}
+
+}  // namespace
+
+void World::occluded_blocks(RayBlock* blocks, size_t count, unsigned char* blocked) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  constexpr size_t kLanes = RayBlock::kLanes;
+  for (size_t b = 0; b * kLanes < count; ++b) {
+    const int n = static_cast<int>(std::min(kLanes, count - b * kLanes));
+    RayBlock& block = blocks[b];
+    unsigned char* out = blocked + b * kLanes;
+    if (impl_->packet == 16) {
+      alignas(64) int valid[16];
+      for (int i = 0; i < 16; ++i) valid[i] = i < n ? -1 : 0;
+      rtcOccluded16(valid, impl_->top, &ctx, reinterpret_cast<RTCRay16*>(&block));
+      for (int i = 0; i < n; ++i) out[i] = block.tfar[i] < 0;
+      continue;
+    }
+    for (int first = 0; first < n; first += 8) {
+      alignas(32) int valid[8];
+      alignas(32) RTCRay8 r;
+      for (int i = 0; i < 8; ++i) valid[i] = first + i < n ? -1 : 0;
+      half_block(block, first, r);
+      rtcOccluded8(valid, impl_->top, &ctx, &r);
+      for (int i = 0; i < 8 && first + i < n; ++i) out[first + i] = r.tfar[i] < 0;
+    }
   }
 }
 

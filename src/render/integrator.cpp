@@ -40,26 +40,26 @@ inline F4 max_of(F4 a, F4 b) {
 
 // Diffuse plus a soft normalised Blinn–Phong lobe under the sun, and the sky
 // seen along a cosine-weighted direction (its pdf cancels the cosine), for
-// n ≤ 4 lit samples: lane[i], wo[i] (towards the eye) … belong to sample i,
-// its colour goes to out[i]. Four lanes per SSE instruction, with the float
-// operations, their order and the powf calls of the one-sample version it
-// replaced (images unchanged to the bit).
+// n ≤ 4 lit samples: lane[i], wo[i] (towards the eye), lane i of the sun
+// direction wsun and of the sky direction's height ky … belong to sample
+// i, its colour goes to out[i] (lanes from n on are copies of the last). Four lanes per SSE
+// instruction, with the float operations, their order and the powf calls of the one-sample version
+// it replaced (images unchanged to the bit).
 void shade4(const Environment& env, const Lane* const* lane, const glm::vec3* wo,
-            const glm::vec3* wsun, const unsigned char* sun_blocked, const glm::vec3* wsky,
+            const F4 (&wsun)[3], const unsigned char* sun_blocked, F4 ky,
             const unsigned char* sky_blocked, int n, glm::vec3* out) {
   // Zeroed: GCC 12 otherwise warns (maybe-uninitialized) on the per-lane
   // stores below once shade4 is inlined; every lane is written before use.
-  F4 nx{}, ny{}, nz{}, ax{}, ay{}, az{}, spec{}, rough{}, sx{}, sy{}, sz{}, ox{}, oy{}, oz{}, ky{};
+  F4 nx{}, ny{}, nz{}, ax{}, ay{}, az{}, spec{}, rough{}, ox{}, oy{}, oz{};
   for (int i = 0; i < 4; ++i) {
     const int k = std::min(i, n - 1);  // lanes past the end repeat the last one
     const SurfaceHit& h = lane[k]->surface;
     nx[i] = h.normal.x, ny[i] = h.normal.y, nz[i] = h.normal.z;
     ax[i] = h.albedo.x, ay[i] = h.albedo.y, az[i] = h.albedo.z;
     spec[i] = h.specular, rough[i] = h.roughness;
-    sx[i] = wsun[k].x, sy[i] = wsun[k].y, sz[i] = wsun[k].z;
     ox[i] = wo[k].x, oy[i] = wo[k].y, oz[i] = wo[k].z;
-    ky[i] = wsky[k].y;
   }
+  const F4 sx = wsun[0], sy = wsun[1], sz = wsun[2];
   const F4 zero = {0, 0, 0, 0};
   const F4 cos_sun = (nx * sx + ny * sy) + nz * sz;
   F4 hx = sx + ox, hy = sy + oy, hz = sz + oz;
@@ -122,7 +122,7 @@ struct RowWork {
   std::vector<int> shadow;       // item → its sun and sky rays' index, −1 where it sees the sky
   std::vector<int> lit;          // the other way: shadow ray index → item
   std::vector<glm::vec3> color;  // per shadow ray index: the sample's shaded colour
-  std::vector<Ray> sun, sky;
+  std::vector<RayBlock> sun, sky;  // shadow ray index i: lane i % 16 of block i / 16
   std::vector<unsigned char> sun_blocked, sky_blocked;
   // Per pixel of the tile row, its compositing samples so far (every batch's
   // under adaptive sampling), handed to the film once the pixel is done.
@@ -156,8 +156,9 @@ void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
   w.hits.resize(items);
   w.lanes.resize(items);
   w.shadow.resize(items);
-  w.sun.resize(items);  // at most one of each per item; `shadows` are in use
-  w.sky.resize(items);
+  // At most one of each per item; `shadows` are in use.
+  w.sun.resize((items + RayBlock::kLanes - 1) / RayBlock::kLanes);
+  w.sky.resize(w.sun.size());
   w.lit.resize(items);
   w.color.resize(items);
 }
@@ -208,9 +209,10 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
   float batch_time[4];
   int batched = 0;
   auto flush = [&] {
-    const size_t first = shadows - static_cast<size_t>(batched);
-    shadow_rays4(env, batch_lane, batch_sampler, batch_s, batch_time, batched, &w.sun[first],
-                 &w.sky[first]);
+    // first is a multiple of four: the batch fills lanes of one block.
+    const size_t first = shadows - static_cast<size_t>(batched), b = first / RayBlock::kLanes;
+    shadow_rays4(env, batch_lane, batch_sampler, batch_s, batch_time, batched, w.sun[b], w.sky[b],
+                 static_cast<int>(first % RayBlock::kLanes));
     batched = 0;
   };
   for (int x = row.x0; x < row.x_end; x += kLanes) {
@@ -240,25 +242,28 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
 void trace_shadows(const World& world, size_t items, size_t shadows, RowWork& w) {
   w.sun_blocked.resize(items);
   w.sky_blocked.resize(items);
-  world.occluded_many(w.sun.data(), shadows, w.sun_blocked.data());
-  world.occluded_many(w.sky.data(), shadows, w.sky_blocked.data());
+  world.occluded_blocks(w.sun.data(), shadows, w.sun_blocked.data());
+  world.occluded_blocks(w.sky.data(), shadows, w.sky_blocked.data());
 }
 
-// Each lit item's colour from its surface and what its shadow rays found.
+// Each lit item's colour from its surface and what its shadow rays found;
+// the shadow rays' directions are read four lanes at a time from their blocks.
 void shade(const Environment& env, size_t shadows, RowWork& w) {
   for (size_t first = 0; first < shadows; first += 4) {
     const int n = static_cast<int>(std::min<size_t>(4, shadows - first));
     const Lane* lane[4];
-    glm::vec3 wo[4], wsun[4], wsky[4];
+    glm::vec3 wo[4];
     for (int i = 0; i < n; ++i) {
       const size_t k = static_cast<size_t>(w.lit[first + i]);
       lane[i] = &w.lanes[k];
       wo[i] = -w.prim[k].dir;
-      wsun[i] = w.sun[first + i].dir;
-      wsky[i] = w.sky[first + i].dir;
     }
-    shade4(env, lane, wo, wsun, &w.sun_blocked[first], wsky, &w.sky_blocked[first], n,
-           &w.color[first]);
+    const RayBlock &sun = w.sun[first / RayBlock::kLanes], &sky = w.sky[first / RayBlock::kLanes];
+    const size_t l = first % RayBlock::kLanes;
+    const F4 wsun[3] = {_mm_load_ps(sun.dir_x + l), _mm_load_ps(sun.dir_y + l),
+                        _mm_load_ps(sun.dir_z + l)};
+    shade4(env, lane, wo, wsun, &w.sun_blocked[first], _mm_load_ps(sky.dir_y + l),
+           &w.sky_blocked[first], n, &w.color[first]);
   }
 }
 

@@ -133,14 +133,27 @@ using F4 = float __attribute__((vector_size(16)));  // __m128, with + − × ÷
   x = x * inv, y = y * inv, z = z * inv;
 }
 
+// Four rays into lanes [lane0, lane0 + 4) of a block (lane0 a multiple of
+// four, so each field is one aligned store), from 0 to infinity, every mask
+// bit set.
+[[gnu::always_inline]] inline void store_rays4(F4 ox, F4 oy, F4 oz, F4 dx, F4 dy, F4 dz, F4 t,
+                                               int lane0, RayBlock& b) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const auto put = [lane0](float* field, F4 v) { _mm_store_ps(field + lane0, v); };
+  put(b.org_x, ox), put(b.org_y, oy), put(b.org_z, oz), put(b.tnear, F4{0, 0, 0, 0});
+  put(b.dir_x, dx), put(b.dir_y, dy), put(b.dir_z, dz), put(b.time, t);
+  put(b.tfar, F4{kInf, kInf, kInf, kInf});
+  for (int l = 0; l < 4; ++l)
+    b.mask[lane0 + l] = ~0u, b.id[lane0 + l] = unsigned(lane0 + l), b.flags[lane0 + l] = 0;
+}
+
 }  // namespace
 
 void shadow_rays4(const Environment& env, const Lane* const* lane,
                   const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
-                  int n, Ray* sun, Ray* sky) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
+                  int n, RayBlock& sun, RayBlock& sky, int lane0) {
   constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
-  F4 px, py, pz, nx, ny, nz, u1x, u1y, u2x, u2y;
+  F4 px, py, pz, nx, ny, nz, u1x, u1y, u2x, u2y, t;
   for (int l = 0; l < 4; ++l) {
     const int k = std::min(l, n - 1);  // lanes past the end repeat the last one
     const Lane& a = *lane[k];
@@ -149,6 +162,7 @@ void shadow_rays4(const Environment& env, const Lane* const* lane,
     const glm::vec2 u1 = sampler[k]->get2(s[k], dim2::kSun),
                     u2 = sampler[k]->get2(s[k], dim2::kSky);
     u1x[l] = u1.x, u1y[l] = u1.y, u2x[l] = u2.x, u2y[l] = u2.y;
+    t[l] = time[k];
   }
   const F4 zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
   // offset_scale and the origin.
@@ -179,11 +193,23 @@ void shadow_rays4(const Environment& env, const Lane* const* lane,
   F4 hy = (ty * rc + by * rs) + ny * z;
   F4 hz = (tz * rc + bz * rs) + nz * z;
   normalize4f(hx, hy, hz);
-  for (int l = 0; l < n; ++l) {
-    const glm::vec3 org(ox[l], oy[l], oz[l]);
-    sun[l] = {org, glm::vec3(sx[l], sy[l], sz[l]), 0, kInf, time[l]};
-    sky[l] = {org, glm::vec3(hx[l], hy[l], hz[l]), 0, kInf, time[l]};
-  }
+  store_rays4(ox, oy, oz, sx, sy, sz, t, lane0, sun);
+  store_rays4(ox, oy, oz, hx, hy, hz, t, lane0, sky);
+}
+
+void shadow_rays4(const Environment& env, const Lane* const* lane,
+                  const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
+                  int n, Ray* sun, Ray* sky) {
+  RayBlock sun4, sky4;
+  shadow_rays4(env, lane, sampler, s, time, n, sun4, sky4, 0);
+  const auto ray = [](const RayBlock& b, int l) {
+    return Ray{{b.org_x[l], b.org_y[l], b.org_z[l]},
+               {b.dir_x[l], b.dir_y[l], b.dir_z[l]},
+               b.tnear[l],
+               b.tfar[l],
+               b.time[l]};
+  };
+  for (int l = 0; l < n; ++l) sun[l] = ray(sun4, l), sky[l] = ray(sky4, l);
 }
 
 }  // namespace wingbeat::render

@@ -132,5 +132,11 @@ inline void shadow_rays(const Environment& env, const Lane& l, const PixelSample
 void shadow_rays4(const Environment& env, const Lane* const* lane,
                   const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
                   int n, Ray* sun, Ray* sky);
+// The same into lanes [lane0, lane0 + 4) of two blocks, lane0 a multiple of
+// four (lanes from n on hold copies of the last ray): the integrator's
+// packets, four lanes per store.
+void shadow_rays4(const Environment& env, const Lane* const* lane,
+                  const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
+                  int n, RayBlock& sun, RayBlock& sky, int lane0);
 
 }  // namespace wingbeat::render

@@ -24,6 +24,18 @@ struct Ray {
   float time = 0.5f;  // position inside the shutter, [0, 1]
 };
 
+// Sixteen rays laid out as Embree's RTCRay16 (checked where Embree is
+// included, embree_world.cpp), so that the renderer writes its shadow rays
+// four lanes per store straight into the packet rtcOccluded16 takes,
+// instead of Ray structs copied into it lane by lane (3.5 % of a frame).
+struct alignas(64) RayBlock {
+  static constexpr int kLanes = 16;
+  float org_x[kLanes], org_y[kLanes], org_z[kLanes], tnear[kLanes];
+  float dir_x[kLanes], dir_y[kLanes], dir_z[kLanes], time[kLanes];
+  float tfar[kLanes];
+  unsigned mask[kLanes], id[kLanes], flags[kLanes];
+};
+
 struct RawTrace;  // render/raw_trace.h
 
 struct SurfaceHit {
@@ -93,6 +105,9 @@ class World {
   // Any number of shadow rays, traced in full packets; blocked[i] = 1 where
   // something lies between rays[i].tnear and tfar.
   void occluded_many(const Ray* rays, size_t count, unsigned char* blocked) const;
+  // The same for `count` rays in blocks: ray i is lane i % 16 of block
+  // i / 16. Each block's tfar is overwritten (−inf where blocked).
+  void occluded_blocks(RayBlock* blocks, size_t count, unsigned char* blocked) const;
 
   std::string embree_version() const;
   std::string isa() const;  // the ISA in use ("avx2", or "avx2 (auto)")
