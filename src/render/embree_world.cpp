@@ -327,6 +327,11 @@ void World::Impl::intersect_packet(const Ray* rays, int count, SurfaceHit* hits)
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   Packet<K>::intersect(valid, top, &ctx, &rh);
+  resolve_hits(rh, rays, count, hits);
+}
+
+template <class H>
+void World::Impl::resolve_hits(const H& rh, const Ray* rays, int count, SurfaceHit* hits) const {
   for (int i = 0; i < count; ++i) {
     if (rh.hit.geomID[i] == kInvalid) {
       hits[i].kind = SurfaceHit::Kind::None;
@@ -393,6 +398,14 @@ static_assert(offsetof(RayBlock, org_x) == offsetof(RTCRay16, org_x) &&
               offsetof(RayBlock, mask) == offsetof(RTCRay16, mask) &&
               offsetof(RayBlock, id) == offsetof(RTCRay16, id) &&
               offsetof(RayBlock, flags) == offsetof(RTCRay16, flags));
+// HitBlock is RTCRayHit16, field by field (one instance level).
+static_assert(RTC_MAX_INSTANCE_LEVEL_COUNT == 1 && sizeof(HitBlock) == sizeof(RTCRayHit16));
+static_assert(offsetof(HitBlock, ng_x) == offsetof(RTCRayHit16, hit.Ng_x) &&
+              offsetof(HitBlock, u) == offsetof(RTCRayHit16, hit.u) &&
+              offsetof(HitBlock, v) == offsetof(RTCRayHit16, hit.v) &&
+              offsetof(HitBlock, prim) == offsetof(RTCRayHit16, hit.primID) &&
+              offsetof(HitBlock, geom) == offsetof(RTCRayHit16, hit.geomID) &&
+              offsetof(HitBlock, inst) == offsetof(RTCRayHit16, hit.instID));
 
 namespace {
 
@@ -409,6 +422,35 @@ void half_block(const RayBlock& b, int first, RTCRay8& r) {
 }
 
 }  // namespace
+
+void World::intersect_block(HitBlock& block, const Ray* rays, int count, SurfaceHit* hits) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  if (impl_->packet == 16) {
+    alignas(64) int valid[16];
+    for (int i = 0; i < 16; ++i) {
+      valid[i] = i < count ? -1 : 0;
+      block.geom[i] = block.inst[i] = kInvalid;
+    }
+    auto& rh = reinterpret_cast<RTCRayHit16&>(block);
+    rtcIntersect16(valid, impl_->top, &ctx, &rh);
+    impl_->resolve_hits(rh, rays, count, hits);
+    return;
+  }
+  for (int first = 0; first < count; first += 8) {
+    alignas(32) int valid[8];
+    alignas(32) RTCRayHit8 rh;
+    const int n = std::min(8, count - first);
+    half_block(block.ray, first, rh.ray);
+    for (int i = 0; i < 8; ++i) {
+      valid[i] = i < n ? -1 : 0;
+      clear_hit(rh.hit, i);
+    }
+    rtcIntersect8(valid, impl_->top, &ctx, &rh);
+    impl_->resolve_hits(rh, rays + first, n, hits + first);
+  }
+}
 
 void World::occluded_blocks(RayBlock* blocks, size_t count, unsigned char* blocked) const {
   RTCIntersectContext ctx;

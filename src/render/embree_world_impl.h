@@ -238,6 +238,9 @@ struct World::Impl {
   void intersect_packet(const Ray* rays, int count, SurfaceHit* hits) const;
   template <int K>
   void occluded_packet(const Ray* rays, int count, unsigned char* blocked) const;
+  // hits[i] from lane i of a traced packet (count lanes, ray i = rays[i]).
+  template <class H>
+  void resolve_hits(const H& rh, const Ray* rays, int count, SurfaceHit* hits) const;
 
   void resolve(unsigned geom, unsigned inst, unsigned prim, float u, float v, glm::vec3 ng,
                const Ray& ray, float t, SurfaceHit& hit) const;

@@ -28,6 +28,7 @@ namespace {
 
 constexpr int kTile = 16;
 constexpr int kLanes = 16;  // pixels per run of primary rays: a tile row
+static_assert(kLanes <= RayBlock::kLanes, "a run is traced as one packet");
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
@@ -117,6 +118,7 @@ struct RowWork {
   std::vector<PixelSampler> samplers;  // per pixel of the row
   // Per item, a sample of a pixel: run by run, sample by sample, pixel by pixel.
   std::vector<Ray> prim;
+  HitBlock packet{};  // the run being traced, as Embree takes it (kLanes ≤ 16)
   std::vector<SurfaceHit> hits;
   std::vector<Lane> lanes;
   std::vector<int> shadow;       // item → its sun and sky rays' index, −1 where it sees the sky
@@ -163,8 +165,8 @@ void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
   w.color.resize(items);
 }
 
-// Every sample's primary ray, one run of the row's pixels per sample, traced
-// in packets of World::packet_width().
+// Every sample's primary ray, one run of the row's pixels per sample,
+// written into one packet as it is made and traced from there.
 void trace_primaries(const World& world, const ShutterCameras& cams, const IntegratorSettings& st,
                      const RowSpan& row, RowWork& w) {
   for (int x = row.x0; x < row.x_end; x += kLanes) {
@@ -173,8 +175,8 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
       const size_t first = row.item(x, count, s, 0);
       primary_rays(cams, st, &w.samplers[x - row.x0], x, row.y,
                    row.first_sample + static_cast<std::uint32_t>(s), count, &w.prim[first],
-                   row.xs ? row.xs + x : nullptr);
-      world.intersect_many(&w.prim[first], count, &w.hits[first]);
+                   row.xs ? row.xs + x : nullptr, &w.packet.ray);
+      world.intersect_block(w.packet, &w.prim[first], count, &w.hits[first]);
     }
   }
 }

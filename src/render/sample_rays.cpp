@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -43,10 +44,25 @@ template <bool kAvx>
 // double version cost three dependent square roots and divisions a ray at
 // four lanes (10 % of a frame). Float moves a direction by an ulp or two, far
 // below a pixel's footprint (the ground is filtered over it).
+// Lanes [i, i + 8) of a block from eight rays: each field one store of
+// eight floats (i is 0 or 8); from 0 to 1e30, as Ray's defaults.
+[[gnu::always_inline]] inline void store_rays8(const F8& ox, const F8& oy, const F8& oz,
+                                               const F8& dx, const F8& dy, const F8& dz,
+                                               const F8& t, int i, RayBlock& b) {
+  const Ray defaults;
+  const auto put = [i](float* field, const F8& v) { std::memcpy(field + i, &v, sizeof v); };
+  put(b.org_x, ox), put(b.org_y, oy), put(b.org_z, oz), put(b.dir_x, dx), put(b.dir_y, dy);
+  put(b.dir_z, dz), put(b.time, t);
+  for (int l = 0; l < 8; ++l) {
+    b.tnear[i + l] = defaults.tnear, b.tfar[i + l] = defaults.tfar;
+    b.mask[i + l] = ~0u, b.id[i + l] = unsigned(i + l), b.flags[i + l] = 0;
+  }
+}
+
 template <bool kAvx>
 [[gnu::always_inline]] inline void rays8(const ShutterCameras& cams, const IntegratorSettings& st,
                                          const PixelSampler* samplers, int x, const int* xs, int y,
-                                         std::uint32_t s, int count, Ray* out) {
+                                         std::uint32_t s, int count, Ray* out, RayBlock* block) {
   const FloatCamera c(cams, st);
   const InverseFilter* filter = inverse_filter(st.filter);
   for (int i = 0; i < count; i += 8) {
@@ -80,6 +96,7 @@ template <bool kAvx>
     }
     F8 dx = (fx + sx * rx) + sy * ux, dy = (fy + sx * ry) + sy * uy, dz = (fz + sx * rz) + sy * uz;
     normalize8<kAvx>(dx, dy, dz);
+    if (block) store_rays8(ox, oy, oz, dx, dy, dz, t, i, *block);
     for (int l = 0; l < 8 && i + l < count; ++l) {
       Ray& r = out[i + l];
       r = Ray{};
@@ -94,26 +111,26 @@ template <bool kAvx>
 // path's separate multiply and add, and machines would disagree.
 [[gnu::target("avx")]] void rays_avx(const ShutterCameras& cams, const IntegratorSettings& st,
                                      const PixelSampler* samplers, int x, const int* xs, int y,
-                                     std::uint32_t s, int count, Ray* out) {
-  rays8<true>(cams, st, samplers, x, xs, y, s, count, out);
+                                     std::uint32_t s, int count, Ray* out, RayBlock* block) {
+  rays8<true>(cams, st, samplers, x, xs, y, s, count, out, block);
 }
 
 void rays_sse(const ShutterCameras& cams, const IntegratorSettings& st,
               const PixelSampler* samplers, int x, const int* xs, int y, std::uint32_t s, int count,
-              Ray* out) {
-  rays8<false>(cams, st, samplers, x, xs, y, s, count, out);
+              Ray* out, RayBlock* block) {
+  rays8<false>(cams, st, samplers, x, xs, y, s, count, out, block);
 }
 
 }  // namespace
 
 void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
                   const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out,
-                  const int* xs) {
+                  const int* xs, RayBlock* block) {
   static const bool avx = [] {
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx") != 0;
   }();
-  (avx ? rays_avx : rays_sse)(cams, st, samplers, x, xs, y, s, count, out);
+  (avx ? rays_avx : rays_sse)(cams, st, samplers, x, xs, y, s, count, out, block);
 }
 
 namespace {

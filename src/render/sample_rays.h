@@ -73,10 +73,11 @@ inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
 // moving camera's ray costs three square roots and divisions in a dependent
 // chain, which scalar code pays one pixel after the other.
 // With `xs`, pixel i is (xs[i], y) instead (adaptive sampling's active
-// pixels) and x is not read.
+// pixels) and x is not read. With `block`, ray i also goes to its lane i,
+// eight lanes per store (World::intersect_block).
 void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
                   const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out,
-                  const int* xs = nullptr);
+                  const int* xs = nullptr, RayBlock* block = nullptr);
 
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
 // whichever is nearer. False where it sees the sky. The ground's albedo is

@@ -36,6 +36,15 @@ struct alignas(64) RayBlock {
   unsigned mask[kLanes], id[kLanes], flags[kLanes];
 };
 
+// A RayBlock with room for what rtcIntersect16 finds, laid out as
+// RTCRayHit16: the camera rays are written into it eight lanes per store.
+struct alignas(64) HitBlock {
+  RayBlock ray;
+  float ng_x[RayBlock::kLanes], ng_y[RayBlock::kLanes], ng_z[RayBlock::kLanes];
+  float u[RayBlock::kLanes], v[RayBlock::kLanes];
+  unsigned prim[RayBlock::kLanes], geom[RayBlock::kLanes], inst[RayBlock::kLanes];
+};
+
 struct RawTrace;  // render/raw_trace.h
 
 struct SurfaceHit {
@@ -99,6 +108,10 @@ class World {
   void occluded8(const Ray* rays, int count, bool* blocked) const;
   // Any number of coherent primary rays in packets of packet_width().
   void intersect_many(const Ray* rays, int count, SurfaceHit* hits) const;
+  // count ≤ 16 coherent primary rays already laid out in `block` (lane i
+  // is rays[i], which shading reads back): hits[i] for lane i. The block's
+  // hit half and tfar are overwritten.
+  void intersect_block(HitBlock& block, const Ray* rays, int count, SurfaceHit* hits) const;
   // The packet width the renderer traces in: 16 where Embree runs its
   // AVX-512 kernels (its fastest packets there), else 8.
   int packet_width() const;
