@@ -153,7 +153,12 @@ struct Flight {
   std::vector<ArcPiece> arcs;
   // natural take-off and landing: the varying speed (inactive otherwise).
   Ends ends;
-  Route route = Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}});
+  // A straight stand-in until plan() sets the route: one arc sample and one
+  // inverse cell hold a straight line exactly, and a 100 000-bird flock
+  // default-constructs a Flight per bird twice (issue 15: the default
+  // tables, 256 and 128, cost more than planning the bird's own route).
+  Route route =
+      Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, RouteTables{1, 1});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot
   Clip clip;
 
