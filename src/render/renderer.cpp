@@ -87,12 +87,16 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
   wd.threads = scene_.render.threads;
   world_ = std::make_unique<World>(wd);
   env_ = Environment::from(scene_);
-  bounds_ = flight_bounds(flights_);
-  add_prop_bounds(bounds_, wd.props);
-  // A drawn control polygon must fit in an auto-framed view too.
-  if (scene_.render.draw_route && scene_.render.draw_control_points)
-    for (const motion::Flight& f : flights_)
-      for (const glm::dvec3& p : f.route.control_points()) bounds_.add(p);
+  // Only an auto-framed camera reads the bounds; they pose every bird at up
+  // to 400 times (40 µs a bird, issue 15's 100 000-bird set-up otherwise).
+  if (scene_.camera.mode == scene::CameraDesc::Mode::Fixed && scene_.camera.auto_frame) {
+    bounds_ = flight_bounds(flights_);
+    add_prop_bounds(bounds_, wd.props);
+    // A drawn control polygon must fit in an auto-framed view too.
+    if (scene_.render.draw_route && scene_.render.draw_control_points)
+      for (const motion::Flight& f : flights_)
+        for (const glm::dvec3& p : f.route.control_points()) bounds_.add(p);
+  }
   poses_.resize(wd.birds.size());
   tail_spread_.assign(wd.birds.size(), 0.0);
   for (auto& bird : poses_)
