@@ -222,7 +222,7 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     // One second either side covers any shutter interval.
     f.bank_t0 = -1.0;
     const double t1 = clip.duration() + 1.0;
-    f.bank_step = std::max(1.0 / 240.0, (t1 - f.bank_t0) / 2e5);
+    f.bank_step = std::max(sample_step(f), (t1 - f.bank_t0) / 2e5);
     const std::vector<glm::dvec3> directions = plan_bank(f, f.bank_t0, t1, f.bank_step);
     plan_climb_limit(f, directions);
     // Beats that follow the power required (power.h): deeper in a climb,

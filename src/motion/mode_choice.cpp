@@ -24,6 +24,11 @@ Mode natural_mode(double u_y, Mode current) {
   return Mode::Level;
 }
 
+double sample_step(const Flight& flight) {
+  const double coarse = flight.desc.route_tables.sample_step_s;
+  return coarse > 0 ? coarse : kModeStep;
+}
+
 double blend_rate(const Flight& flight, Mode target) {
   // natural: the paper's per-frame increments per 1/60 s (its 60-frame loops).
   const double per_frame = blend_rate_per_frame(target);
@@ -61,7 +66,7 @@ std::vector<ModeEvent> choose_modes(const Flight& flight) {
     // Decisions on a fixed time grid, not per frame, so the timeline is the
     // same at any frame rate. One second past the end covers the shutter.
     const double end = flight.clip.duration() + 1.0;
-    const double step = std::max(kModeStep, end / 2e5);
+    const double step = std::max(sample_step(flight), end / 2e5);
     Mode current = Mode::Level;
     for (int i = 0; i * step <= end; ++i) {
       const double t = i * step;

@@ -11,6 +11,9 @@ namespace wingbeat::motion {
 inline constexpr double kModeThreshold = 0.05;    // both rules (≈ 2.9° for the direction rule)
 inline constexpr double kModeHysteresis = 0.02;   // natural: leaving a mode needs this margin
 inline constexpr double kModeStep = 1.0 / 240.0;  // natural: seconds between decisions
+// The flight's step of natural decisions and tables: kModeStep, or its
+// route's coarser sample_step_s (a flock's simulated routes).
+double sample_step(const Flight& flight);
 
 // paper: the acceleration rule on A(t).y of eq. 4.8, per frame.
 Mode paper_mode(double acceleration_y);

@@ -26,6 +26,11 @@ enum class RouteKind { Bezier, Waypoints };
 struct RouteTables {
   int arc_samples = 256;
   int inverse_cells = 128;
+  // Seconds between the flight's own samples of the route (natural mode
+  // decisions, the bank, climb and power tables); 0 = kModeStep (1/240 s).
+  // A simulated route's nodes are a quarter second apart and its bank is
+  // averaged over half a second, so a flock's birds sample it coarser.
+  double sample_step_s = 0;
 };
 
 class Route {

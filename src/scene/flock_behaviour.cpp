@@ -26,6 +26,22 @@ constexpr std::uint64_t kPlacementChannel = 1000;
 // the record by at most 1e-8 m), against 256 and 128 for an authored segment:
 // 3.6 KB a bird instead of 8.2 KB, which a 100 000-bird flock's memory shows.
 constexpr motion::RouteTables kSimulatedRouteTables{8, 4};
+// The birds' own samples of their routes (mode decisions; bank, climb and
+// power tables over the clip and a second either side) in all: at 1/240 s,
+// 100 000 birds of a 4 s clip would hold 1.1 GB in each table and spend
+// 2 × 1441 route samples a bird. Past this, a flock's birds sample every
+// 2, 5, 10, 20, … × 1/240 s (so that 24 fps frames stay on the knots); the
+// nodes are 0.25 s apart and the bank is averaged over ±0.25 s.
+constexpr double kMaxFlockTableSamples = 2e7;
+
+double table_step(std::size_t birds, double duration_s) {
+  const double samples_at_finest = static_cast<double>(birds) * (duration_s + 2) * 240;
+  for (int scale = 1; scale < 1000; scale *= 10)
+    for (int m : {1, 2, 5})
+      if (samples_at_finest / (m * scale) <= kMaxFlockTableSamples)
+        return m * scale == 1 ? 0.0 : m * scale / 240.0;  // 0: the default 1/240 s
+  return 1000 / 240.0;
+}
 
 std::string metres(double v) {
   return format_number(std::round(v * 100) / 100) + " m";
@@ -108,10 +124,12 @@ void fly_as_flock(const TableReader& t, const RouteInput& route, const FlockBeha
   }
 
   flock::FlockRoutes routes = flock::simulate(base, flock, params, progress);
+  motion::RouteTables tables = kSimulatedRouteTables;
+  tables.sample_step_s = table_step(n, in.duration_s);
   for (std::size_t i = 0; i < n; ++i) {
     birds[i].route_kind = motion::RouteKind::Bezier;
     birds[i].route_points = std::move(routes.control_points[i]);
-    birds[i].route_tables = kSimulatedRouteTables;
+    birds[i].route_tables = tables;
     birds[i].speed_mps = routes.speed_mps[i];
   }
 }
