@@ -1,4 +1,5 @@
-// The flock module on its own: the neighbour grid against brute force,
+// The flock module on its own: the neighbour grid against brute force, the
+// neighbour lists against the grid,
 // placement keeps its spacing, and a simulated V keeps its birds apart.
 #include "flock/flock.h"
 
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "flock/neighbour_grid.h"
+#include "flock/neighbour_lists.h"
 #include "flock/placement.h"
 
 using namespace wingbeat::flock;
@@ -43,6 +45,98 @@ TEST(NeighbourGrid, KNearestMatchesBruteForce) {
     ASSERT_EQ(got.size(), 7u);
     for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(got[k].index, all[k].index) << "bird " << i;
   }
+}
+
+// A lattice of birds flying as one (equal distances, so ties), birds flying
+// through it at their own velocities (so lists go stale), and a few
+// stragglers far out.
+std::vector<glm::dvec3> lattice_and_fliers(std::vector<glm::dvec3>& velocity) {
+  std::vector<glm::dvec3> p;
+  velocity.clear();
+  for (int x = 0; x < 8; ++x)
+    for (int y = 0; y < 4; ++y)
+      for (int z = 0; z < 8; ++z) {
+        p.push_back({x - 4.0, y, z - 4.0});
+        velocity.push_back({0, 0, 10});
+      }
+  for (std::uint64_t i = 0; i < 3000; ++i) {
+    p.push_back({30 * hash01(i, 0) - 15, 6 * hash01(i, 1) - 1, 30 * hash01(i, 2) - 15});
+    velocity.push_back({3 * hash01(i, 3) - 1.5, hash01(i, 4) - 0.5, 10 + 3 * hash01(i, 5) - 1.5});
+  }
+  for (int i = 0; i < 5; ++i) {
+    p.push_back({60.0 + 9 * i, 40, -50});
+    velocity.push_back({0, -1, 2});
+  }
+  return p;
+}
+
+TEST(NeighbourLists, AnswerExactlyAsTheGridWhileBirdsMove) {
+  std::vector<glm::dvec3> velocity;
+  std::vector<glm::dvec3> p = lattice_and_fliers(velocity);
+  const auto n = static_cast<std::uint32_t>(p.size());
+  std::vector<std::uint32_t> key(n);  // a numbering of the caller's own
+  for (std::uint32_t i = 0; i < n; ++i) key[i] = (i * 7919u) % n;
+  std::vector<double> radius(n);
+  for (std::uint32_t i = 0; i < n; ++i) radius[i] = i % 3 == 0 ? 1.6 : 1.2;
+  constexpr int k = 7;
+  constexpr double cell = 0.9;
+  NeighbourLists lists(k, radius, 0.5, key);
+  std::vector<std::vector<Neighbour>> nearest(n), close(n);
+  std::vector<Neighbour> want_nearest, want_close;
+  const auto within = [&](std::vector<Neighbour> c, std::uint32_t i) {
+    std::erase_if(c, [&](const Neighbour& nb) { return nb.distance2 >= radius[i] * radius[i]; });
+    std::sort(c.begin(), c.end(),
+              [](const Neighbour& a, const Neighbour& b) { return a.index < b.index; });
+    return c;
+  };
+  std::size_t differ = 0;
+  for (int search = 0; search < 40; ++search) {
+    lists.search(p, cell,
+                 [&](std::uint32_t i, const std::vector<Neighbour>& nb, std::vector<Neighbour>& c) {
+                   nearest[i] = nb;
+                   close[i] = c;
+                 });
+    const NeighbourGrid grid(p, cell, key);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      grid.k_nearest_and_close(i, k, 1.6, want_nearest, want_close);
+      bool same = nearest[i].size() == want_nearest.size();
+      for (std::size_t m = 0; same && m < want_nearest.size(); ++m)
+        same = nearest[i][m].index == want_nearest[m].index &&
+               nearest[i][m].distance2 == want_nearest[m].distance2;
+      const auto got = within(close[i], i), want = within(want_close, i);
+      same = same && got.size() == want.size();
+      for (std::size_t m = 0; same && m < want.size(); ++m) same = got[m].index == want[m].index;
+      differ += same ? 0 : 1;
+    }
+    for (std::uint32_t i = 0; i < n; ++i) p[i] += velocity[i] * 0.05;
+  }
+  EXPECT_EQ(differ, 0u);
+  // The lists did the work, and were made again as they went stale.
+  const NeighbourLists::Counts& c = lists.counts();
+  std::printf("lists: %lld made, %lld answers from lists, %lld from the grid\n", c.rebuilds,
+              c.from_lists, c.from_grid);
+  EXPECT_GT(c.from_lists, 10 * c.from_grid);
+  EXPECT_GE(c.rebuilds, 3);
+  EXPECT_LE(c.rebuilds, 20);
+}
+
+TEST(NeighbourGrid, WithinFindsEveryBirdNearerThanTheReach) {
+  std::vector<glm::dvec3> velocity;
+  const std::vector<glm::dvec3> p = lattice_and_fliers(velocity);
+  const NeighbourGrid grid(p, 0.8);
+  std::vector<Neighbour> got;
+  for (std::uint32_t i = 0; i < p.size(); i += 5) {
+    const double reach = 1 + 0.5 * hash01(i, 9);
+    ASSERT_TRUE(grid.within(i, reach, got));
+    std::vector<std::uint32_t> found, want;
+    for (const Neighbour& nb : got) found.push_back(nb.index);
+    for (std::uint32_t j = 0; j < p.size(); ++j)
+      if (j != i && glm::dot(p[j] - p[i], p[j] - p[i]) < reach * reach) want.push_back(j);
+    std::sort(found.begin(), found.end());
+    EXPECT_EQ(found, want) << "bird " << i;
+  }
+  // Farther than kMaxRings cells: no answer rather than a short one.
+  EXPECT_FALSE(grid.within(0, grid.cell() * (NeighbourGrid::kMaxRings + 0.5), got));
 }
 
 TEST(Placement, EveryPairKeepsTheMeanOfItsSpacings) {

@@ -58,14 +58,31 @@ PathFrame BasePath::at(double s) const {
   return f;
 }
 
+void BasePath::position_and_tangent(double s, glm::dvec3& position, glm::dvec3& tangent) const {
+  // at()'s arithmetic for these two, without the normal and up.
+  if (s <= 0 || s >= length_) {
+    const PathFrame& f = s <= 0 ? table_.front() : table_.back();
+    position = f.position + f.tangent * (s <= 0 ? s : s - length_);
+    tangent = f.tangent;
+    return;
+  }
+  const double x = s / step_;
+  const auto i = std::min(static_cast<std::size_t>(x), table_.size() - 2);
+  const double w = x - static_cast<double>(i);
+  const PathFrame &a = table_[i], &b = table_[i + 1];
+  position = a.position + (b.position - a.position) * w;
+  tangent = glm::normalize(a.tangent + (b.tangent - a.tangent) * w);
+}
+
 double BasePath::project(const glm::dvec3& p, double guess) const {
   // Two Newton steps on (P(s) − p)·T(s) = 0 with the path's unit speed: the
   // guess is last step's answer moved by the bird's own advance, so it is
   // already within a few centimetres.
   double s = guess;
   for (int k = 0; k < 2; ++k) {
-    const PathFrame f = at(s);
-    s += glm::dot(p - f.position, f.tangent);
+    glm::dvec3 position, tangent;
+    position_and_tangent(s, position, tangent);
+    s += glm::dot(p - position, tangent);
   }
   return s;
 }

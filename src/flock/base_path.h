@@ -23,6 +23,8 @@ class BasePath {
   // Before 0 and past the end the path goes on straight along its end
   // tangents, as a natural bird does past its route's end.
   PathFrame at(double s) const;
+  // at(s)'s position and tangent alone (the same bits, for less work).
+  void position_and_tangent(double s, glm::dvec3& position, glm::dvec3& tangent) const;
   // The arc length of the path point nearest p, refined from a guess.
   double project(const glm::dvec3& p, double guess) const;
 

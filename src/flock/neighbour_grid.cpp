@@ -22,14 +22,7 @@ NeighbourGrid::NeighbourGrid(std::span<const glm::dvec3> positions, double cell,
   for (const glm::dvec3& p : positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
   origin_ = lo;
   const glm::dvec3 extent = hi - lo;
-  cell_ = cell;
-  for (;;) {
-    double cells = 1;
-    for (int a = 0; a < 3; ++a) cells *= std::floor(extent[a] / cell_) + 1;
-    const double most = kCellsPerBird * n + kMinCells;
-    if (cells <= most) break;
-    cell_ *= std::max(1.01, std::cbrt(cells / most));
-  }
+  cell_ = widened_cell(extent, n, cell);
   inverse_cell_ = 1 / cell_;
   for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(extent[a] / cell_)) + 1;
 
@@ -60,6 +53,16 @@ NeighbourGrid::NeighbourGrid(std::span<const glm::dvec3> positions, double cell,
   }
 }
 
+double NeighbourGrid::widened_cell(const glm::dvec3& extent, std::size_t n, double cell) {
+  for (;;) {
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) cells *= std::floor(extent[a] / cell) + 1;
+    const double most = kCellsPerBird * static_cast<double>(n) + kMinCells;
+    if (cells <= most) return cell;
+    cell *= std::max(1.01, std::cbrt(cells / most));
+  }
+}
+
 NeighbourGrid::Cell NeighbourGrid::cell_of(const glm::dvec3& p) const {
   Cell c;
   for (int a = 0; a < 3; ++a) {
@@ -67,6 +70,16 @@ NeighbourGrid::Cell NeighbourGrid::cell_of(const glm::dvec3& p) const {
     c[a] = static_cast<int>(std::clamp(x, 0.0, static_cast<double>(dims_[a] - 1)));
   }
   return c;
+}
+
+double NeighbourGrid::box_distance2(const glm::dvec3& p, int x, int y, int z0, int z1) const {
+  const auto gap = [&](int a, int lo, int hi) {
+    const double below = origin_[a] + lo * cell_ - p[a],
+                 above = p[a] - origin_[a] - (hi + 1) * cell_;
+    const double g = std::max({below, above, 0.0});
+    return g * g;
+  };
+  return gap(0, x, x) + gap(1, y, y) + gap(2, z0, z1);
 }
 
 template <class F>
@@ -113,23 +126,13 @@ void NeighbourGrid::k_nearest_and_close(std::uint32_t i, int k, double radius,
   const glm::dvec3 p = sorted_[slot_[i]];
   const Cell c = cell_of(p);
   const double radius2 = radius * radius;
-  // The squared distance from p to the box of cells x, y, z0..z1.
-  const auto box_distance2 = [&](int x, int y, int z0, int z1) {
-    const auto gap = [&](int a, int lo, int hi) {
-      const double below = origin_[a] + lo * cell_ - p[a],
-                   above = p[a] - origin_[a] - (hi + 1) * cell_;
-      const double g = std::max({below, above, 0.0});
-      return g * g;
-    };
-    return gap(0, x, x) + gap(1, y, y) + gap(2, z0, z1);
-  };
   for (int r = 0; r <= kMaxRings; ++r) {
     const bool more =
         shell(c, r, [&](int x, int y, int z0, int z1, std::uint32_t begin, std::uint32_t end) {
           // Cells beyond both the close radius and the k-th so far hold no answer.
           const double bound2 = std::max(
               radius2, size > 0 && nearest.size() == size ? nearest.back().distance2 : 1e300);
-          if (begin == end || box_distance2(x, y, z0, z1) > bound2) return;
+          if (begin == end || box_distance2(p, x, y, z0, z1) > bound2) return;
           for (std::uint32_t s = begin; s < end; ++s) {
             const std::uint32_t j = order_[s];
             if (j == i) continue;
@@ -150,6 +153,49 @@ void NeighbourGrid::k_nearest_and_close(std::uint32_t i, int k, double radius,
         (size == 0 || nearest.back().distance2 <= reach * reach))
       return;
   }
+}
+
+bool NeighbourGrid::within(std::uint32_t i, double reach, std::vector<Neighbour>& out) const {
+  out.clear();
+  const double rings = std::ceil(reach * inverse_cell_);
+  if (!(rings <= kMaxRings)) return false;
+  const int m = static_cast<int>(rings);
+  const glm::dvec3 p = sorted_[slot_[i]];
+  const Cell c = cell_of(p);
+  const double reach2 = reach * reach;
+  // The squared gap from p along axis a to cell x's slab.
+  const auto gap2 = [&](int a, int x) {
+    const double g =
+        std::max({origin_[a] + x * cell_ - p[a], p[a] - origin_[a] - (x + 1) * cell_, 0.0});
+    return g * g;
+  };
+  for (int x = std::max(0, c[0] - m); x <= std::min(dims_[0] - 1, c[0] + m); ++x) {
+    const double gx = gap2(0, x);
+    if (gx >= reach2) continue;
+    for (int y = std::max(0, c[1] - m); y <= std::min(dims_[1] - 1, c[1] + m); ++y) {
+      const double gxy = gx + gap2(1, y);
+      if (gxy >= reach2) continue;
+      // The row's cells that the ball reaches at this gap.
+      const double half = std::sqrt(reach2 - gxy);
+      const auto z_of = [&](double z) {
+        return static_cast<int>(std::clamp(std::floor((z - origin_[2]) * inverse_cell_), 0.0,
+                                           static_cast<double>(dims_[2] - 1)));
+      };
+      const int z0 = std::max(c[2] - m, z_of(p.z - half)),
+                z1 = std::min(c[2] + m, z_of(p.z + half));
+      if (z0 > z1) continue;
+      const std::size_t base = (static_cast<std::size_t>(x) * static_cast<std::size_t>(dims_[1]) +
+                                static_cast<std::size_t>(y)) *
+                               static_cast<std::size_t>(dims_[2]);
+      const std::uint32_t end = start_[base + static_cast<std::size_t>(z1) + 1];
+      for (std::uint32_t s = start_[base + static_cast<std::size_t>(z0)]; s < end; ++s) {
+        const glm::dvec3 d = sorted_[s] - p;
+        const double d2 = d.x * d.x + d.y * d.y + d.z * d.z;
+        if (d2 < reach2 && order_[s] != i) out.push_back({d2, order_[s]});
+      }
+    }
+  }
+  return true;
 }
 
 }  // namespace wingbeat::flock

@@ -43,6 +43,15 @@ class NeighbourGrid {
   void k_nearest_and_close(std::uint32_t i, int k, double radius, std::vector<Neighbour>& nearest,
                            std::vector<Neighbour>& close) const;
 
+  // Every bird j ≠ i nearer than `reach`, into `out` in no order: the
+  // birds a neighbour list keeps (neighbour_lists.h). False when the reach
+  // is more than kMaxRings cells (then nothing is looked at).
+  bool within(std::uint32_t i, double reach, std::vector<Neighbour>& out) const;
+
+  // The edge a grid over n birds in a box of this extent gives its cells
+  // when `cell` is wanted: at most about kCellsPerBird cells a bird.
+  static double widened_cell(const glm::dvec3& extent, std::size_t n, double cell);
+
   double cell() const { return cell_; }
   // The birds in cell order: asking in this order keeps queries local.
   std::span<const std::uint32_t> order() const { return order_; }
@@ -58,6 +67,8 @@ class NeighbourGrid {
   // the shell lies wholly outside the grid.
   template <class F>
   bool shell(const Cell& c, int r, F&& f) const;
+  // The squared distance from p to the box of cells x, y, z0..z1.
+  double box_distance2(const glm::dvec3& p, int x, int y, int z0, int z1) const;
 
   double cell_ = 1, inverse_cell_ = 1;
   glm::dvec3 origin_{0};

@@ -5,13 +5,16 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <optional>
 
 #include "flock/base_path.h"
 #include "flock/flock.h"
 #include "flock/neighbour_grid.h"
+#include "flock/neighbour_lists.h"
 
 namespace wingbeat::flock {
 namespace {
@@ -40,18 +43,22 @@ glm::dvec3 safe_normalize(const glm::dvec3& v, const glm::dvec3& fallback) {
   return l > 1e-12 ? v / l : fallback;
 }
 
-// `from` turned towards `to` by at most `max_angle` radians (both unit).
-glm::dvec3 turn_towards(const glm::dvec3& from, const glm::dvec3& to, double max_angle) {
+// `from` turned towards `to` by at most `max_angle` radians (both unit);
+// `cos_max` is cos(max_angle).
+glm::dvec3 turn_towards(const glm::dvec3& from, const glm::dvec3& to, double max_angle,
+                        double cos_max) {
   const double c = std::clamp(glm::dot(from, to), -1.0, 1.0);
-  const double angle = std::acos(c);
-  if (angle <= max_angle) return to;
+  // acos only where the cosines cannot tell: acos and cos are within an ulp
+  // or two, so farther than 1e-9 from cos_max they decide as the angles do.
+  if (max_angle >= 3.141592653589793 || c > cos_max + 1e-9) return to;
+  if (c >= cos_max - 1e-9 && std::acos(c) <= max_angle) return to;
   glm::dvec3 side = to - c * from;
   const double l = glm::length(side);
   // Opposite directions: turn about any axis across `from`.
   if (l < 1e-12)
     side = glm::cross(from, std::abs(from.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0));
   side = glm::normalize(side);
-  return std::cos(max_angle) * from + std::sin(max_angle) * side;
+  return cos_max * from + std::sin(max_angle) * side;
 }
 
 // Arc length of one cubic Bézier by 5-point Gauss–Legendre.
@@ -82,6 +89,10 @@ constexpr std::size_t kMaxClose = 32;
 // most searches end after two rings, 5³ cells of (0.55·reach)³: 21 reach³
 // of birds read, against 59 reach³ for 3³ cells of 1.3 reach.
 constexpr double kCellOverReach = 0.55;
+// The neighbour lists reach this share of the close radius farther than a
+// search must (neighbour_lists.h): birds drift apart by about 1.5 m/s, so
+// a list serves a few tenths of a second of searches.
+constexpr double kListSkin = 0.4;
 
 struct State {
   std::vector<glm::dvec3> position, direction;
@@ -151,11 +162,14 @@ class Simulation {
   double close_radius_ = 0;  // farther than this no pair comes within its spacing by then
   double mean_kth_ = 0;      // the flock's mean distance to the k-th neighbour
   State now_, next_;
-  std::vector<Neighbour> nearest_;  // k per bird, nearest first
+  std::optional<NeighbourLists> lists_;  // made once orig_ is known (its tie key)
+  std::vector<Neighbour> nearest_;       // k per bird, nearest first
   std::vector<std::uint32_t> nearest_count_;
   std::vector<std::uint32_t> close_;  // kMaxClose per bird, by index
   std::vector<std::uint32_t> close_count_;
   std::vector<double> kth_;
+  std::vector<double> cos_turn_;  // per bird, the cosine of its largest turn in a step
+  std::vector<double> span_;      // birds_[i].span_m, packed: the neighbours' are read often
   std::vector<glm::dvec3> push_;
   std::vector<std::vector<glm::dvec3>> node_positions_;
 };
@@ -199,6 +213,18 @@ Simulation::Simulation(const motion::Route& base, std::span<const FlockBird> bir
   mean_kth_ = std::cbrt(3.0 * static_cast<double>(k_ + 1) * box.x * box.y * box.z /
                         (4 * 3.14159265358979 * static_cast<double>(std::max<std::size_t>(n_, 1))));
   renumber(birds);
+  cos_turn_.resize(n_);
+  span_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    cos_turn_[i] = std::cos(birds_[i].max_turn_rad_s * kStep);
+    span_[i] = birds_[i].span_m;
+  }
+  // Bird i's close birds are those within its spacing from the largest
+  // bird and the margin: store_neighbours keeps no farther pair.
+  std::vector<double> close(n_);
+  for (std::size_t i = 0; i < n_; ++i)
+    close[i] = kept_spacing(params, birds_[i].span_m, largest_span) + margin_;
+  lists_.emplace(params.neighbours, std::move(close), kListSkin * close_radius_, orig_);
   next_ = now_;
   nearest_.resize(n_ * k_);
   nearest_count_.resize(n_);
@@ -244,20 +270,13 @@ FlockRoutes Simulation::run(const std::function<void(int, int)>& progress) {
   return routes();
 }
 
-// Every bird's k nearest and its close birds, from one grid of `s`. The
-// answers do not depend on the cell size, which only makes them cheap.
+// Every bird's k nearest and its close birds at `s`: what one grid of `s`
+// answers, mostly from the lists kept since an earlier search. The answers
+// do not depend on the cell size, which only makes them cheap.
 void Simulation::find_neighbours(const State& s) {
-  const NeighbourGrid grid(s.position, kCellOverReach * std::max(close_radius_, mean_kth_), orig_);
-  const auto order = grid.order();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256), [&](const auto& r) {
-    std::vector<Neighbour> nearest, close;
-    nearest.reserve(k_ + 1);
-    for (std::size_t slot = r.begin(); slot < r.end(); ++slot) {
-      const std::uint32_t i = order[slot];
-      grid.k_nearest_and_close(i, params_.neighbours, close_radius_, nearest, close);
-      store_neighbours(i, nearest, close);
-    }
-  });
+  lists_->search(s.position, kCellOverReach * std::max(close_radius_, mean_kth_),
+                 [&](std::uint32_t i, const std::vector<Neighbour>& nearest,
+                     std::vector<Neighbour>& close) { store_neighbours(i, nearest, close); });
   double sum = 0;  // in the caller's bird order: the same sum with any thread count
   for (std::size_t o = 0; o < n_; ++o) sum += kth_[rank_[o]];
   if (n_ > 0 && sum > 0) mean_kth_ = sum / static_cast<double>(n_);
@@ -271,7 +290,7 @@ void Simulation::store_neighbours(std::size_t i, const std::vector<Neighbour>& n
   // Only the pairs that can come within their own spacing before the next
   // search (close_radius_ is that for the largest birds).
   std::erase_if(close, [&](const Neighbour& nb) {
-    const double reach = kept_spacing(params_, birds_[i].span_m, birds_[nb.index].span_m) + margin_;
+    const double reach = kept_spacing(params_, span_[i], span_[nb.index]) + margin_;
     return nb.distance2 >= reach * reach;
   });
   if (close.size() > kMaxClose) {
@@ -285,9 +304,13 @@ void Simulation::store_neighbours(std::size_t i, const std::vector<Neighbour>& n
   }
   // In the caller's order, so that the pushes add up in one order whatever
   // the grid or the numbering.
-  std::sort(close.begin(), close.end(),
-            [&](const Neighbour& a, const Neighbour& b) { return first(a.index, b.index); });
-  for (std::size_t m = 0; m < close.size(); ++m) close_[i * kMaxClose + m] = close[m].index;
+  // (Sorted as caller's number and index in one word: the numbers differ.)
+  std::array<std::uint64_t, kMaxClose> by_caller;
+  for (std::size_t m = 0; m < close.size(); ++m)
+    by_caller[m] = std::uint64_t{orig_[close[m].index]} << 32 | close[m].index;
+  std::sort(by_caller.begin(), by_caller.begin() + static_cast<std::ptrdiff_t>(close.size()));
+  for (std::size_t m = 0; m < close.size(); ++m)
+    close_[i * kMaxClose + m] = static_cast<std::uint32_t>(by_caller[m]);
   close_count_[i] = static_cast<std::uint32_t>(close.size());
 }
 
@@ -302,7 +325,7 @@ void Simulation::steer(std::size_t i) {
     const Neighbour& nb = nearest_[i * k_ + m];
     const glm::dvec3 q = now_.position[nb.index];
     const double dist = glm::length(p - q);
-    const double keep = kept_spacing(params_, b.span_m, birds_[nb.index].span_m);
+    const double keep = kept_spacing(params_, b.span_m, span_[nb.index]);
     const double reach = kSeparationRange * keep;
     if (dist < reach && dist > 1e-9) {
       // 0 at the reach, 1 at the kept spacing, growing inside it.
@@ -326,7 +349,8 @@ void Simulation::steer(std::size_t i) {
   const glm::dvec3 place = ahead.position + ahead.normal * b.place.x + ahead.up * b.place.y;
   want += kPlaceWeight * safe_normalize(place - p, dir);
 
-  const glm::dvec3 d = turn_towards(dir, safe_normalize(want, dir), b.max_turn_rad_s * kStep);
+  const glm::dvec3 d =
+      turn_towards(dir, safe_normalize(want, dir), b.max_turn_rad_s * kStep, cos_turn_[i]);
   next_.direction[i] = d;
   next_.position[i] = p + d * (b.speed_mps * kStep);
   next_.along[i] = path_.project(next_.position[i],
@@ -342,7 +366,7 @@ glm::dvec3 Simulation::push_of(const State& s, std::size_t i) const {
     const std::uint32_t j = close_[i * kMaxClose + m];
     const glm::dvec3 v = p - s.position[j];
     const double d2 = v.x * v.x + v.y * v.y + v.z * v.z;
-    const double keep = kept_spacing(params_, birds_[i].span_m, birds_[j].span_m);
+    const double keep = kept_spacing(params_, span_[i], span_[j]);
     if (d2 >= keep * keep) continue;
     const double dist = std::sqrt(d2);
     // Coincident: split by the caller's numbers.
