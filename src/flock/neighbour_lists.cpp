@@ -1,13 +1,16 @@
 #include "flock/neighbour_lists.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <utility>
 
 namespace wingbeat::flock {
 namespace {
@@ -148,10 +151,21 @@ void NeighbourLists::rebuild(std::span<const glm::dvec3> positions) {
 
 void NeighbourLists::measure_blocks(std::span<const glm::dvec3> positions, double cell) {
   const std::size_t n = positions.size();
-  glm::dvec3 lo(0), hi(0);
-  if (n > 0) lo = hi = positions[0];
-  for (const glm::dvec3& p : positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  const glm::dvec3 extent = hi - lo;
+  // (Minima and maxima: the same in any order, so with any thread count.)
+  using Box = std::pair<glm::dvec3, glm::dvec3>;
+  const auto merge = [](const Box& a, const Box& b) {
+    return Box{glm::min(a.first, b.first), glm::max(a.second, b.second)};
+  };
+  const Box box = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, 4096),
+      Box{n > 0 ? positions[0] : glm::dvec3(0), n > 0 ? positions[0] : glm::dvec3(0)},
+      [&](const auto& r, Box b) {
+        for (std::size_t j = r.begin(); j < r.end(); ++j)
+          b = merge(b, {positions[j], positions[j]});
+        return b;
+      },
+      merge);
+  const glm::dvec3 extent = box.second - box.first;
   // The cell the grid of these positions would have, whose kMaxRings limit
   // the lists' answers must keep to.
   grid_cell_ = NeighbourGrid::widened_cell(extent, n, cell);
@@ -165,34 +179,50 @@ void NeighbourLists::measure_blocks(std::span<const glm::dvec3> positions, doubl
   }
   block_ = block;
   inverse_block_ = 1 / block;
-  block_origin_ = lo;
+  block_origin_ = box.first;
   for (int a = 0; a < 3; ++a) block_dims_[a] = static_cast<int>(std::floor(extent[a] / block)) + 1;
-  blocks_.assign(static_cast<std::size_t>(block_dims_[0]) * block_dims_[1] * block_dims_[2], {});
-  for (std::size_t j = 0; j < n; ++j) {
-    std::size_t b = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double x = std::floor((positions[j][a] - block_origin_[a]) * inverse_block_);
-      b = b * static_cast<std::size_t>(block_dims_[a]) +
-          static_cast<std::size_t>(std::clamp(x, 0.0, block_dims_[a] - 1.0));
+  const std::size_t count =
+      static_cast<std::size_t>(block_dims_[0]) * block_dims_[1] * block_dims_[2];
+  // Each thread's boxes of its birds' moves, then merged.
+  tbb::enumerable_thread_specific<std::vector<Block>> mine(count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    std::vector<Block>& blocks = mine.local();
+    for (std::size_t slot = r.begin(); slot < r.end(); ++slot) {
+      const std::uint32_t j = order_[slot];  // the lists' order: a few blocks at a time
+      std::size_t b = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double x = std::floor((positions[j][a] - block_origin_[a]) * inverse_block_);
+        b = b * static_cast<std::size_t>(block_dims_[a]) +
+            static_cast<std::size_t>(std::clamp(x, 0.0, block_dims_[a] - 1.0));
+      }
+      const glm::dvec3 moved = positions[j] - made_at_[j];
+      blocks[b].lo = glm::min(blocks[b].lo, moved), blocks[b].hi = glm::max(blocks[b].hi, moved);
     }
-    const glm::dvec3 moved = positions[j] - made_at_[j];
-    blocks_[b].lo = glm::min(blocks_[b].lo, moved), blocks_[b].hi = glm::max(blocks_[b].hi, moved);
-  }
+  });
+  blocks_.assign(count, {});
+  for (const std::vector<Block>& blocks : mine)
+    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t b) {
+      blocks_[b].lo = glm::min(blocks_[b].lo, blocks[b].lo);
+      blocks_[b].hi = glm::max(blocks_[b].hi, blocks[b].hi);
+    });
   // Each block's box grown over its 26 neighbours: one axis at a time.
   around_ = blocks_;
+  std::vector<Block> was(count);
   const std::array<std::size_t, 3> stride{static_cast<std::size_t>(block_dims_[1]) * block_dims_[2],
                                           static_cast<std::size_t>(block_dims_[2]), 1};
   for (int a = 0; a < 3; ++a) {
-    const std::vector<Block> was = around_;
-    for (std::size_t b = 0; b < around_.size(); ++b) {
+    was.swap(around_);
+    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t b) {
+      Block grown = was[b];
       const int at = static_cast<int>(b / stride[a] % static_cast<std::size_t>(block_dims_[a]));
-      for (int step : {-1, 1}) {
-        if (at + step < 0 || at + step >= block_dims_[a]) continue;
-        const Block& o = was[step < 0 ? b - stride[a] : b + stride[a]];
-        around_[b].lo = glm::min(around_[b].lo, o.lo),
-        around_[b].hi = glm::max(around_[b].hi, o.hi);
-      }
-    }
+      if (at > 0)
+        grown.lo = glm::min(grown.lo, was[b - stride[a]].lo),
+        grown.hi = glm::max(grown.hi, was[b - stride[a]].hi);
+      if (at + 1 < block_dims_[a])
+        grown.lo = glm::min(grown.lo, was[b + stride[a]].lo),
+        grown.hi = glm::max(grown.hi, was[b + stride[a]].hi);
+      around_[b] = grown;
+    });
   }
 }
 
