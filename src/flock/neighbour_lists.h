@@ -8,11 +8,13 @@
 // Why a list stays exact: a bird j left out was at least the list's reach R
 // from bird i when the list was made. Since then the two moved by Δi and
 // Δj, so now they are at least R − |Δi − Δj| apart. Every bird now within D
-// of bird i (D: the list's k-th distance now, or the close radius) lies in
+// of bird i (D: the list's k-th distance now, or its close radius) lies in
 // one of the blocks (a coarse grid) that the ball of radius D touches, and
-// each block bounds its birds' Δ by a centre and a radius. So when
-// D + max over those blocks (|Δi − centre| + radius) < R, no bird left out
-// is within D: the list's k nearest and close birds are the true ones.
+// those blocks' birds' moves Δ all lie in one box. So when D plus the
+// distance from Δi to that box's farthest corner is below R, no bird left
+// out is within D: the list's k nearest and close birds are the true ones.
+// (When the grid itself would answer short, beyond kMaxRings cells, or too
+// few birds are listed, the bird searches the grid.)
 #pragma once
 
 #include <array>
