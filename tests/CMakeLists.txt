@@ -37,7 +37,8 @@ endforeach()
 # The glTF checks that drive outside programs (docs/gltf.md): run once, under
 # the Release build, never skipped.
 set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web cli.gltf_blender_bird
-  cli.gltf_skinned cli.gltf_blender_skinned cli.compositing_blender cli.camera_track_blender
+  cli.gltf_skinned cli.gltf_blender_skinned cli.gltf_blender_tail cli.compositing_blender
+  cli.camera_track_blender
   PROPERTIES
   LABELS real_tool TIMEOUT 1500)
 # tools/bench-vs-cycles.sh and tools/quality-vs-cycles.sh against Blender's Cycles (issues 15, 16).

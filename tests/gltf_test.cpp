@@ -47,9 +47,11 @@ struct Exported {
   tinygltf::Model model;
 };
 
-std::unique_ptr<Exported> export_scene(int samples_per_frame, gltf::Container container) {
+std::unique_ptr<Exported> export_scene(int samples_per_frame, gltf::Container container,
+                                       const char* text = kScene, bool skinned = false) {
   auto e = std::make_unique<Exported>();
-  e->sc = scene::parse_scene(kScene, "test.toml");
+  e->sc = scene::parse_scene(text, "test.toml");
+  e->desc.skinned = skinned;
   for (const auto& d : e->sc.birds) e->flights.push_back(motion::plan(d, e->sc.clip));
   std::vector<int> frames;
   for (int k = 1; k <= e->sc.clip.frame_count; ++k) frames.push_back(k);
@@ -109,10 +111,11 @@ motion::RigidTransform local_at(const tinygltf::Model& m, int node, size_t k) {
   for (const tinygltf::Animation& a : m.animations)
     for (const tinygltf::AnimationChannel& c : a.channels) {
       if (c.target_node != node) continue;
+      if (c.target_path == "weights") continue;
       const float* v = floats(m, a.samplers[static_cast<size_t>(c.sampler)].output);
       if (c.target_path == "translation")
         t.translation = {v[3 * k], v[3 * k + 1], v[3 * k + 2]};
-      else
+      else if (c.target_path == "rotation")
         t.rotation = glm::dquat(v[4 * k + 3], v[4 * k], v[4 * k + 1], v[4 * k + 2]);
     }
   return t;
@@ -266,6 +269,111 @@ TEST(GltfExport, CameraAndSunAreThere) {
   const int sun = node_named(m, "sun");
   const glm::dvec3 shine = world_at(m, sun, 0).rotation * glm::dvec3(0, 0, -1);
   EXPECT_NEAR(glm::dot(shine, -e->sc.sun.direction()), 1.0, 1e-6);
+}
+
+// A pigeon landing (issue 14): its tail fans from 20.8° at cruise to 50° in
+// the flare.
+const char* kLanding = R"(
+[clip]
+fps = 24
+[[bird]]
+name = "pigeon"
+species = "pigeon"
+speed = 7
+landing = true
+waypoints = [[-5, 2.8, -3], [0, 2.2, -4], [4, 1.8, -3], [6, 1.66, -2]]
+)";
+
+// A sparse SCALAR accessor's values (tinygltf leaves them to the reader).
+std::vector<float> sparse_floats(const tinygltf::Model& m, int accessor) {
+  const tinygltf::Accessor& a = m.accessors[static_cast<size_t>(accessor)];
+  std::vector<float> v(a.count, 0.0f);
+  EXPECT_TRUE(a.sparse.isSparse);
+  EXPECT_EQ(a.sparse.indices.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+  const auto at = [&](int view, size_t k) {
+    const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(view)];
+    return m.buffers[static_cast<size_t>(bv.buffer)].data.data() + bv.byteOffset + 4 * k;
+  };
+  for (size_t k = 0; k < static_cast<size_t>(a.sparse.count); ++k) {
+    unsigned i = 0;
+    std::memcpy(&i, at(a.sparse.indices.bufferView, k), 4);
+    std::memcpy(&v.at(i), at(a.sparse.values.bufferView, k), 4);
+  }
+  return v;
+}
+
+// The tail's fans are its mesh's morph targets: closed + target k is fan k,
+// vertex for vertex, and at every key the weights pick the fan the renderer
+// draws for the pose's tail spread (weight 1 on it, 0 on the others).
+void expect_fan_as_renderer(const Exported& e, int mesh_node, const tinygltf::Primitive& tail) {
+  const tinygltf::Model& m = e.model;
+  const geometry::BirdModel& model = *e.desc.birds[0].model;
+  const geometry::Mesh& closed = model.parts[2];
+  ASSERT_EQ(tail.targets.size(), model.tail_fans.size());
+  ASSERT_EQ(model.tail_fans.size(), 20u);
+  const float* base = floats(m, tail.attributes.at("POSITION"));
+  glm::vec3 shift(0);  // the skinned form's tail sits at its bind pivot
+  if (e.desc.skinned) shift = glm::vec3(base[0], base[1], base[2]) - closed.positions[0];
+  double worst = 0, widest = 0;
+  for (size_t k = 0; k < tail.targets.size(); ++k) {
+    const float* d = floats(m, tail.targets[k].at("POSITION"));
+    for (size_t v = 0; v < closed.positions.size(); ++v) {
+      const glm::vec3 p(base[3 * v] + d[3 * v], base[3 * v + 1] + d[3 * v + 1],
+                        base[3 * v + 2] + d[3 * v + 2]);
+      worst = std::max(worst, double(glm::length(p - shift - model.tail_fans[k].positions[v])));
+      widest =
+          std::max(widest, double(glm::length(glm::vec3(d[3 * v], d[3 * v + 1], d[3 * v + 2]))));
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(widest, 0.03);  // the 50° fan moves the outer feathers' tips by centimetres
+  std::vector<float> w;
+  for (const tinygltf::AnimationChannel& c : m.animations[0].channels)
+    if (c.target_node == mesh_node && c.target_path == "weights")
+      w = sparse_floats(m, m.animations[0].samplers[static_cast<size_t>(c.sampler)].output);
+  const size_t n = tail.targets.size();
+  ASSERT_EQ(w.size(), e.desc.times.size() * n);
+  int widest_fan = -1, narrowest_fan = 99;
+  for (size_t key = 0; key < e.desc.times.size(); ++key) {
+    const double spread = motion::pose(e.flights[0], e.desc.times[key]).state.tail_spread;
+    const int fan = geometry::tail_fan_index(model, spread);
+    widest_fan = std::max(widest_fan, fan);
+    narrowest_fan = std::min(narrowest_fan, fan);
+    for (size_t k = 0; k < n; ++k)
+      ASSERT_EQ(w[key * n + k], int(k) == fan ? 1.0f : 0.0f) << "key " << key << " target " << k;
+  }
+  EXPECT_EQ(widest_fan, 19);    // the flare's 50°
+  EXPECT_LE(narrowest_fan, 8);  // cruise: 20.8°, fan 8
+}
+
+TEST(GltfExport, TheTailFansAsMorphTargetsWeightedAsTheRendererPicksItsFan) {
+  const auto e = export_scene(1, gltf::Container::Glb, kLanding);
+  const tinygltf::Model& m = e->model;
+  const int tail = node_named(m, "pigeon.Tail");
+  ASSERT_GE(tail, 0);
+  const tinygltf::Mesh& mesh =
+      m.meshes[static_cast<size_t>(m.nodes[static_cast<size_t>(tail)].mesh)];
+  EXPECT_EQ(mesh.weights, std::vector<double>(20, 0.0));  // at rest the closed tail
+  expect_fan_as_renderer(*e, tail, mesh.primitives[0]);
+}
+
+TEST(GltfExport, TheSkinnedFormFansItsTailPrimitiveAndNoOther) {
+  const auto e = export_scene(1, gltf::Container::Glb, kLanding, true);
+  const tinygltf::Model& m = e->model;
+  const int node = node_named(m, "pigeon.skinned");
+  ASSERT_GE(node, 0);
+  const tinygltf::Mesh& mesh =
+      m.meshes[static_cast<size_t>(m.nodes[static_cast<size_t>(node)].mesh)];
+  ASSERT_EQ(mesh.primitives.size(), 7u);
+  expect_fan_as_renderer(*e, node, mesh.primitives[2]);
+  // Every primitive has the mesh's 20 targets (glTF §3.7.2.2); off the
+  // tail they are accessors without data: zeros.
+  for (size_t p = 0; p < 7; ++p) {
+    ASSERT_EQ(mesh.primitives[p].targets.size(), 20u);
+    if (p == 2) continue;
+    for (const auto& target : mesh.primitives[p].targets)
+      EXPECT_EQ(m.accessors[static_cast<size_t>(target.at("POSITION"))].bufferView, -1);
+  }
 }
 
 }  // namespace

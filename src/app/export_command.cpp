@@ -14,6 +14,7 @@
 #include "frames/write_error.h"
 #include "geometry/bird_mesh.h"
 #include "gltf/export_scene.h"
+#include "gltf/posed_vertices.h"
 #include "gltf/web_page.h"
 #include "render/camera.h"
 #include "scene/prop_transform.h"
@@ -28,7 +29,8 @@ constexpr int kMaxSamplesPerFrame = 64;
 struct ExportArgs {
   std::string scene;
   std::string out;
-  std::string html;  // the self-contained three.js page
+  std::string html;      // the self-contained three.js page
+  std::string vertices;  // the birds' vertices as the renderer poses them (CSV)
   std::vector<std::string> birds;
   std::optional<std::string> frames;
   int samples_per_frame = 1;
@@ -91,8 +93,8 @@ void add_props(const scene::SceneDesc& sc, const UserProps& models, gltf::Export
 
 // The flags alone, before the scene is read: the container -o asks for.
 gltf::Container check_args(const ExportArgs& args) {
-  if (args.out.empty() && args.html.empty())
-    throw UsageError("export: give -o FILE.glb|FILE.gltf, --html FILE.html, or both");
+  if (args.out.empty() && args.html.empty() && args.vertices.empty())
+    throw UsageError("export: give -o FILE.glb|FILE.gltf, --html FILE.html or --vertices FILE.csv");
   const std::optional<gltf::Container> container =
       args.out.empty() ? std::optional(gltf::Container::Glb) : container_for(args.out);
   if (!container) throw UsageError("-o: expected a .glb or .gltf file, got '" + args.out + "'");
@@ -144,8 +146,11 @@ gltf::CameraTrack camera_track(const scene::SceneDesc& sc,
 
 void write_outputs(const ExportArgs& args, const scene::SceneDesc& sc, const gltf::ExportDesc& desc,
                    gltf::Container container) {
-  const std::vector<unsigned char> bytes = gltf::export_gltf(desc, container);
+  const std::vector<unsigned char> bytes = args.out.empty() && args.html.empty()
+                                               ? std::vector<unsigned char>()
+                                               : gltf::export_gltf(desc, container);
   try {
+    if (!args.vertices.empty()) write_text(args.vertices, gltf::posed_vertices_csv(desc));
     if (!args.out.empty()) image::write_file_atomically(args.out, bytes);
     if (!args.html.empty()) {
       gltf::WebPageDesc page;
@@ -196,6 +201,9 @@ std::function<int()> add_export_command(CLI::App& app) {
       add_scene_command(app, "export", "write the flight as glTF 2.0 (.glb or .gltf)", args->scene);
   cmd->add_option("-o,--out", args->out, "the glTF file: .glb (binary) or .gltf (JSON)");
   cmd->add_option("--html", args->html, "a self-contained page playing the flight (three.js)");
+  cmd->add_option("--vertices", args->vertices,
+                  "every exported bird's vertices in the world at each key, as wingbeat's "
+                  "renderer poses them (CSV)");
   cmd->add_option("--bird", args->birds,
                   "a bird to export, by name or index (repeatable; default all)");
   add_frames_option(*cmd, args->frames, "frames to sample");

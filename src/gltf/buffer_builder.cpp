@@ -80,6 +80,37 @@ int BufferBuilder::add_joints(std::span<const unsigned char> joints) {
   return static_cast<int>(model_.accessors.size() - 1);
 }
 
+int BufferBuilder::add_zeros_vec3(std::size_t count) {
+  tinygltf::Accessor a;
+  a.bufferView = -1;
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.type = TINYGLTF_TYPE_VEC3;
+  a.count = count;
+  a.minValues.assign(3, 0.0);
+  a.maxValues.assign(3, 0.0);
+  model_.accessors.push_back(std::move(a));
+  return static_cast<int>(model_.accessors.size() - 1);
+}
+
+int BufferBuilder::add_sparse_floats(std::size_t count, std::span<const unsigned> indices,
+                                     std::span<const float> values) {
+  tinygltf::Accessor a;
+  a.bufferView = -1;
+  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a.type = TINYGLTF_TYPE_SCALAR;
+  a.count = count;
+  a.sparse.isSparse = true;
+  a.sparse.count = static_cast<int>(indices.size());
+  a.sparse.indices.bufferView = add_view(indices.data(), indices.size_bytes(), 0);
+  a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  a.sparse.values.bufferView = add_view(values.data(), values.size_bytes(), 0);
+  // tinygltf 2.7 leaves these uninitialised and always writes them.
+  a.sparse.indices.byteOffset = 0;
+  a.sparse.values.byteOffset = 0;
+  model_.accessors.push_back(std::move(a));
+  return static_cast<int>(model_.accessors.size() - 1);
+}
+
 int BufferBuilder::add_bytes(std::span<const unsigned char> bytes) {
   return add_view(bytes.data(), bytes.size(), 0);
 }

@@ -24,6 +24,14 @@ class BufferBuilder {
   int add_triangles(std::span<const glm::uvec3> triangles);
   // JOINTS_0: VEC4 of UNSIGNED_BYTE joint indices, 4 per vertex.
   int add_joints(std::span<const unsigned char> joints);
+  // `count` VEC3 zeros (min and max 0): an accessor without a buffer view,
+  // which glTF reads as all zeros (§3.6.2.3), so it costs no bytes.
+  int add_zeros_vec3(std::size_t count);
+  // `count` SCALAR floats, all 0 but values[i] at indices[i] (strictly
+  // increasing, at least one): a sparse accessor without a buffer view
+  // (§3.6.2.3), 8 bytes a non-zero value instead of 4 bytes every value.
+  int add_sparse_floats(std::size_t count, std::span<const unsigned> indices,
+                        std::span<const float> values);
   // Bytes as they are (an embedded image): a buffer view, no accessor.
   int add_bytes(std::span<const unsigned char> bytes);
 

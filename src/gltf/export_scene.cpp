@@ -6,9 +6,11 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/bird_mesh.h"
 #include "geometry/skin.h"
 #include "gltf/buffer_builder.h"
 
@@ -146,6 +148,62 @@ bool mesh_is_usable(const geometry::Mesh& mesh) {
   return !mesh.positions.empty() && !mesh.triangles.empty();
 }
 
+// The tail's fans (issue 14) become morph targets when each is the closed
+// tail's mesh with its vertices moved (same count, same triangles): 0 for a
+// model without them (an imported bird, whose tail does not fan).
+size_t fan_targets(const geometry::BirdModel& model) {
+  const geometry::Mesh& closed = model.parts[static_cast<size_t>(motion::index(Part::Tail))];
+  if (model.skin || !mesh_is_usable(closed)) return 0;
+  for (const geometry::Mesh& fan : model.tail_fans)
+    if (fan.positions.size() != closed.positions.size() ||
+        fan.normals.size() != closed.normals.size() || fan.triangles != closed.triangles)
+      return 0;
+  return model.tail_fans.size();
+}
+
+// Target k moves the closed tail onto fan k: POSITION and NORMAL deltas
+// (glTF §3.7.2.2), so weight 1 on target k alone shows exactly the mesh the
+// renderer draws for that fan.
+void add_fan_targets(BufferBuilder& buf, const geometry::BirdModel& model,
+                     tinygltf::Primitive& prim) {
+  const geometry::Mesh& closed = model.parts[static_cast<size_t>(motion::index(Part::Tail))];
+  std::vector<glm::vec3> dp(closed.positions.size()), dn(closed.normals.size());
+  for (size_t k = 0; k < fan_targets(model); ++k) {
+    const geometry::Mesh& fan = model.tail_fans[k];
+    for (size_t v = 0; v < dp.size(); ++v) dp[v] = fan.positions[v] - closed.positions[v];
+    for (size_t v = 0; v < dn.size(); ++v) dn[v] = fan.normals[v] - closed.normals[v];
+    prim.targets.push_back({{"POSITION", buf.add_vec3(dp, TINYGLTF_TARGET_ARRAY_BUFFER, true)},
+                            {"NORMAL", buf.add_vec3(dn, TINYGLTF_TARGET_ARRAY_BUFFER, false)}});
+  }
+}
+
+// A mesh's morph targets apply to all its primitives (§3.7.2.2): the
+// skinned form's other parts get targets that move nothing, accessors
+// without a buffer view (all zeros, §3.6.2.3), which cost no bytes.
+void add_still_targets(BufferBuilder& buf, size_t vertices, size_t n, tinygltf::Primitive& prim) {
+  if (n == 0) return;
+  const int zero = buf.add_zeros_vec3(vertices);
+  for (size_t k = 0; k < n; ++k) prim.targets.push_back({{"POSITION", zero}, {"NORMAL", zero}});
+}
+
+// The default weights (all 0: the closed tail) and the targets' names,
+// which Blender gives its shape keys.
+void name_fan_targets(tinygltf::Mesh& gm, const geometry::BirdModel& model) {
+  const size_t n = fan_targets(model);
+  if (n == 0) return;
+  gm.weights.assign(n, 0.0);
+  tinygltf::Value::Array names;
+  for (size_t k = 0; k < n; ++k) {
+    std::ostringstream name;
+    name << "fan " << double(model.tail_fan_step) * double(k + 1) * 180 / std::numbers::pi
+         << " deg";
+    names.emplace_back(name.str());
+  }
+  tinygltf::Value::Object extras;
+  extras["targetNames"] = tinygltf::Value(std::move(names));
+  gm.extras = tinygltf::Value(std::move(extras));
+}
+
 int add_route_mesh(tinygltf::Model& m, BufferBuilder& buf, const std::string& name,
                    const motion::Route& route, int material) {
   const int n = route.segment_count() * kRoutePiecesPerSegment;
@@ -182,11 +240,10 @@ bool leaves(const std::vector<glm::dquat>& v, const glm::dquat& rest) {
                      [&](const glm::dquat& q) { return 1 - std::abs(glm::dot(q, rest)) > 1e-15; });
 }
 
-void add_channel(tinygltf::Model& m, tinygltf::Animation& anim, BufferBuilder& buf, int input,
-                 int node, const char* path, std::vector<float> values, int type) {
+void add_channel(tinygltf::Animation& anim, int input, int node, const char* path, int output) {
   tinygltf::AnimationSampler s;
   s.input = input;
-  s.output = buf.add_floats(values, type, 0, false);
+  s.output = output;
   s.interpolation = "LINEAR";
   anim.samplers.push_back(std::move(s));
   tinygltf::AnimationChannel c;
@@ -194,7 +251,11 @@ void add_channel(tinygltf::Model& m, tinygltf::Animation& anim, BufferBuilder& b
   c.target_node = node;
   c.target_path = path;
   anim.channels.push_back(std::move(c));
-  (void)m;
+}
+
+void add_channel(tinygltf::Animation& anim, BufferBuilder& buf, int input, int node,
+                 const char* path, std::span<const float> values, int type) {
+  add_channel(anim, input, node, path, buf.add_floats(values, type, 0, false));
 }
 
 // Gives a node its rest transform and animates whichever of translation and
@@ -211,7 +272,7 @@ void finish_track(tinygltf::Model& m, tinygltf::Animation& anim, BufferBuilder& 
     v.reserve(track.translation.size() * 3);
     for (const glm::dvec3& t : track.translation)
       v.insert(v.end(), {float(t.x), float(t.y), float(t.z)});
-    add_channel(m, anim, buf, input, track.node, "translation", std::move(v), TINYGLTF_TYPE_VEC3);
+    add_channel(anim, buf, input, track.node, "translation", v, TINYGLTF_TYPE_VEC3);
   }
   if (leaves(track.rotation, rest.rotation)) {
     std::vector<float> v;
@@ -220,7 +281,7 @@ void finish_track(tinygltf::Model& m, tinygltf::Animation& anim, BufferBuilder& 
       const glm::quat f = glm::normalize(glm::quat(q));
       v.insert(v.end(), {f.x, f.y, f.z, f.w});
     }
-    add_channel(m, anim, buf, input, track.node, "rotation", std::move(v), TINYGLTF_TYPE_VEC4);
+    add_channel(anim, buf, input, track.node, "rotation", v, TINYGLTF_TYPE_VEC4);
   }
 }
 
@@ -325,7 +386,8 @@ class Exporter {
   const PartMeshes& part_meshes(const ExportBird& bird);
   // The bird's skinned form: one mesh (a primitive per part) in the bind
   // pose, shared per model, and a skin over the part nodes.
-  void add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints);
+  // Returns the node holding the skinned mesh.
+  int add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints);
   void add_part_primitives(tinygltf::Mesh& gm, const ExportBird& bird,
                            const std::array<glm::dvec3, motion::kPartCount>& bind);
   tinygltf::Primitive user_skin_primitive(const std::string& name, const geometry::Skin& skin);
@@ -336,7 +398,10 @@ class Exporter {
   };
   std::map<std::string, SkinnedMesh> skinned_meshes_;
   std::array<int, motion::kPartCount> add_rig_nodes(const ExportBird& bird, const PartMeshes& mesh);
-  void animate_rig(const ExportBird& bird, const std::array<int, motion::kPartCount>& node);
+  // The rig's channels; returns the tail spread at every key.
+  std::vector<double> animate_rig(const ExportBird& bird,
+                                  const std::array<int, motion::kPartCount>& node);
+  void animate_tail_fan(const ExportBird& bird, int node, const std::vector<double>& spread);
   void add_route(const ExportBird& bird);
 
   const ExportDesc& desc_;
@@ -364,6 +429,12 @@ const PartMeshes& Exporter::part_meshes(const ExportBird& bird) {
                                                  mesh, bird.model->materials[at(part)])
                                  : -1;
     }
+  const int tail = it->second[at(Part::Tail)];
+  if (fresh && tail >= 0 && fan_targets(*bird.model) > 0) {
+    tinygltf::Mesh& gm = m_.meshes[static_cast<size_t>(tail)];
+    add_fan_targets(buf_, *bird.model, gm.primitives[0]);
+    name_fan_targets(gm, *bird.model);
+  }
   return it->second;
 }
 
@@ -384,8 +455,10 @@ std::array<int, motion::kPartCount> Exporter::add_rig_nodes(const ExportBird& bi
   return node;
 }
 
-void Exporter::animate_rig(const ExportBird& bird,
-                           const std::array<int, motion::kPartCount>& node) {
+std::vector<double> Exporter::animate_rig(const ExportBird& bird,
+                                          const std::array<int, motion::kPartCount>& node) {
+  std::vector<double> spread;
+  spread.reserve(desc_.times.size());
   std::array<Track, motion::kPartCount> tracks;
   for (Part part : motion::kParts) {
     Track& tr = tracks[at(part)];
@@ -395,6 +468,7 @@ void Exporter::animate_rig(const ExportBird& bird,
   }
   for (double t : desc_.times) {
     const motion::Pose p = motion::pose(*bird.flight, t);
+    spread.push_back(p.state.tail_spread);
     for (Part part : motion::kParts) {
       const motion::RigidTransform& world = p.part_to_world[at(part)];
       motion::RigidTransform local = world;
@@ -419,6 +493,29 @@ void Exporter::animate_rig(const ExportBird& bird,
                                           : bird.flight->desc.species.rig.pivot[at(part)];
     finish_track(m_, anim_, buf_, input_, tracks[at(part)], rest);
   }
+  return spread;
+}
+
+// The tail's fan as the renderer picks it: at each key, weight 1 on the fan
+// nearest the pose's tail spread (geometry::tail_fan_index), 0 elsewhere,
+// so a reader shows wingbeat's own tail at every key and between keys
+// blends the two keys' fans. No channel for a tail that never fans.
+void Exporter::animate_tail_fan(const ExportBird& bird, int node,
+                                const std::vector<double>& spread) {
+  const size_t n = fan_targets(*bird.model);
+  if (n == 0 || std::none_of(spread.begin(), spread.end(), [&](double s) {
+        return geometry::tail_fan_index(*bird.model, s) >= 0;
+      }))
+    return;
+  // n weights a key, one of them 1: stored sparse, the 1s alone.
+  std::vector<unsigned> ones;
+  for (size_t key = 0; key < spread.size(); ++key) {
+    const int k = geometry::tail_fan_index(*bird.model, spread[key]);
+    if (k >= 0) ones.push_back(static_cast<unsigned>(key * n + static_cast<size_t>(k)));
+  }
+  const std::vector<float> values(ones.size(), 1.0f);
+  add_channel(anim_, input_, node, "weights",
+              buf_.add_sparse_floats(spread.size() * n, ones, values));
 }
 
 void Exporter::add_route(const ExportBird& bird) {
@@ -436,8 +533,9 @@ void Exporter::add_bird(const ExportBird& bird) {
   // tear at the shoulders and wrists.
   const bool skinned = desc_.skinned || bird.model->skin;
   const auto nodes = add_rig_nodes(bird, skinned ? none : part_meshes(bird));
-  animate_rig(bird, nodes);
-  if (skinned) add_skin(bird, nodes);
+  const std::vector<double> spread = animate_rig(bird, nodes);
+  // The fan's weights go on the node holding the tail's mesh.
+  animate_tail_fan(bird, skinned ? add_skin(bird, nodes) : nodes[at(Part::Tail)], spread);
   if (desc_.routes) add_route(bird);
 }
 
@@ -446,7 +544,7 @@ void Exporter::add_bird(const ExportBird& bird) {
 // one set of inverse bind matrices serve every bird of a model: a joint's
 // world transform times its inverse bind matrix moves a bind-pose vertex
 // exactly as the part's transform moves the part-frame vertex (glTF §3.7.3).
-void Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints) {
+int Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kPartCount>& joints) {
   auto [it, fresh] = skinned_meshes_.try_emplace(bird.model_key);
   if (fresh) {
     std::array<glm::dvec3, motion::kPartCount> bind{};
@@ -483,6 +581,7 @@ void Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kP
   m_.nodes[static_cast<size_t>(n)].mesh = it->second.mesh;
   m_.nodes[static_cast<size_t>(n)].skin = static_cast<int>(m_.skins.size() - 1);
   scene_.nodes.push_back(n);
+  return n;
 }
 
 // JOINTS_0 (bytes) and WEIGHTS_0 (floats) of `n` vertices, four a vertex.
@@ -512,8 +611,13 @@ void Exporter::add_part_primitives(tinygltf::Mesh& gm, const ExportBird& bird,
     for (size_t v = 0; v < placed.positions.size(); ++v)
       smooth_weights(part, mesh.positions[v], rig, &j[v * 4], &w[v * 4]);
     add_influences(prim, j, w);
+    if (part == Part::Tail)
+      add_fan_targets(buf_, *bird.model, prim);
+    else
+      add_still_targets(buf_, placed.positions.size(), fan_targets(*bird.model), prim);
     gm.primitives.push_back(std::move(prim));
   }
+  name_fan_targets(gm, *bird.model);
 }
 
 // A user's skinned bird: its own mesh (already in the bind pose: the bird's
