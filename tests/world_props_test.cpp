@@ -4,14 +4,18 @@
 // geometry IDs must not be read as bird parts, nor the reverse).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "figure/panel_grid.h"
+#include "frames/frame_reader.h"
 #include "geometry/bird_mesh.h"
 #include "geometry/prop_model.h"
 #include "motion/species.h"
 #include "render/renderer.h"
 #include "render/world.h"
 #include "scene/scene.h"
+#include "test_support.h"
 
 using namespace wingbeat;
 
@@ -130,4 +134,41 @@ resolution = [320, 180]
   EXPECT_TRUE(in_view(both, far_corner)) << px.x << ", " << px.y;
   EXPECT_TRUE(in_view(both, glm::dvec3(0, 3, 0)));
   EXPECT_TRUE(in_view(both, glm::dvec3(35, 7, 0)));
+}
+
+// `still --layout compare` frames every panel with one camera by default
+// (--framing shared): the props are in that framing as in the renderer's own
+// auto framing. Two gulls flap in place 2 m apart and the tower of
+// scenes/props (12 m tall) stands 20 m ahead of them, off to the side of the
+// view of the gulls alone: each panel shows the tower
+// (its brick-red pixels) beside its gull (the ID pass).
+TEST(WorldProps, SharedComparisonFramingKeepsThePropsInView) {
+  namespace fs = std::filesystem;
+  const fs::path dir = wingbeat::testing::test_case_dir("world_props");
+  fs::copy_file(wingbeat::testing::source_path("scenes/props/tower.glb"), dir / "tower.glb");
+  wingbeat::testing::write_text(dir / "s.toml",
+                                "[clip]\nframes = 3\n"
+                                "[[bird]]\nname = \"a\"\nspecies = \"gull\"\nposition = [0, 4, 0]\n"
+                                "[[bird]]\nname = \"b\"\nspecies = \"gull\"\nposition = [0, 4, 2]\n"
+                                "[[prop]]\nmesh = \"tower.glb\"\nposition = [0, 0, 20]\n"
+                                "[camera]\nmode = \"fixed\"\n[ground]\nkind = \"none\"\n"
+                                "[render]\nresolution = [640, 360]\nspp = 4\n");
+  const std::string out = (dir / "c.exr").string();
+  const wingbeat::testing::CommandRun r = wingbeat::testing::run_wingbeat(
+      "still " + (dir / "s.toml").string() + " -o " + out + " --layout compare --frame 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const image::FrameImage img = image::read_frame(out);
+  const image::GridLayout g = image::grid_layout(2, 320, 180, 2, 0, true);
+  for (const image::PanelRect& p : g.panels) {
+    int tower = 0, bird = 0;
+    for (int y = p.y; y < p.y + p.height; ++y)
+      for (int x = p.x; x < p.x + p.width; ++x) {
+        const size_t i = size_t(y) * size_t(img.width) + size_t(x);
+        bird += img.id[i] > 0;
+        // Brick red, where the sky is blue-grey and the gulls grey-white.
+        tower += img.id[i] == 0 && img.rgba[4 * i] > 1.5f * img.rgba[4 * i + 2];
+      }
+    EXPECT_GT(bird, 0);
+    EXPECT_GT(tower, 50) << "panel at x " << p.x;
+  }
 }

@@ -22,6 +22,7 @@
 #include "motion/flight.h"
 #include "render/framing.h"
 #include "render/renderer.h"
+#include "scene/prop_transform.h"
 
 namespace wingbeat::app {
 namespace {
@@ -175,7 +176,8 @@ std::vector<std::pair<scene::SceneDesc, std::string>> compare_sides(
 
 // Panels whose camera frames their own birds (a fixed camera without a
 // position, or any strobe, which the renderer frames whole) all get one fixed
-// camera that frames every panel's birds, so they are seen at one scale.
+// camera that frames every panel's birds and props, so they are seen at one
+// scale.
 void share_framing(std::vector<PanelJob>& jobs) {
   const auto self_framed = [](const PanelJob& j) {
     const scene::CameraDesc& c = j.scene.camera;
@@ -186,7 +188,12 @@ void share_framing(std::vector<PanelJob>& jobs) {
   bool any = false;
   for (const PanelJob& j : jobs) {
     if (!self_framed(j)) continue;
-    const render::Bounds b = render::framing_bounds(j.scene);
+    // The props too, as the renderer's own auto framing has them.
+    const UserProps models = load_user_props(j.scene);
+    std::vector<render::PropPlacement> props;
+    for (size_t i = 0; i < j.scene.props.size() && i < models.size(); ++i)
+      if (models[i]) props.push_back({models[i].get(), scene::prop_to_world(j.scene.props[i])});
+    const render::Bounds b = render::framing_bounds(j.scene, props);
     all.add(b.lo);
     all.add(b.hi);
     any = true;

@@ -2,7 +2,7 @@
 
 namespace wingbeat::render {
 
-Bounds framing_bounds(const scene::SceneDesc& scene) {
+Bounds framing_bounds(const scene::SceneDesc& scene, const std::vector<PropPlacement>& props) {
   std::vector<motion::Flight> flights;
   for (const motion::FlightDesc& d : scene.birds) flights.push_back(motion::plan(d, scene.clip));
   Bounds b = flight_bounds(flights);
@@ -10,6 +10,7 @@ Bounds framing_bounds(const scene::SceneDesc& scene) {
   if (scene.render.draw_route && scene.render.draw_control_points)
     for (const motion::Flight& f : flights)
       for (const glm::dvec3& p : f.route.control_points()) b.add(p);
+  add_prop_bounds(b, props);
   return b;
 }
 

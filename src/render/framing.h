@@ -12,8 +12,9 @@
 namespace wingbeat::render {
 
 // What the renderer's auto framing of this scene frames: every bird over the
-// clip, and the control polygon when it is drawn.
-Bounds framing_bounds(const scene::SceneDesc& scene);
+// clip, the control polygon when it is drawn, and the placed props (the
+// scene's [[prop]] models, as the Renderer is given them).
+Bounds framing_bounds(const scene::SceneDesc& scene, const std::vector<PropPlacement>& props = {});
 
 // Every placed prop's vertices in the world: scenery the birds fly about
 // (a tower to circle) is in the auto-framed view with them.
