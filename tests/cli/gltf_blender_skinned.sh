@@ -10,7 +10,9 @@
 #   weights (vertices bound to two joints), validated with 0 errors and 0
 #   warnings, and Blender, importing that export and deforming the mesh
 #   with its own armature, renders the bird where wingbeat does: silhouette
-#   IoU >= 0.9 at an upstroke and a downstroke frame.
+#   IoU >= 0.9 at an upstroke and a downstroke frame; at frames where the
+#   wrist bends by 52°, every vertex of Blender's deformed mesh is where
+#   wingbeat's linear blend skinning puts it, within 1e-5 m.
 # Label real_tool: never skipped. Arguments: binary, source dir, scratch dir.
 set -uo pipefail
 source "$(dirname "$0")/lib/setup.sh"
@@ -72,6 +74,29 @@ print(two, "of", acc["count"])
 PY
 ) || fail "the export does not carry the file's smooth weights: $blended"
 report="flapping: $flap; frozen: $frozen; blurred vs sharp: $blur; export: $blended vertices on two joints"
+
+# The smooth blend itself, which the silhouettes cannot see: at frames 2-5
+# the wrist bends by up to 52° and the shoulder by up to 42.5°
+# (`motion --parts`), and every vertex of Blender's evaluated mesh (its
+# armature deforming the exported skin) is where wingbeat's own linear
+# blend skinning puts it (`export --vertices`) within 1e-5 m. Skinning
+# broken to rigid parts (each vertex on its heaviest joint) is 3 cm off.
+"$bin" motion hawk.toml --parts parts.csv --frames 2-5 || fail "motion --parts failed"
+wrist=$(python3 - parts.csv <<'PY'
+import csv, math, sys
+q = {}
+for r in csv.DictReader(open(sys.argv[1])):
+    q[(r["frame"], r["part"])] = [float(r[k]) for k in ("qw", "qx", "qy", "qz")]
+print("%.1f" % max(math.degrees(2 * math.acos(min(1, abs(sum(
+    a * b for a, b in zip(q[(f, "LeftArm1")], q[(f, "LeftArm2")])))))) for f, _ in q))
+PY
+)
+awk -v w="$wrist" 'BEGIN { exit !(w >= 40) }' || fail "the wrist bends only ${wrist}° at frames 2-5"
+"$bin" export hawk.toml --frames 2-5 --vertices drawn.csv || fail "export --vertices failed"
+blend -P "$src/tests/gltf/blender_vertex_check.py" -- flight.glb drawn.csv 24 hawk.skinned hawk skin \
+  1e-5 >vertices.log 2>&1 ||
+  fail "Blender's skinning differs from wingbeat's: $(grep -E 'blender-|differs|Error' vertices.log)"
+report+="; wrist bent ${wrist}°, Blender's skin vs wingbeat's: $(grep '^blender-vertices:' vertices.log)"
 # Blender's silhouette is its film's alpha above 0.01, as wingbeat's is any
 # sample's hit: both count a pixel the wing crosses at all.
 for frame in 1 4; do
