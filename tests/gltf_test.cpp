@@ -290,14 +290,15 @@ std::vector<float> sparse_floats(const tinygltf::Model& m, int accessor) {
   std::vector<float> v(a.count, 0.0f);
   EXPECT_TRUE(a.sparse.isSparse);
   EXPECT_EQ(a.sparse.indices.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
-  const auto at = [&](int view, size_t k) {
+  const auto at = [&](int view, int offset, size_t k) {
     const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(view)];
-    return m.buffers[static_cast<size_t>(bv.buffer)].data.data() + bv.byteOffset + 4 * k;
+    return m.buffers[static_cast<size_t>(bv.buffer)].data.data() + bv.byteOffset +
+           static_cast<size_t>(offset) + 4 * k;
   };
   for (size_t k = 0; k < static_cast<size_t>(a.sparse.count); ++k) {
     unsigned i = 0;
-    std::memcpy(&i, at(a.sparse.indices.bufferView, k), 4);
-    std::memcpy(&v.at(i), at(a.sparse.values.bufferView, k), 4);
+    std::memcpy(&i, at(a.sparse.indices.bufferView, a.sparse.indices.byteOffset, k), 4);
+    std::memcpy(&v.at(i), at(a.sparse.values.bufferView, a.sparse.values.byteOffset, k), 4);
   }
   return v;
 }

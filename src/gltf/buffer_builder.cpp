@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 namespace wingbeat::gltf {
 
@@ -38,16 +39,40 @@ int BufferBuilder::add_view(const void* data, std::size_t bytes, int target) {
   view.byteLength = bytes;
   view.target = target;
   buffer.resize(buffer.size() + bytes);
-  std::memcpy(buffer.data() + view.byteOffset, data, bytes);
+  if (bytes > 0) std::memcpy(buffer.data() + view.byteOffset, data, bytes);
   model_.bufferViews.push_back(std::move(view));
   return static_cast<int>(model_.bufferViews.size() - 1);
+}
+
+std::size_t BufferBuilder::add_shared(const void* data, std::size_t bytes) {
+  if (shared_view_ < 0) shared_view_ = add_view(nullptr, 0, 0);
+  const std::size_t offset = (shared_.size() + 3) / 4 * 4;
+  shared_.resize(offset + bytes, 0);
+  if (bytes > 0) std::memcpy(shared_.data() + offset, data, bytes);
+  return offset;
+}
+
+void BufferBuilder::finish() {
+  if (shared_view_ < 0) return;
+  std::vector<unsigned char>& buffer = model_.buffers[0].data;
+  buffer.resize((buffer.size() + 3) / 4 * 4, 0);
+  tinygltf::BufferView& view = model_.bufferViews[static_cast<std::size_t>(shared_view_)];
+  view.byteOffset = buffer.size();
+  view.byteLength = shared_.size();
+  buffer.insert(buffer.end(), shared_.begin(), shared_.end());
+  shared_view_ = -1;
 }
 
 int BufferBuilder::add_floats(std::span<const float> values, int type, int target,
                               bool with_bounds) {
   const int n = components(type);
   tinygltf::Accessor a;
-  a.bufferView = add_view(values.data(), values.size_bytes(), target);
+  if (target == 0) {
+    a.byteOffset = add_shared(values.data(), values.size_bytes());
+    a.bufferView = shared_view_;
+  } else {
+    a.bufferView = add_view(values.data(), values.size_bytes(), std::max(target, 0));
+  }
   a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
   a.type = type;
   a.count = values.size() / static_cast<std::size_t>(n);
@@ -101,12 +126,16 @@ int BufferBuilder::add_sparse_floats(std::size_t count, std::span<const unsigned
   a.count = count;
   a.sparse.isSparse = true;
   a.sparse.count = static_cast<int>(indices.size());
-  a.sparse.indices.bufferView = add_view(indices.data(), indices.size_bytes(), 0);
   a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-  a.sparse.values.bufferView = add_view(values.data(), values.size_bytes(), 0);
-  // tinygltf 2.7 leaves these uninitialised and always writes them.
-  a.sparse.indices.byteOffset = 0;
-  a.sparse.values.byteOffset = 0;
+  // (tinygltf 2.7 leaves the offsets uninitialised, always writes them, and
+  // holds them as int.)
+  const std::size_t at = add_shared(indices.data(), indices.size_bytes());
+  const std::size_t values_at = add_shared(values.data(), values.size_bytes());
+  if (values_at > std::size_t(std::numeric_limits<int>::max()))
+    throw std::length_error("glTF export: over 2 GiB of animation data");
+  a.sparse.indices.byteOffset = static_cast<int>(at);
+  a.sparse.values.byteOffset = static_cast<int>(values_at);
+  a.sparse.indices.bufferView = a.sparse.values.bufferView = shared_view_;
   model_.accessors.push_back(std::move(a));
   return static_cast<int>(model_.accessors.size() - 1);
 }

@@ -567,7 +567,7 @@ int Exporter::add_skin(const ExportBird& bird, const std::array<int, motion::kPa
       add_part_primitives(gm, bird, bind);
     m_.meshes.push_back(std::move(gm));
     it->second.mesh = static_cast<int>(m_.meshes.size() - 1);
-    it->second.inverse_binds = buf_.add_floats(inverse, TINYGLTF_TYPE_MAT4, 0, false);
+    it->second.inverse_binds = buf_.add_floats(inverse, TINYGLTF_TYPE_MAT4, kOwnView, false);
   }
   tinygltf::Skin skin;
   skin.name = bird.name;
@@ -690,6 +690,7 @@ std::vector<unsigned char> Exporter::finish(Container container) {
   if (!anim_.channels.empty()) m_.animations.push_back(std::move(anim_));
   m_.scenes.push_back(std::move(scene_));
   m_.defaultScene = 0;
+  buf_.finish();
   m_.buffers[0].data.resize((m_.buffers[0].data.size() + 3) / 4 * 4, 0);
   std::ostringstream out;
   tinygltf::TinyGLTF writer;
