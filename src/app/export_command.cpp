@@ -6,6 +6,7 @@
 #include <span>
 
 #include "app/cli_error.h"
+#include "app/preflight.h"
 #include "app/scene_options.h"
 #include "app/subcommand.h"
 #include "app/user_birds.h"
@@ -175,6 +176,9 @@ int run_export(const ExportArgs& args) {
   const UserProps props = load_user_props(sc);
   const std::vector<int> frames = frames_or_throw(sc, args.frames);
   const std::vector<size_t> chosen = chosen_birds(sc, args.birds);
+  // Every output's folder before any work, so a bad one writes nothing.
+  for (const std::string* path : {&args.out, &args.html, &args.vertices})
+    if (!path->empty()) check_output_folder(*path);
 
   std::vector<motion::Flight> flights;
   for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));

@@ -14,6 +14,7 @@ refused() { expect_bad_line "$1" "$bin" export "${@:2}"; }
 refused "expected a .glb or .gltf" "$scene" -o "$out/a.obj"
 refused "give -o" "$scene"
 refused "expected a .html" "$scene" --html "$out/a.txt"
+refused "is not a regular file" "$scene" -o "$out/a.glb" --vertices /dev/null
 refused "--samples-per-frame: expected 1..64, got 0" "$scene" -o "$out/a.glb" --samples-per-frame 0
 refused "--samples-per-frame: expected 1..64, got 65" "$scene" -o "$out/a.glb" --samples-per-frame 65
 refused "--bird: no bird named or numbered 'crow'" "$scene" -o "$out/a.glb" --bird crow
