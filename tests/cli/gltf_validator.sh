@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Khronos glTF-Validator (npm gltf-validator, tools/node) on the export of
-# every scene in scenes/: 0 errors and 0 warnings each, in .glb; also .gltf
-# and --samples-per-frame for one scene. Label real_tool: never skipped.
+# every scene in scenes/ (murmuration's in gltf_validator_murmuration.sh): 0
+# errors and 0 warnings each, in .glb; also .gltf and --samples-per-frame for
+# one scene. Label real_tool: never skipped.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 source "$(dirname "$0")/lib/setup.sh"
@@ -13,8 +14,8 @@ validator=$src/tools/node/validate-gltf.mjs
 files=()
 for scene in "$src"/scenes/*.toml; do
   name=$(basename "$scene" .toml)
-  # 100 000 birds: the bench's scale case (issue 15), minutes of planning and
-  # gigabytes of animation, not an export case.
+  # 100 000 birds: minutes and gigabytes, validated alone by
+  # cli.gltf_validator_murmuration (labels real_tool and large).
   [[ $name == murmuration ]] && continue
   "$bin" export "$scene" -o "$scratch/$name.glb" || fail "export of $name failed"
   files+=("$scratch/$name.glb")
