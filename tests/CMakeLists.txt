@@ -41,9 +41,6 @@ set_tests_properties(cli.gltf_validator cli.gltf_blender cli.gltf_web cli.gltf_b
   cli.camera_track_blender
   PROPERTIES
   LABELS real_tool TIMEOUT 1500)
-# murmuration's 100 000-bird export: minutes and gigabytes, alone.
-set_tests_properties(cli.gltf_validator_murmuration PROPERTIES
-  LABELS "real_tool;large" RUN_SERIAL TRUE TIMEOUT 3000)
 # tools/bench-vs-cycles.sh and tools/quality-vs-cycles.sh against Blender's Cycles (issues 15, 16).
 set_tests_properties(cli.vs_cycles PROPERTIES LABELS real_tool TIMEOUT 1500)
 add_subdirectory(references)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The Khronos glTF-Validator (npm gltf-validator, tools/node) on the export of
-# every scene in scenes/ (murmuration's in gltf_validator_murmuration.sh): 0
-# errors and 0 warnings each, in .glb; also .gltf and --samples-per-frame for
-# one scene. Label real_tool: never skipped.
+# every scene in scenes/ but murmuration (below): 0 errors and 0 warnings
+# each, in .glb; also .gltf and --samples-per-frame for one scene. Label
+# real_tool: never skipped.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 source "$(dirname "$0")/lib/setup.sh"
@@ -14,8 +14,10 @@ validator=$src/tools/node/validate-gltf.mjs
 files=()
 for scene in "$src"/scenes/*.toml; do
   name=$(basename "$scene" .toml)
-  # 100 000 birds: minutes and gigabytes, validated alone by
-  # cli.gltf_validator_murmuration (labels real_tool and large).
+  # 100 000 birds: even keyed at two frames without routes the export is
+  # 267 MB (800 002 nodes, 820 017 channels) and 6.8 GB to write, and the
+  # validator's time grows faster than the bird count (10 000 birds 19 s CPU,
+  # 20 000 over 46 s; 100 000 unfinished after 4 min CPU): docs/gltf.md.
   [[ $name == murmuration ]] && continue
   "$bin" export "$scene" -o "$scratch/$name.glb" || fail "export of $name failed"
   files+=("$scratch/$name.glb")
