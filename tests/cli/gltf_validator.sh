@@ -17,7 +17,7 @@ for scene in "$src"/scenes/*.toml; do
   # 100 000 birds: even keyed at two frames without routes the export is
   # 267 MB (800 002 nodes, 820 017 channels) and 6.8 GB to write, and the
   # validator's time grows faster than the bird count (10 000 birds 19 s CPU,
-  # 20 000 over 46 s; 100 000 unfinished after 4 min CPU): docs/gltf.md.
+  # 20 000 over 63 s; 100 000 unfinished after 4.5 min CPU): docs/gltf.md.
   [[ $name == murmuration ]] && continue
   "$bin" export "$scene" -o "$scratch/$name.glb" || fail "export of $name failed"
   files+=("$scratch/$name.glb")
