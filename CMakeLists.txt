@@ -29,6 +29,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(hwy REQUIRED)  # Highway: the batched poses' SIMD lanes (src/motion/pose_batch.cpp)
 
 # Warnings are errors, for every target of the project.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
@@ -100,7 +101,11 @@ function(wingbeat_module name)
 endfunction()
 
 wingbeat_module(util)
-wingbeat_module(motion MODULES util LIBS glm::glm)
+wingbeat_module(motion MODULES util LIBS glm::glm hwy::hwy)
+# The batched poses repeat pose()'s operations in its order: no a·b + c
+# fused into one FMA (one rounding instead of two) on the FMA targets.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/motion/pose_batch.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
 wingbeat_module(geometry MODULES motion)
 wingbeat_module(flock MODULES motion LIBS TBB::tbb)
 wingbeat_module(scene MODULES motion flock LIBS wingbeat_toml)

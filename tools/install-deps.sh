@@ -9,7 +9,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libgtest-dev libgif-dev libopencolorio-dev
   fonts-dejavu-core clang libclang-rt-14-dev
   slurmctld slurmd slurm-client munge
-  libtinygltf-dev libmurmurhash-dev
+  libtinygltf-dev libmurmurhash-dev libhwy-dev
   blender python3-numpy chromium nodejs
 )
 missing=()

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "motion/attitude.h"
 #include "motion/fast_math.h"
 #include "motion/head_tail.h"
 #include "motion/mode_choice.h"
+#include "motion/pose_batch.h"
 #include "motion/power.h"
 #include "motion/timing.h"
 
@@ -270,17 +272,22 @@ namespace {
   return 0;
 }
 
-// Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f, with its sine and
-// cosine.
-[[gnu::always_inline]] inline Phase phase_at(const PoseConstants& h, double time) {
+// Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f, in [0, 2π) (the
+// batched poses' lanes take it from here too).
+[[gnu::always_inline]] inline double phase_angle(const PoseConstants& h, double time) {
   const double running = h.phase_rate * time + h.phase_base;
   // Reduced by a multiple of 2π rather than fmod (a slow exact remainder);
   // the difference is a rounding of 2π·n, 1e-14 rad after a thousand beats.
   double phase = running - kTwoPi * floor_of(running / kTwoPi);
   if (phase >= kTwoPi) phase -= kTwoPi;
   if (phase < 0) phase += kTwoPi;
-  Phase ph{phase, 0, 1};
-  fast::sincos(phase, ph.sin_phi, ph.cos_phi);
+  return phase;
+}
+
+// The phase with its sine and cosine.
+[[gnu::always_inline]] inline Phase phase_at(const PoseConstants& h, double time) {
+  Phase ph{phase_angle(h, time), 0, 1};
+  fast::sincos(ph.phi, ph.sin_phi, ph.cos_phi);
   return ph;
 }
 
@@ -443,8 +450,8 @@ Pose pose(const Flight& f, double time) {
   // The flap amplitude: the species' Strouhal factor, times the power
   // required's where the beats follow it (power.h), times a take-off's or
   // landing's harder beats (takeoff_landing.h).
-  const double amplitude = h.amplitude * ends.amplitude *
-                           power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
+  const double amplitude =
+      h.amplitude * ends.amplitude * power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
   Wing wing = wing_at(f, e, alpha, ph, amplitude);
   Style style = Style::Flap;
   if (!f.glides.empty()) {
@@ -493,6 +500,50 @@ Pose pose(const Flight& f, double time) {
                         .tail_spread = head_tail_state.tail_spread,
                         .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};
+}
+
+// One lane of the batched poses (pose_batch.h): what pose() computes before
+// its trigonometry, for the common case, by the same helpers in the same
+// order; the other cases are left `scalar`, for pose() itself.
+PoseInputs pose_inputs(const Flight& f, double time) {
+  PoseInputs in;
+  const PoseConstants& h = f.hot;
+  if (h.model != Model::Natural || h.in_place || f.ends.active()) return in;
+  const RouteSample r = sample_at_distance(f.route, h.speed_mps, time);
+  const double horizontal =
+      std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
+  if (!(horizontal > 1e-9)) return in;  // a borrowed heading
+  double alpha = 1;
+  const int e = event_at(f, time * h.timeline_scale, alpha);
+  in.blending = e > 0 && alpha < 1;
+  in.target = f.events[e].target;
+  in.source = in.blending ? f.events[e - 1].target : in.target;
+  // A blend from a blend still running (blended_joints' recursion), and the
+  // keyframe baseline's keys, are pose()'s.
+  if (in.blending && e - 1 != 0 && f.events[e].source_alpha < 1) return in;
+  if (in.target == Mode::Keyframe || in.source == Mode::Keyframe) return in;
+  in.scalar = false;
+  in.route = r;
+  if (!f.arcs.empty()) in.route.position.y += arc_offset(f.arcs, time);
+  in.horizontal = horizontal;
+  in.bank = bank_at(f, r, time);
+  in.phi = phase_angle(h, time);
+  in.alpha = alpha;
+  const EndsNow ends = ends_now(f, time);
+  in.amplitude =
+      h.amplitude * ends.amplitude * power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
+  if (!f.glides.empty()) {
+    bool gliding = false;
+    in.hold = glide_weight(f.glides, time, gliding);
+    if (gliding) in.style = f.hold_style;
+  }
+  in.bound = f.hold_style == Style::Bound;
+  in.glide_arm1_flap = f.glide_arm1_flap;
+  in.limited = !f.limited_spans.empty() && limited_at(f, time);
+  in.max_climb = f.climb_spans.empty() ? std::numeric_limits<double>::infinity()
+                                       : f.desc.species.max_climb_rad;
+  in.slowness = std::max(std::max(0.0, 1 - r.speed / f.desc.species.cruise_mps), ends.slowness);
+  return in;
 }
 
 }  // namespace wingbeat::motion

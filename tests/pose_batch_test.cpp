@@ -1,0 +1,179 @@
+// The batched poses (motion/pose_batch.h) against pose(): every bird of
+// every scene in scenes/ and tests/flock_scenes/, at every frame and at the
+// renderer's shutter steps around it, in batches that mix birds and times as
+// the bench (every bird at one time) and World::update (each bird at its
+// steps) make them. Every transform, wingtip and record field must agree
+// within 1e-9, on each SIMD target this CPU has (AVX-512, AVX2, SSE4 and
+// the x86-64 baseline's one-lane fallback, forced one at a time); the common lanes must be the SIMD
+// path's, not pose()'s.
+#include "motion/pose_batch.h"
+
+#include <gtest/gtest.h>
+#include <hwy/targets.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "test_support.h"
+
+using namespace wingbeat;
+using wingbeat::testing::source_path;
+
+namespace {
+
+constexpr double kTolerance = 1e-9;
+
+// The largest difference between two poses over every number they hold;
+// infinite where a discrete field (mode, from-mode, style, limited) differs
+// or one is NaN and the other not.
+double pose_difference(const motion::Pose& a, const motion::Pose& b) {
+  double worst = 0;
+  auto d = [&](double x, double y) {
+    if (std::isnan(x) != std::isnan(y)) worst = INFINITY;
+    if (!std::isnan(x)) worst = std::max(worst, std::abs(x - y));
+  };
+  auto d3 = [&](const glm::dvec3& x, const glm::dvec3& y) {
+    for (int i = 0; i < 3; ++i) d(x[i], y[i]);
+  };
+  for (int p = 0; p < motion::kPartCount; ++p) {
+    const motion::RigidTransform &x = a.part_to_world[p], &y = b.part_to_world[p];
+    for (int i = 0; i < 4; ++i) d(x.rotation[i], y.rotation[i]);
+    d3(x.translation, y.translation);
+  }
+  d3(a.tip_left, b.tip_left);
+  d3(a.tip_right, b.tip_right);
+  const motion::BirdState &s = a.state, &t = b.state;
+  d3(s.position, t.position);
+  for (auto [x, y] : {std::pair{s.time, t.time},
+                      {s.u, t.u},
+                      {s.speed, t.speed},
+                      {s.heading, t.heading},
+                      {s.climb, t.climb},
+                      {s.bank, t.bank},
+                      {s.alpha, t.alpha},
+                      {s.phase, t.phase},
+                      {s.amplitude, t.amplitude},
+                      {s.tail_pitch, t.tail_pitch},
+                      {s.tail_spread, t.tail_spread},
+                      {s.left_wing.arm1_flap, t.left_wing.arm1_flap},
+                      {s.left_wing.arm2_flap, t.left_wing.arm2_flap},
+                      {s.left_wing.arm1_sweep, t.left_wing.arm1_sweep},
+                      {s.left_wing.arm2_sweep, t.left_wing.arm2_sweep}})
+    d(x, y);
+  if (s.mode != t.mode || s.from_mode != t.from_mode || s.style != t.style ||
+      s.limited != t.limited)
+    worst = INFINITY;
+  return worst;
+}
+
+struct Tally {
+  double worst = 0;
+  long poses = 0, simd = 0, exact = 0;
+};
+
+// One scene: per frame, one batch of every bird at the frame's time and at
+// its shutter steps (birds outer, steps inner, as World::update asks).
+Tally compare_scene(const std::string& path) {
+  const scene::SceneDesc sc = scene::load_scene(path);
+  std::vector<motion::Flight> flights;
+  for (const motion::FlightDesc& b : sc.birds) flights.push_back(motion::plan(b, sc.clip));
+  const double open = sc.render.shutter / sc.clip.fps;
+  constexpr int kSteps = 5;
+  Tally tally;
+  std::vector<const motion::Flight*> lane_flights;
+  std::vector<double> lane_times;
+  std::vector<motion::Pose> batch;
+  for (int frame = 1; frame <= sc.clip.frame_count; ++frame) {
+    const double t = sc.clip.time_of_frame(frame);
+    lane_flights.clear();
+    lane_times.clear();
+    for (const motion::Flight& f : flights)
+      for (int s = -1; s < kSteps; ++s) {
+        lane_flights.push_back(&f);
+        lane_times.push_back(s < 0 ? t : t - open / 2 + open * s / (kSteps - 1));
+      }
+    batch.assign(lane_flights.size(), motion::Pose{});
+    motion::pose_batch(lane_flights, lane_times, batch);
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const double diff = pose_difference(motion::pose(*lane_flights[i], lane_times[i]), batch[i]);
+      tally.worst = std::max(tally.worst, diff);
+      tally.exact += diff == 0;
+      tally.simd += !motion::pose_inputs(*lane_flights[i], lane_times[i]).scalar;
+      ++tally.poses;
+    }
+  }
+  return tally;
+}
+
+std::vector<std::string> scenes_to_compare() {
+  std::vector<std::string> paths;
+  for (const char* dir : {"scenes", "tests/flock_scenes"})
+    for (const auto& e : std::filesystem::directory_iterator(source_path(dir)))
+      // The 100 000-bird murmuration takes minutes to plan; its birds are
+      // flock birds like flock_1000's.
+      if (e.path().extension() == ".toml" && e.path().stem() != "murmuration")
+        paths.push_back(e.path().string());
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+// Every scene on one target; `all_scenes` false leaves out flock_1000 (the
+// 200- and 250-bird flock scenes hold the same kind of birds).
+void compare_on_target(std::int64_t target, bool all_scenes) {
+  hwy::SetSupportedTargetsForTest(target);
+  SCOPED_TRACE(motion::pose_batch_target());
+  EXPECT_STREQ(motion::pose_batch_target(), hwy::TargetName(target));
+  Tally all;
+  for (const std::string& path : scenes_to_compare()) {
+    if (!all_scenes && path.ends_with("flock_1000.toml")) continue;
+    const Tally t = compare_scene(path);
+    SCOPED_TRACE(path);
+    EXPECT_LE(t.worst, kTolerance) << t.poses << " poses";
+    std::printf(
+        "%-6s %-28s %7ld poses, %5.1f %% in SIMD lanes, %5.1f %% bit-identical, worst %.3g\n",
+        motion::pose_batch_target(), std::filesystem::path(path).filename().c_str(), t.poses,
+        100.0 * double(t.simd) / double(t.poses), 100.0 * double(t.exact) / double(t.poses),
+        t.worst);
+    all.worst = std::max(all.worst, t.worst);
+    all.poses += t.poses, all.simd += t.simd, all.exact += t.exact;
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_LE(all.worst, kTolerance);
+  // The comparison is of the SIMD path, not of pose() with itself: most of
+  // the scenes' poses (the flocks' natural flapping, blends and holds) run
+  // in its lanes.
+  EXPECT_GT(double(all.simd) / double(all.poses), 0.8);
+}
+
+}  // namespace
+
+TEST(PoseBatch, EqualsScalarPoseForEveryBirdOfEveryScene) {
+  const std::int64_t best =
+      hwy::SupportedTargets() & (HWY_AVX3 | HWY_AVX2 | HWY_SSE4 | HWY_STATIC_TARGET);
+  compare_on_target(best & -best, true);
+}
+
+TEST(PoseBatch, EqualsScalarPoseOnEveryTarget) {
+  for (std::int64_t target : {HWY_AVX3, HWY_AVX2, HWY_SSE4, HWY_STATIC_TARGET})
+    if (hwy::SupportedTargets() & target) compare_on_target(target, false);
+}
+
+TEST(PoseBatch, AnyLengthAndOneFlightAtManyTimes) {
+  const scene::SceneDesc sc = scene::load_scene(source_path("scenes/gull_flapglide.toml"));
+  const motion::Flight f = motion::plan(sc.birds.at(0), sc.clip);
+  // 0 to 19 lanes: every remainder of every SIMD width, all one flight.
+  for (size_t n = 0; n < 20; ++n) {
+    std::vector<const motion::Flight*> flights(n, &f);
+    std::vector<double> times(n);
+    for (size_t i = 0; i < n; ++i) times[i] = 0.37 * static_cast<double>(i);
+    std::vector<motion::Pose> out(n);
+    motion::pose_batch(flights, times, out);
+    for (size_t i = 0; i < n; ++i)
+      EXPECT_LE(pose_difference(motion::pose(f, times[i]), out[i]), kTolerance) << n << " " << i;
+  }
+}
