@@ -62,7 +62,8 @@ TEST(Bench, RunsOnATinyCaseWithFinitePositiveNumbers) {
   const std::string json = read_text(json_path);
   for (const char* key :
        {"embree_limit_mrays", "render_mrays", "render_efficiency", "motion_bird_frames_per_s",
-        "thread_scaling", "frame_ms", "render_efficiency_avx2", "clip_frame_ratio"}) {
+        "motion_scalar_bird_frames_per_s", "thread_scaling", "frame_ms", "render_efficiency_avx2",
+        "clip_frame_ratio"}) {
     const double v = json_number(json, key);
     EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " = " << v << " in\n" << json;
   }

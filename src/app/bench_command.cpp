@@ -21,6 +21,7 @@
 #include "frames/atomic_file.h"
 #include "frames/frame_pattern.h"
 #include "frames/frame_writer.h"
+#include "motion/pose_batch.h"
 #include "render/bench_rays.h"
 #include "render/raw_trace.h"
 #include "render/renderer.h"
@@ -287,8 +288,11 @@ int run_bench(const BenchArgs& args) {
   stage("flock updates");
   r.flock_update_seconds = flock_update_seconds(p.flock, p.sizes);
   stage("motion alone, one core");
-  r.motion_poses_per_second = motion_poses_per_second(
-      p.flock, *std::max_element(p.sizes.begin(), p.sizes.end()), args.motion_seconds);
+  const int birds = *std::max_element(p.sizes.begin(), p.sizes.end());
+  r.motion_poses_per_second = motion_poses_per_second(p.flock, birds, args.motion_seconds, true);
+  r.motion_scalar_poses_per_second =
+      motion_poses_per_second(p.flock, birds, args.motion_seconds, false);
+  r.motion_simd = motion::pose_batch_target();
   if (p.scale) {
     stage("large flock: setup and updates");
     r.flock_scale = p.scale;

@@ -17,6 +17,7 @@
 #include "app/bench_clock.h"
 #include "app/cli_error.h"
 #include "motion/flight.h"
+#include "motion/pose_batch.h"
 #include "render/renderer.h"
 
 namespace wingbeat::app {
@@ -97,7 +98,8 @@ std::vector<std::pair<int, double>> flock_update_seconds(const scene::SceneDesc&
   return out;
 }
 
-double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double min_seconds) {
+double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double min_seconds,
+                               bool batched) {
   std::vector<motion::Flight> flights;
   for (int b = 0; b < std::min<int>(birds, static_cast<int>(flock.birds.size())); ++b)
     flights.push_back(motion::plan(flock.birds[b], flock.clip));
@@ -109,20 +111,32 @@ double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double 
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
   };
+  // Batched: every bird at the frame's time in one motion::pose_batch call,
+  // as Renderer::update asks for them.
+  std::vector<const motion::Flight*> lanes;
+  for (const motion::Flight& f : flights) lanes.push_back(&f);
+  std::vector<double> times(flights.size());
+  std::vector<motion::Pose> poses(batched ? flights.size() : 0);
   // Summed so that the compiler cannot drop the poses.
   volatile double sink = 0;
-  double poses = 0;
+  double count = 0;
   const double start = cpu_seconds();
   do {
     double sum = 0;
     for (int frame = 1; frame <= flock.clip.frame_count; ++frame) {
       const double time = flock.clip.time_of_frame(frame);
-      for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
+      if (batched) {
+        std::fill(times.begin(), times.end(), time);
+        motion::pose_batch(lanes, times, poses);
+        for (const motion::Pose& p : poses) sum += p.tip_left.x;
+      } else {
+        for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
+      }
     }
     sink = sink + sum;
-    poses += double(flock.clip.frame_count) * double(flights.size());
+    count += double(flock.clip.frame_count) * double(flights.size());
   } while (cpu_seconds() - start < min_seconds);
-  return poses / (cpu_seconds() - start);
+  return count / (cpu_seconds() - start);
 }
 
 double child_peak_rss_mb(const std::vector<std::string>& args) {

@@ -26,9 +26,11 @@ double load_average();
 std::vector<std::pair<int, double>> flock_update_seconds(const scene::SceneDesc& flock,
                                                          const std::vector<int>& sizes);
 
-// Poses per second that motion::pose evaluates on this thread, for the first
-// `birds` birds of `flock` at every frame of its clip.
-double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double min_seconds);
+// Poses per second on this thread for the first `birds` birds of `flock` at
+// every frame of its clip: motion::pose_batch over all of them per frame
+// (`batched`), or motion::pose one at a time.
+double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double min_seconds,
+                               bool batched);
 
 // Runs this program with `args` in a child process and returns the child's
 // peak resident memory in MB (from wait4's ru_maxrss), so that the bench's own

@@ -110,6 +110,10 @@ void print_bench_table(const BenchResult& r, std::FILE* out) {
       big ? verdict(*big <= kFlockUpdateTargetMs) : "");
   row(out, "motion, one core", fmt("%.2f M bird-frames/s", r.motion_poses_per_second * 1e-6),
       fmt(">= %.0f M", kMotionTarget * 1e-6), verdict(r.motion_poses_per_second >= kMotionTarget));
+  row(out, "motion, one core, pose() one at a time",
+      fmt("%.2f M bird-frames/s", r.motion_scalar_poses_per_second * 1e-6),
+      "batched " + fmt("%.2f x", r.motion_poses_per_second / r.motion_scalar_poses_per_second) +
+          " (" + r.motion_simd + ")");
   if (r.threads > 1)
     row(out, "thread scaling, 1 -> " + std::to_string(r.threads) + " threads",
         fmt("%.2f", r.thread_scaling()), fmt(">= %.2g", scaling_target(r.threads)),
@@ -175,6 +179,8 @@ std::string bench_json(const BenchResult& r) {
   key("update_ms", update + "}");
   key("flock_scene", quoted(r.flock_scene));
   key("motion_bird_frames_per_s", num(r.motion_poses_per_second));
+  key("motion_scalar_bird_frames_per_s", num(r.motion_scalar_poses_per_second));
+  key("motion_simd", quoted(r.motion_simd));
   key("thread_scaling", num(r.thread_scaling()));
   key("frame_ms_1_thread", num(r.frame_seconds_1 * 1e3));
   key("peak_rss_mb", r.peak_rss_mb ? num(*r.peak_rss_mb) : "null");

@@ -36,8 +36,10 @@ struct BenchResult {
 
   std::vector<std::pair<int, double>> flock_update_seconds;  // birds, seconds per frame
   std::string flock_scene;
-  double motion_poses_per_second = 0;  // one core
-  std::optional<double> peak_rss_mb;   // the flock rendered by a child process
+  double motion_poses_per_second = 0;         // one core, motion::pose_batch
+  double motion_scalar_poses_per_second = 0;  // one core, motion::pose
+  std::string motion_simd;                    // pose_batch's SIMD target here
+  std::optional<double> peak_rss_mb;          // the flock rendered by a child process
   std::string rss_command, rss_resolution;
   int rss_birds = 0;
   std::optional<FlockScale> flock_scale;  // --scale-flock
