@@ -7,6 +7,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "motion/pose_batch.h"
 #include "render/framing.h"
 #include "scene/prop_transform.h"
 
@@ -131,9 +132,19 @@ void Renderer::update(int frame) {
                                                   : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, flights_.size(), 16), [&](const auto& range) {
+      // The range's birds at every step in one batch (motion/pose_batch.h).
+      thread_local std::vector<const motion::Flight*> lane_flights;
+      thread_local std::vector<double> lane_times;
+      thread_local std::vector<motion::Pose> lanes;
+      lane_flights.clear();
+      lane_times.clear();
       for (size_t b = range.begin(); b != range.end(); ++b)
-        for (size_t s = 0; s < times.size(); ++s) {
-          const motion::Pose p = motion::pose(flights_[b], times[s]);
+        for (double t : times) lane_flights.push_back(&flights_[b]), lane_times.push_back(t);
+      lanes.resize(lane_flights.size());
+      motion::pose_batch(lane_flights, lane_times, lanes);
+      for (size_t b = range.begin(), i = 0; b != range.end(); ++b)
+        for (size_t s = 0; s < times.size(); ++s, ++i) {
+          const motion::Pose& p = lanes[i];
           for (int part = 0; part < motion::kPartCount; ++part)
             poses_[b][part][s] = p.part_to_world[part];
           // The tail's fan at the shutter's middle (a mesh per spread step).
