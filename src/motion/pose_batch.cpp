@@ -17,7 +17,6 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <numbers>
 
@@ -508,36 +507,6 @@ void write_lane(const Results& r, size_t i, const PoseInputs& in, double time, P
   out.tip_right = {r.tip_right[0].v[i], r.tip_right[1].v[i], r.tip_right[2].v[i]};
 }
 
-// The cache lines pose_inputs will read for a lane, asked for ahead of it:
-// a flock's poses visit a thousand flights in turn, and each flight's
-// members and the lines of its tables it reads are mostly not in cache
-// (at one line a flight for each table, nearly all of a pose's time). First
-// the flight's own members (those up to its route, and the species'
-// limits), then, once those have arrived, its tables' lines at the lane's
-// time (the route's control points where its segment will about be).
-void prefetch_flight(const Flight& f) {
-  const char* p = reinterpret_cast<const char*>(&f);
-  for (size_t at = 0; at < sizeof(Flight); at += 64) __builtin_prefetch(p + at);
-}
-void prefetch_tables(const Flight& f, double time) {
-  const auto line = [](const auto& table, double x) {
-    if (table.empty()) return;
-    const double i = std::clamp(x, 0.0, static_cast<double>(table.size() - 1));
-    __builtin_prefetch(&table[static_cast<size_t>(i)]);
-  };
-  const double x = (time - f.bank_t0) / f.bank_step;
-  line(f.bank_table, x);
-  line(f.power_table, x);
-  __builtin_prefetch(f.events.data());
-  __builtin_prefetch(f.glides.data());
-  __builtin_prefetch(f.arcs.data());
-  const std::vector<glm::dvec3>& points = f.route.control_points();
-  const double u = f.hot.speed_mps * time / std::max(f.route.length(), 1e-9);
-  const double segment = std::floor(std::clamp(u, 0.0, 1.0) * f.route.segment_count());
-  line(points, 3 * segment);
-  line(points, 3 * segment + 3);
-}
-
 }  // namespace
 
 void pose_lanes(const Flight* const* flights, const double* times, Pose* out, size_t n) {
@@ -545,16 +514,8 @@ void pose_lanes(const Flight* const* flights, const double* times, Pose* out, si
   InputColumns c;
   Results r;
   PoseInputs in[kMaxLanes];
-  // How many lanes ahead a flight's members and its tables are fetched.
-  constexpr size_t kFlightsAhead = 24, kTablesAhead = 12;
-  for (size_t k = 0; k < std::min(n, kFlightsAhead); ++k) prefetch_flight(*flights[k]);
-  for (size_t k = 0; k < std::min(n, kTablesAhead); ++k) prefetch_tables(*flights[k], times[k]);
   for (size_t start = 0; start < n; start += lanes) {
     const size_t count = std::min(lanes, n - start);
-    for (size_t k = start + kFlightsAhead; k < std::min(n, start + kFlightsAhead + lanes); ++k)
-      prefetch_flight(*flights[k]);
-    for (size_t k = start + kTablesAhead; k < std::min(n, start + kTablesAhead + lanes); ++k)
-      prefetch_tables(*flights[k], times[k]);
     bool any = false;
     for (size_t i = 0; i < lanes; ++i) {
       // Lanes past the end repeat the last one and are not written.
