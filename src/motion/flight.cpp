@@ -509,10 +509,6 @@ PoseInputs pose_inputs(const Flight& f, double time) {
   PoseInputs in;
   const PoseConstants& h = f.hot;
   if (h.model != Model::Natural || h.in_place || f.ends.active()) return in;
-  const RouteSample r = sample_at_distance(f.route, h.speed_mps, time);
-  const double horizontal =
-      std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
-  if (!(horizontal > 1e-9)) return in;  // a borrowed heading
   double alpha = 1;
   const int e = event_at(f, time * h.timeline_scale, alpha);
   in.blending = e > 0 && alpha < 1;
@@ -523,10 +519,14 @@ PoseInputs pose_inputs(const Flight& f, double time) {
   if (in.blending && e - 1 != 0 && f.events[e].source_alpha < 1) return in;
   if (in.target == Mode::Keyframe || in.source == Mode::Keyframe) return in;
   in.scalar = false;
-  in.route = r;
-  if (!f.arcs.empty()) in.route.position.y += arc_offset(f.arcs, time);
-  in.horizontal = horizontal;
-  in.bank = bank_at(f, r, time);
+  // sample_at_distance's u and speed (the lanes do its point and tangent).
+  in.distance = h.speed_mps * time;
+  in.route.u = f.route.u_at_distance(in.distance);
+  in.route.speed = h.speed_mps;
+  in.segment = f.route.segment_at(in.route.u, in.segment_t);
+  in.has_arc = !f.arcs.empty();
+  if (in.has_arc) in.arc = arc_offset(f.arcs, time);
+  in.bank = bank_at(f, in.route, time);
   in.phi = phase_angle(h, time);
   in.alpha = alpha;
   const EndsNow ends = ends_now(f, time);
@@ -542,7 +542,8 @@ PoseInputs pose_inputs(const Flight& f, double time) {
   in.limited = !f.limited_spans.empty() && limited_at(f, time);
   in.max_climb = f.climb_spans.empty() ? std::numeric_limits<double>::infinity()
                                        : f.desc.species.max_climb_rad;
-  in.slowness = std::max(std::max(0.0, 1 - r.speed / f.desc.species.cruise_mps), ends.slowness);
+  in.slowness =
+      std::max(std::max(0.0, 1 - in.route.speed / f.desc.species.cruise_mps), ends.slowness);
   return in;
 }
 

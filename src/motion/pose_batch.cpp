@@ -319,7 +319,8 @@ HWY_INLINE void decompose_joint(const Quat& q, V& flap, V& sweep) {
 // One chunk's inputs (pose_inputs and the flight's PoseConstants), a column
 // per value.
 struct InputColumns {
-  Column px, py, pz, dx, dy, dz, horizontal, bank, phi, alpha, amplitude, hold, glide_flap;
+  Column segment[4][3], t, distance, length, derivative_scale, arc, has_arc;
+  Column bank, phi, alpha, amplitude, hold, glide_flap;
   Column max_climb, slowness, target, source, blending, bound;
   Column head[3], tail[3], left_shoulder[3], right_shoulder[3];
   Column left_wrist, right_wrist, arm2, stroke_w, stroke_z;
@@ -333,16 +334,21 @@ double mode_code(Mode m) {
   return m == Mode::Ascent ? 1.0 : m == Mode::Descent ? 2.0 : 0.0;
 }
 
-void fill_lane(InputColumns& c, size_t i, const PoseInputs& in, const PoseConstants& h) {
-  const RouteSample& r = in.route;
-  c.px.v[i] = r.position.x, c.py.v[i] = r.position.y, c.pz.v[i] = r.position.z;
-  c.dx.v[i] = r.direction.x, c.dy.v[i] = r.direction.y, c.dz.v[i] = r.direction.z;
-  c.horizontal.v[i] = in.scalar ? 1.0 : in.horizontal;  // pose()'s lanes: any finite value
+// A straight stand-in segment for pose()'s lanes: any finite values will do.
+const glm::dvec3 kStandIn[4] = {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}};
+
+void fill_lane(InputColumns& c, size_t i, const PoseInputs& in, const Flight& f) {
+  const glm::dvec3* b = in.segment ? in.segment : kStandIn;
+  for (int k = 0; k < 4; ++k) set3(c.segment[k], i, b[k]);
+  c.t.v[i] = in.segment_t, c.distance.v[i] = in.distance, c.length.v[i] = f.route.length();
+  c.derivative_scale.v[i] = 3.0 * f.route.segment_count();
+  c.arc.v[i] = in.arc, c.has_arc.v[i] = in.has_arc ? 1.0 : 0.0;
   c.bank.v[i] = in.bank, c.phi.v[i] = in.phi, c.alpha.v[i] = in.alpha;
   c.amplitude.v[i] = in.amplitude, c.hold.v[i] = in.hold, c.glide_flap.v[i] = in.glide_arm1_flap;
   c.max_climb.v[i] = in.max_climb, c.slowness.v[i] = in.slowness;
   c.target.v[i] = mode_code(in.target), c.source.v[i] = mode_code(in.source);
   c.blending.v[i] = in.blending ? 1.0 : 0.0, c.bound.v[i] = in.bound ? 1.0 : 0.0;
+  const PoseConstants& h = f.hot;
   set3(c.head, i, h.head), set3(c.tail, i, h.tail);
   set3(c.left_shoulder, i, h.left_shoulder), set3(c.right_shoulder, i, h.right_shoulder);
   c.left_wrist.v[i] = h.left_wrist_x, c.right_wrist.v[i] = h.right_wrist_x;
@@ -397,7 +403,8 @@ HWY_INLINE void wing_pose(const InputColumns& c, const V& phi, const V& sin_phi,
 struct Results {
   Column rotation[kPartCount][4], position[kPartCount][3], tip_left[3], tip_right[3];
   Column heading, climb, tail_pitch, tail_spread, wing[4];
-  Column steep;  // 1: the climb is past the species' limit, the lane is pose()'s
+  Column route_position[3];
+  Column off;  // 1: a vertical or degenerate direction or too steep a climb: pose()'s lane
 };
 
 HWY_INLINE void put(const Quat& q, const Vec3& p, Results& r, Part part) {
@@ -457,20 +464,55 @@ HWY_INLINE void head_and_tail(const V& heading, const V& climb, const V& bank, c
   store(spread, r.tail_spread);
 }
 
-// pose() for a chunk of lanes, from heading and climb on.
+// timing.h's sample_at_arc after u: Route::position_and_derivative on the
+// segment (eqs. 4.6, 4.7), the unit tangent, straight on past either end,
+// a bound's arc; `off` where the tangent vanishes (travel_direction's
+// differences) or the travel is vertical (a borrowed heading).
+HWY_INLINE void route_sample(const InputColumns& c, Vec3& position, Vec3& direction, V& horizontal,
+                             M& off) {
+  const V t = load(c.t), m = K(1.0) - t, three = K(3.0), two = K(2.0);
+  const Vec3 b0 = load3(c.segment[0]), b1 = load3(c.segment[1]), b2 = load3(c.segment[2]),
+             b3 = load3(c.segment[3]);
+  auto point = [&](const V& p0, const V& p1, const V& p2, const V& p3) {
+    return m * m * m * p0 + three * t * m * m * p1 + three * t * t * m * p2 + t * t * t * p3;
+  };
+  const V scale = load(c.derivative_scale);
+  auto tangent = [&](const V& p0, const V& p1, const V& p2, const V& p3) {
+    return scale * (m * m * (p1 - p0) + two * t * m * (p2 - p1) + t * t * (p3 - p2));
+  };
+  const Vec3 d{tangent(b0.x, b1.x, b2.x, b3.x), tangent(b0.y, b1.y, b2.y, b3.y),
+               tangent(b0.z, b1.z, b2.z, b3.z)};
+  const V n = hn::Sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+  direction = {d.x / n, d.y / n, d.z / n};
+  const V s = load(c.distance), zero = hn::Zero(D());
+  const V beyond = s - load(c.length);
+  const V past = hn::IfThenElse(s < zero, s, hn::IfThenElse(zero < beyond, beyond, zero));
+  position = {point(b0.x, b1.x, b2.x, b3.x) + direction.x * past,
+              point(b0.y, b1.y, b2.y, b3.y) + direction.y * past,
+              point(b0.z, b1.z, b2.z, b3.z) + direction.z * past};
+  position.y = hn::IfThenElse(flag(c.has_arc), position.y + load(c.arc), position.y);
+  horizontal = hn::Sqrt(direction.x * direction.x + direction.z * direction.z);
+  off = hn::Or(hn::Not(n > K(1e-9)), hn::Not(horizontal > K(1e-9)));
+}
+
+// pose() for a chunk of lanes, from the route sample on.
 void pose_columns(const InputColumns& c, Results& r) {
-  const Vec3 direction = load3(c.dx, c.dy, c.dz);
-  const V horizontal = load(c.horizontal), bank = load(c.bank);
+  Vec3 position, direction;
+  V horizontal;
+  M off;
+  route_sample(c, position, direction, horizontal, off);
+  put3(position, r.route_position);
+  const V bank = load(c.bank);
   const V heading = atan2(direction.x, direction.z);
   const V climb = atan2(direction.y, horizontal);
-  store(hn::IfThenElseZero(climb > load(c.max_climb), K(1.0)), r.steep);
+  store(hn::IfThenElseZero(hn::Or(off, climb > load(c.max_climb)), K(1.0)), r.off);
   V sin_phi, cos_phi;
   sincos(load(c.phi), sin_phi, cos_phi);
   Arms joints;
   Angles shown;
   wing_pose(c, load(c.phi), sin_phi, joints, shown);
   const Quat body = body_rotation(direction, horizontal, bank);
-  forward_kinematics(c, body, load3(c.px, c.py, c.pz), joints, r);
+  forward_kinematics(c, body, position, joints, r);
   head_and_tail(heading, climb, bank, load(c.slowness), body, r);
   store(heading, r.heading), store(climb, r.climb);
   store(shown.arm1_flap, r.wing[0]), store(shown.arm2_flap, r.wing[1]);
@@ -480,23 +522,24 @@ void pose_columns(const InputColumns& c, Results& r) {
 // Lane i of the results as pose() returns it.
 void write_lane(const Results& r, size_t i, const PoseInputs& in, double time, Pose& out) {
   BirdState& s = out.state;
-  s = BirdState{.time = time,
-                .u = in.route.u,
-                .position = in.route.position,
-                .speed = in.route.speed,
-                .heading = r.heading.v[i],
-                .climb = r.climb.v[i],
-                .bank = in.bank,
-                .mode = in.target,
-                .from_mode = in.blending ? std::optional<Mode>(in.source) : std::nullopt,
-                .alpha = in.blending ? in.alpha : 0.0,
-                .phase = in.phi,
-                .left_wing = {r.wing[0].v[i], r.wing[1].v[i], r.wing[2].v[i], r.wing[3].v[i]},
-                .amplitude = in.amplitude,
-                .style = in.style,
-                .tail_pitch = r.tail_pitch.v[i],
-                .tail_spread = r.tail_spread.v[i],
-                .limited = in.limited};
+  s = BirdState{
+      .time = time,
+      .u = in.route.u,
+      .position = {r.route_position[0].v[i], r.route_position[1].v[i], r.route_position[2].v[i]},
+      .speed = in.route.speed,
+      .heading = r.heading.v[i],
+      .climb = r.climb.v[i],
+      .bank = in.bank,
+      .mode = in.target,
+      .from_mode = in.blending ? std::optional<Mode>(in.source) : std::nullopt,
+      .alpha = in.blending ? in.alpha : 0.0,
+      .phase = in.phi,
+      .left_wing = {r.wing[0].v[i], r.wing[1].v[i], r.wing[2].v[i], r.wing[3].v[i]},
+      .amplitude = in.amplitude,
+      .style = in.style,
+      .tail_pitch = r.tail_pitch.v[i],
+      .tail_spread = r.tail_spread.v[i],
+      .limited = in.limited};
   for (int p = 0; p < kPartCount; ++p) {
     const Column* q = r.rotation[p];
     const Column* t = r.position[p];
@@ -525,12 +568,12 @@ void pose_lanes(const Flight* const* flights, const double* times, Pose* out, si
       else
         in[i] = in[count - 1];
       any = any || !in[i].scalar;
-      fill_lane(c, i, in[i], flights[k]->hot);
+      fill_lane(c, i, in[i], *flights[k]);
     }
     if (any) pose_columns(c, r);
     for (size_t i = 0; i < count; ++i) {
       const size_t k = start + i;
-      if (in[i].scalar || r.steep.v[i] != 0) {
+      if (in[i].scalar || r.off.v[i] != 0) {
         out[k] = pose(*flights[k], times[k]);
       } else {
         write_lane(r, i, in[i], times[k], out[k]);

@@ -19,10 +19,17 @@ namespace wingbeat::motion {
 
 // One lane's inputs before the trigonometry, each taken by the helper that
 // pose() itself calls (flight.cpp), so that a change there reaches both.
+// A lane whose route direction turns out vertical or degenerate, or whose
+// climb is past the species' limit, is still pose()'s.
 struct PoseInputs {
-  bool scalar = true;     // a rare path: the lane is posed by pose() instead
-  RouteSample route;      // position with a bound's arc added
-  double horizontal = 0;  // |direction.xz|
+  bool scalar = true;  // a rare path: the lane is posed by pose() instead
+  // The route sample's u and speed; its position and direction are the SIMD
+  // lanes', from the segment's control points at its local t, the distance
+  // flown and a bound's arc offset.
+  RouteSample route;
+  const glm::dvec3* segment = nullptr;
+  double segment_t = 0, distance = 0, arc = 0;
+  bool has_arc = false;
   double bank = 0;
   double phi = 0;                                   // the wing phase in [0, 2π)
   Mode target = Mode::Level, source = Mode::Level;  // source: the blend's from-mode

@@ -57,6 +57,13 @@ class Route {
                  (m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]));
   }
 
+  // The control points of the segment holding u, and its local t.
+  const glm::dvec3* segment_at(double u, double& t) const {
+    int s;
+    locate(u, s, t);
+    return &points_[3 * s];
+  }
+
   // Arc length, from a table built once (natural timing).
   double length() const { return length_; }
   double distance_at(double u) const;
@@ -84,12 +91,6 @@ class Route {
     const double x = std::clamp(u, 0.0, 1.0) * n;
     segment = std::min(static_cast<int>(x), n - 1);
     t = x - segment;
-  }
-  // The control points of the segment holding u, and its local t.
-  const glm::dvec3* segment_at(double u, double& t) const {
-    int s;
-    locate(u, s, t);
-    return &points_[3 * s];
   }
   // u_at_distance by search and one Newton step on the arc table; what the
   // inverse table below is built from and falls back on.
