@@ -15,6 +15,7 @@
 
 #include "geometry/bird_mesh.h"
 #include "motion/species.h"
+#include "motion/takeoff_landing.h"
 #include "motion/wingbeat.h"
 
 namespace {
@@ -392,8 +393,9 @@ TEST_P(EveryBird, WristCapsShareTheHingeDiscs) {
 
 TEST_P(EveryBird, WristLeavesNoGapWhenTheHandSweeps) {
   // The motion core sweeps the hand 5° back to 2° forward (spec §3, eq. 4.5),
-  // flap 0. Seen from above, no line of sight passes between arm1's end and
-  // the swept arm2's root anywhere along the chord.
+  // flap 0, and holds it swept forward in a landing's flare
+  // (kFlareArm2Sweep). Seen from above, no line of sight passes between
+  // arm1's end and the swept arm2's root anywhere along the chord.
   const Species& s = species();
   const Mesh& arm1 = model().parts[index(Part::LeftArm1)];
   const Mesh& arm2 = model().parts[index(Part::LeftArm2)];
@@ -407,7 +409,8 @@ TEST_P(EveryBird, WristLeavesNoGapWhenTheHandSweeps) {
     }
   const double chord = le - te;
   int gaps = 0;
-  for (double sweep : {-5.0, -2.5, 2.0}) {
+  const double flare = wingbeat::motion::kFlareArm2Sweep / kDeg;
+  for (double sweep : {-5.0, -2.5, 2.0, flare}) {
     const glm::dquat back = glm::inverse(wingbeat::motion::joint_rotation(0, sweep * kDeg, true));
     for (int k = 0; k <= 40; ++k) {
       // Not the very edges: the outline itself curves back beyond the wrist.
@@ -419,7 +422,7 @@ TEST_P(EveryBird, WristLeavesNoGapWhenTheHandSweeps) {
       }
     }
   }
-  EXPECT_EQ(gaps, 0);
+  EXPECT_EQ(gaps, 0) << "the flare's hand swept " << flare << "°";
 }
 
 TEST_P(EveryBird, ColoursAreLinearAlbedo) {

@@ -44,6 +44,12 @@ bool folded(const RecordTable& rec, std::size_t i) {
          std::abs(rec.num(i, "arm2_sweep_deg") - 5) <= 1;
 }
 
+// The phase's advance (degrees) from row i − 1 to row i.
+double phase_step(const RecordTable& rec, std::size_t i) {
+  const double d = rec.num(i, "phase_deg") - rec.num(i - 1, "phase_deg");
+  return d < 0 ? d + 360 : d;
+}
+
 // Wing beats begun between rows a and b: the phase wrapping past 360°.
 int beats_between(const RecordTable& rec, std::size_t a, std::size_t b) {
   int beats = 0;
@@ -138,8 +144,9 @@ TEST(Soar, AnAlbatrossFlapsUnderATenthOfTheTimeAndBanksOnArcs) {
 // At 60 fps (and at 240, where a fast beat's own steps are smaller and a
 // jump would show) no joint turns between two frames by more than it does in
 // steady flapping (the same bird with flight_style = "flap", its stroke
-// scaled by the largest amplitude the record shows): no jump where a sparrow
-// folds or unfolds, or where an albatross starts and stops beating.
+// scaled by the largest amplitude and its beat by the largest frequency the
+// record shows against it, both following the climb): no jump where a
+// sparrow folds or unfolds, or where an albatross starts and stops beating.
 TEST(Styles, NoJointJumpsAtTheSwitches) {
   const fs::path dir = test_case_dir("motion_styles");
   const std::string climb = "[[0, 20, 0], [60, 20, 0], [80, 24, 0], [140, 24, 0]]";
@@ -154,12 +161,14 @@ TEST(Styles, NoJointJumpsAtTheSwitches) {
           scene_of(dir, name + "_switch", c.species, fps, "waypoints", c.route, {""}), dir);
       const RecordTable flapped = motion_record(
           scene_of(dir, name + "_steady", c.species, fps, "waypoints", c.route, {"flap"}), dir);
-      double scale = 1;
+      double harder = 1, faster = 1;
       int switches = 0;
       for (std::size_t i = 1; i < styled.rows.size(); ++i) {
-        scale = std::max(scale, styled.num(i, "amplitude") / flapped.num(i, "amplitude"));
+        harder = std::max(harder, styled.num(i, "amplitude") / flapped.num(i, "amplitude"));
+        faster = std::max(faster, phase_step(styled, i) / phase_step(flapped, i));
         switches += styled.text(i, "style") != styled.text(i - 1, "style");
       }
+      const double scale = harder * faster;
       EXPECT_GE(switches, 2) << name;
       for (int joint : {1, 2}) {
         const double s = largest_joint_step(styled, joint);
@@ -218,14 +227,13 @@ double style_share(const RecordTable& rec, const std::string& style) {
 }
 
 // Beats a second, from the phase column's advance.
-double beat_rate(const RecordTable& rec) {
+double beat_rate(const RecordTable& rec, std::size_t from, std::size_t to) {
   double turns = 0;
-  for (std::size_t i = 1; i < rec.rows.size(); ++i) {
-    double step = rec.num(i, "phase_deg") - rec.num(i - 1, "phase_deg");
-    if (step < 0) step += 360;
-    turns += step / 360;
-  }
-  return turns / (rec.num(rec.rows.size() - 1, "time_s") - rec.num(0, "time_s"));
+  for (std::size_t i = from + 1; i <= to; ++i) turns += phase_step(rec, i) / 360;
+  return turns / (rec.num(to, "time_s") - rec.num(from, "time_s"));
+}
+double beat_rate(const RecordTable& rec) {
+  return beat_rate(rec, 0, rec.rows.size() - 1);
 }
 
 }  // namespace
@@ -256,8 +264,9 @@ TEST(Styles, AutoFollowsTheSpeciesAndItsSpeed) {
 
 // Beats follow the power required (docs/motion-beyond.md, "Power"): a pigeon
 // (auto = flap) beats faster and deeper at 0.6 × cruise than at cruise, and
-// deeper in a 10° climb than level; with flight_style = "flap" it keeps the
-// cruise beat everywhere.
+// faster and deeper in a 10° climb than level (P/P_c = 2.74 there: beats
+// × 2.74^(1/9) = 1.118, amplitude × 2.74^(2/9), the square of it); with
+// flight_style = "flap" it keeps the cruise beat everywhere.
 TEST(Power, BeatsAreFasterAndDeeperWhenSlowAndDeeperInAClimb) {
   const fs::path dir = test_case_dir("motion_styles");
   const std::string climb = "[[0, 20, 0], [20, 23.5, 0], [40, 27, 0], [60, 30.6, 0]]";
@@ -272,11 +281,18 @@ TEST(Power, BeatsAreFasterAndDeeperWhenSlowAndDeeperInAClimb) {
                     climbing = record("pigeon_climb", climb, 12, ""),
                     fixed = record("pigeon_fixed", climb, 7.2, "flap");
   const std::size_t mid = 120;  // 2 s in: past the smoothing of the start
+  // The climb's beats over its middle 3 s (the route's 5 s, 60 fps): clear
+  // of the smoothing at its ends.
+  const double climb_rate = beat_rate(climbing, 60, 240), level_rate = beat_rate(cruise, 60, 240);
+  const double amp_ratio = climbing.num(mid, "amplitude") / cruise.num(mid, "amplitude");
   std::printf(
-      "pigeon beats/s cruise %.3f slow %.3f; amplitude cruise %.4f slow %.4f climb %.4f "
-      "fixed %.4f\n",
-      beat_rate(cruise), beat_rate(slow), cruise.num(mid, "amplitude"), slow.num(mid, "amplitude"),
-      climbing.num(mid, "amplitude"), fixed.num(mid, "amplitude"));
+      "pigeon beats/s cruise %.3f slow %.3f, 10 deg climb %.3f (x %.4f) level %.3f; amplitude "
+      "cruise %.4f slow %.4f climb %.4f (x %.4f) fixed %.4f\n",
+      beat_rate(cruise), beat_rate(slow), climb_rate, climb_rate / level_rate, level_rate,
+      cruise.num(mid, "amplitude"), slow.num(mid, "amplitude"), climbing.num(mid, "amplitude"),
+      amp_ratio, fixed.num(mid, "amplitude"));
+  EXPECT_NEAR(climb_rate / level_rate, 1.118, 0.005);
+  EXPECT_NEAR(std::pow(climb_rate / level_rate, 2), amp_ratio, 0.005);
   EXPECT_NEAR(beat_rate(cruise), 7.0, 0.01);
   EXPECT_GT(beat_rate(slow), beat_rate(cruise) * 1.02);
   EXPECT_GT(slow.num(mid, "amplitude"), cruise.num(mid, "amplitude") * 1.05);
@@ -284,6 +300,60 @@ TEST(Power, BeatsAreFasterAndDeeperWhenSlowAndDeeperInAClimb) {
   EXPECT_NEAR(beat_rate(fixed), 7.0, 0.01);
   for (std::size_t i = 0; i < fixed.rows.size(); ++i)
     ASSERT_EQ(fixed.num(i, "amplitude"), 1.25) << "row " << i;
+}
+
+// The phase integrates the varying frequency (docs/motion-beyond.md,
+// "Power"): on a route that climbs at 10° between two level stretches the
+// beat quickens by about 1.118 in the climb and slows again, each frame's
+// phase advance within 2 % of the last one's (no jump), and every switch of
+// a bout (glide, bound) still comes at the top of the stroke: in the first
+// row of a new style the phase has advanced no more than that frame's step
+// past 0, after the climb too. The gull takes off first (its clock runs
+// faster at rest); the last gull takes off on a level route, where the
+// phase keeps its closed form.
+TEST(Power, TheBeatQuickensInAClimbWithoutAJumpAndBoutsSwitchAtTheTop) {
+  const fs::path dir = test_case_dir("motion_styles");
+  const std::string climb =
+      "[[0, 20, 0], [10, 20, 0], [20, 20, 0], [30, 20, 0], [40, 21.77, 0], [50, 23.53, 0],"
+      " [60, 25.3, 0], [80, 25.3, 0], [100, 25.3, 0], [120, 25.3, 0]]";
+  const std::string level = "[[0, 20, 0], [40, 20, 0], [80, 20, 0], [120, 20, 0]]";
+  struct Case {
+    const char* species;
+    std::string route, extra;
+    int fps;
+  };
+  for (const Case& c :
+       {Case{"sparrow", climb, "", 240}, Case{"gull", climb, "takeoff = true\n", 60},
+        Case{"gull", level, "takeoff = true\n", 60}}) {
+    const std::string name = std::string(c.species) + "_quickens_" + std::to_string(c.fps) +
+                             (c.route == level ? "_level" : "");
+    const RecordTable rec =
+        motion_record(scene_of(dir, name, c.species, c.fps, "route", c.route, {""}, c.extra), dir);
+    ASSERT_GT(rec.rows.size(), 500u) << name;
+    double climb_turns = 0, climb_s = 0, level_turns = 0, level_s = 0, worst_jump = 0;
+    int switches = 0, off_top = 0;
+    for (std::size_t i = 2; i < rec.rows.size(); ++i) {
+      const double x = rec.num(i, "x"), step = phase_step(rec, i), dt = 1.0 / c.fps;
+      if (x > 35 && x < 55) climb_turns += step / 360, climb_s += dt;
+      if (x > 80 && x < 115) level_turns += step / 360, level_s += dt;
+      if (rec.text(i, "style") != "takeoff")
+        worst_jump = std::max(worst_jump, std::abs(step / phase_step(rec, i - 1) - 1));
+      const std::string now = rec.text(i, "style"), before = rec.text(i - 1, "style");
+      if (now == before || before == "takeoff") continue;
+      ++switches;
+      off_top += rec.num(i, "phase_deg") > step + 1e-6;  // the top at row i − 1 or after
+    }
+    const double quicker = (climb_turns / climb_s) / (level_turns / level_s);
+    std::printf(
+        "%s at %d fps: beats/s climb %.3f level %.3f (x %.4f); largest change of the phase "
+        "step %.2f %%; %d switches, %d off the top of the stroke\n",
+        name.c_str(), c.fps, climb_turns / climb_s, level_turns / level_s, quicker,
+        100 * worst_jump, switches, off_top);
+    EXPECT_NEAR(quicker, c.route == level ? 1.0 : 1.118, 0.01) << name;
+    EXPECT_LT(worst_jump, 0.02) << name;
+    EXPECT_GE(switches, 4) << name;
+    EXPECT_EQ(off_top, 0) << name;
+  }
 }
 
 // A gull (max climb 40°) on a route that climbs at 50° for a stretch: the
@@ -312,4 +382,30 @@ TEST(Limits, AClimbTooSteepIsFlownClampedWarnedOnceAndMarked) {
               to, marked, rec.rows.size(), steepest);
   EXPECT_GT(marked, 20);
   EXPECT_NEAR(steepest, 40.0, 1e-6);
+}
+
+// The same limit on a [flock] (offset copies of the steep route): one line
+// for the flock, as its bank warning is, with how many birds climb too
+// steeply and the steepest; none per bird.
+TEST(Limits, AFlockClimbingTooSteeplyIsWarnedInOneLine) {
+  const fs::path dir = test_case_dir("motion_styles");
+  const fs::path scene = dir / "steep_flock.toml";
+  write_text(scene,
+             "[clip]\nfps = 30\n[flock]\ncount = 3\nspecies = \"gull\"\nbehaviour = \"offset\"\n"
+             "spread = [2, 0, 2]\nseed = 2\nroute = [[0, 10, 0], [10, 10, 0], [20, 10, 0], "
+             "[30, 10, 0], [34, 14.77, 0], [38, 19.53, 0], [42, 24.3, 0], [52, 24.3, 0], "
+             "[62, 24.3, 0], [72, 24.3, 0]]\n");
+  const CommandRun r = run_wingbeat("motion " + scene.string() + " --frames 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string needle =
+      "steep_flock.toml:3:1: warning: flock \"flock0\" to \"flock2\": 3 of the flock's 3 birds "
+      "climb more steeply than their species can; the steepest, \"flock";
+  const std::size_t at = r.output.find(needle);
+  std::printf("%s\n", r.output.c_str());
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(needle, at + 1), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("50° at ", at), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("in route segment 2 of 3 (its limit 40°", at), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("climbs at"), std::string::npos) << "a line per bird: " << r.output;
 }

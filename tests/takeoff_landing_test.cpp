@@ -12,6 +12,7 @@
 #include "geometry/bird_mesh.h"
 #include "motion/flight.h"
 #include "motion/world_attitude.h"
+#include "motion_checks.h"
 #include "record_table.h"
 #include "scene/scene.h"
 
@@ -302,4 +303,63 @@ TEST(TakeoffLanding, AGullGlidesOnlyInCruise) {
               longest);
   EXPECT_GT(glides, 0);
   EXPECT_LT(longest, 6);
+}
+
+// `takeoff` and `landing` on a [flock]: every bird starts at rest on its own
+// route's first point and comes to rest on its own last point before the
+// derived clip ends, whether its route is an offset copy (then start and
+// end share the bird's offset from the template) or simulated with the
+// flock (then every bird lands at the same time, its route as long as it
+// flies in the simulated seconds).
+TEST(TakeoffLanding, EachFlockBirdTakesOffAndLandsAtItsOwnRoutesEnds) {
+  const fs::path dir = test_case_dir("takeoff_landing");
+  for (const std::string behaviour : {"offset", "flock"}) {
+    const fs::path scene = dir / ("flock_" + behaviour + ".toml");
+    write_text(scene, "[clip]\nfps = 30\n[flock]\ncount = 4\nspecies = \"pigeon\"\nbehaviour = \"" +
+                          behaviour +
+                          "\"\nspread = [4, 1, 4]\nseed = 5\ntakeoff = true\nlanding = true\n"
+                          "route = [[0, 0, 0], [20, 4, 0], [40, 4, 0], [60, 1.5, 0]]\n");
+    const RecordTable rec = motion_record(scene, dir);
+    std::vector<glm::dvec3> starts;
+    double slowest_start = 0, slowest_end = 0, rest_moved = 0, offset_error = 0, landed_last = 0;
+    for (int b = 0; b < 4; ++b) {
+      const auto rows = rows_of(rec, "flock" + std::to_string(b));
+      ASSERT_GT(rows.size(), 100u) << behaviour;
+      const auto at = [&](std::size_t i) {
+        return glm::dvec3(rec.num(i, "x"), rec.num(i, "y"), rec.num(i, "z"));
+      };
+      const std::size_t first = rows.front(), last = rows.back();
+      EXPECT_EQ(rec.text(first, "style"), "takeoff") << behaviour << b;
+      EXPECT_EQ(rec.text(last, "style"), "landing") << behaviour << b;
+      slowest_start = std::max(slowest_start, rec.num(first, "speed"));
+      slowest_end = std::max(slowest_end, rec.num(last, "speed"));
+      // At rest on the perch for the last 0.1 s.
+      for (std::size_t k = rows.size() - 3; k < rows.size(); ++k)
+        rest_moved = std::max(rest_moved, glm::length(at(rows[k]) - at(last)));
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        if (rec.num(rows[k], "speed") > 0)
+          landed_last = std::max(landed_last, rec.num(rows[k], "time_s"));
+      if (behaviour == "offset")  // the same offset from the template's start and end
+        offset_error = std::max(offset_error, glm::length((at(first) - glm::dvec3(0, 0, 0)) -
+                                                          (at(last) - glm::dvec3(60, 1.5, 0))));
+      starts.push_back(at(first));
+    }
+    double closest = 1e30;
+    for (std::size_t a = 0; a < starts.size(); ++a)
+      for (std::size_t b = a + 1; b < starts.size(); ++b)
+        closest = std::min(closest, glm::length(starts[a] - starts[b]));
+    const double end = rec.num(rec.rows.size() - 1, "time_s");
+    std::printf(
+        "%s flock: speed at most %.3f m/s at the first frame, %.3f at the last; at rest from "
+        "%.2f s (clip ends %.2f s), moved %.2g m there; starts at least %.2f m apart; offset "
+        "error %.2g m\n",
+        behaviour.c_str(), slowest_start, slowest_end, landed_last, end, rest_moved, closest,
+        offset_error);
+    EXPECT_LT(slowest_start, 1.0) << behaviour;
+    EXPECT_LT(slowest_end, 0.5) << behaviour;
+    EXPECT_LT(rest_moved, 1e-9) << behaviour;
+    EXPECT_LE(landed_last, end - 0.1) << behaviour;
+    EXPECT_GT(closest, 0.5) << behaviour;
+    EXPECT_LT(offset_error, 1e-6) << behaviour;
+  }
 }

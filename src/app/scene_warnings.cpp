@@ -120,20 +120,36 @@ const motion::Flight& flight_of(const scene::SceneDesc& sc, std::span<const moti
   return own.emplace(motion::plan(sc.birds[b], sc.clip));
 }
 
-std::vector<std::string> flock_lines(const scene::SceneDesc& sc,
-                                     std::span<const motion::Flight> planned, std::size_t first,
-                                     std::size_t end, bool has_ground) {
-  int overruns = 0, banks = 0, grounds = 0;
-  std::size_t worst_overrun = first, worst_bank = first, worst_ground = first;
-  motion::RouteOverrun o_max;
-  motion::BankShortfall b_max;
-  motion::BelowGround g_max;
-  int b_segments = 1, g_segments = 1;
-  // Each bird checked on its own (in parallel: a flock has up to 100 000),
-  // then counted in bird order.
+// How many of a flock's birds show one kind of finding, and the worst: the
+// bird, its finding and its route's segment count.
+template <class T>
+struct Worst {
+  int count = 0;
+  std::size_t bird = 0;
+  T value{};
+  int segments = 1;
+  // Counts `found` (if any) and keeps it when its `measure` is the largest.
+  void take(const std::optional<T>& found, double (*measure)(const T&), std::size_t b, int segs) {
+    if (!found) return;
+    if (count++ == 0 || measure(*found) > measure(value)) value = *found, bird = b, segments = segs;
+  }
+};
+
+struct FlockFindings {
+  Worst<motion::RouteOverrun> overrun;
+  Worst<motion::BankShortfall> bank;
+  Worst<motion::ClimbExcess> climb;
+  Worst<motion::BelowGround> ground;
+};
+
+// Each bird of [first, end) checked on its own (in parallel: a flock has up
+// to 100 000), then counted in bird order.
+FlockFindings check_flock(const scene::SceneDesc& sc, std::span<const motion::Flight> planned,
+                          std::size_t first, std::size_t end, bool has_ground) {
   struct Checks {
     std::optional<motion::RouteOverrun> overrun;
     std::optional<motion::BankShortfall> bank;
+    std::optional<motion::ClimbExcess> climb;
     std::optional<motion::BelowGround> ground;
     int segments = 1;
   };
@@ -145,45 +161,66 @@ std::vector<std::string> flock_lines(const scene::SceneDesc& sc,
       Checks& c = checks[b - first];
       c.overrun = motion::route_overrun(f);
       c.bank = motion::bank_shortfall(f);
+      c.climb = motion::climb_excess(f);
       if (has_ground) c.ground = motion::below_ground(f, sc.ground.height);
       c.segments = f.route.segment_count();
     }
   });
+  FlockFindings w;
   for (std::size_t b = first; b < end; ++b) {
     const Checks& c = checks[b - first];
-    if (const auto& o = c.overrun; o && ++overruns && o->metres_past > o_max.metres_past)
-      o_max = *o, worst_overrun = b;
-    if (const auto& s = c.bank; s && ++banks && s->needed_rad > b_max.needed_rad)
-      b_max = *s, worst_bank = b, b_segments = c.segments;
-    if (const auto& g = c.ground; g && ++grounds && g->depth_m > g_max.depth_m)
-      g_max = *g, worst_ground = b, g_segments = c.segments;
+    w.overrun.take(
+        c.overrun, [](const motion::RouteOverrun& o) { return o.metres_past; }, b, 1);
+    w.bank.take(
+        c.bank, [](const motion::BankShortfall& s) { return s.needed_rad; }, b, c.segments);
+    w.climb.take(
+        c.climb, [](const motion::ClimbExcess& x) { return x.climb_rad; }, b, c.segments);
+    w.ground.take(
+        c.ground, [](const motion::BelowGround& g) { return g.depth_m; }, b, c.segments);
   }
+  return w;
+}
+
+std::string in_segment(int segment, int segments) {
+  return " in route segment " + std::to_string(segment + 1) + " of " + std::to_string(segments);
+}
+
+std::vector<std::string> flock_lines(const scene::SceneDesc& sc,
+                                     std::span<const motion::Flight> planned, std::size_t first,
+                                     std::size_t end, bool has_ground) {
+  const FlockFindings w = check_flock(sc, planned, first, end, has_ground);
   const std::string of = " of the flock's " + std::to_string(end - first) + " birds ";
-  const auto head = [&](std::size_t b) {
-    std::string w = where(sc, b);
-    return w.substr(0, w.find("bird \"")) + "flock \"" + sc.bird_names[first] + "\" to \"" +
-           sc.bird_names[end - 1] + "\": ";
+  // "<file>: warning: flock "a" to "b": <count> of the flock's <n> birds
+  // <what> "<the worst bird>", <rest>".
+  const auto line = [&](int count, std::size_t worst, const std::string& what,
+                        const std::string& rest) {
+    const std::string at = where(sc, first);
+    return at.substr(0, at.find("bird \"")) + "flock \"" + sc.bird_names[first] + "\" to \"" +
+           sc.bird_names[end - 1] + "\": " + std::to_string(count) + of + what + "\"" +
+           sc.bird_names[worst] + "\", " + rest;
   };
   std::vector<std::string> lines;
-  if (overruns > 0)
-    lines.push_back(head(first) + std::to_string(overruns) + of +
-                    "reach the end of their routes before the clip's last frame at " +
-                    seconds(sc.clip.duration()) + "; the farthest, \"" +
-                    sc.bird_names[worst_overrun] + "\", flies on " + fixed(o_max.metres_past, 1) +
-                    " m from " + seconds(o_max.time_s));
-  if (banks > 0)
-    lines.push_back(head(first) + std::to_string(banks) + of +
-                    "need more bank than their species has; the most, \"" +
-                    sc.bird_names[worst_bank] + "\", " + fixed(b_max.needed_rad * kDeg, 0) +
-                    "° at " + seconds(b_max.peak_s) + " in route segment " +
-                    std::to_string(b_max.segment + 1) + " of " + std::to_string(b_segments) +
-                    " (its limit " + fixed(b_max.limit_rad * kDeg, 0) + "°)");
-  if (grounds > 0)
-    lines.push_back(head(first) + std::to_string(grounds) + of +
-                    "fly under the ground; the deepest, \"" + sc.bird_names[worst_ground] + "\", " +
-                    fixed(g_max.depth_m, 2) + " m at " + seconds(g_max.deepest_s) +
-                    " in route segment " + std::to_string(g_max.segment + 1) + " of " +
-                    std::to_string(g_segments));
+  if (const auto& o = w.overrun; o.count > 0)
+    lines.push_back(
+        line(o.count, o.bird,
+             "reach the end of their routes before the clip's last frame at " +
+                 seconds(sc.clip.duration()) + "; the farthest, ",
+             "flies on " + fixed(o.value.metres_past, 1) + " m from " + seconds(o.value.time_s)));
+  if (const auto& b = w.bank; b.count > 0)
+    lines.push_back(line(b.count, b.bird, "need more bank than their species has; the most, ",
+                         fixed(b.value.needed_rad * kDeg, 0) + "° at " + seconds(b.value.peak_s) +
+                             in_segment(b.value.segment, b.segments) + " (its limit " +
+                             fixed(b.value.limit_rad * kDeg, 0) + "°)"));
+  if (const auto& c = w.climb; c.count > 0)
+    lines.push_back(
+        line(c.count, c.bird, "climb more steeply than their species can; the steepest, ",
+             fixed(c.value.climb_rad * kDeg, 0) + "° at " + seconds(c.value.peak_s) +
+                 in_segment(c.value.segment, c.segments) + " (its limit " +
+                 fixed(c.value.limit_rad * kDeg, 0) + "°; its body climbs only that steeply)"));
+  if (const auto& g = w.ground; g.count > 0)
+    lines.push_back(line(g.count, g.bird, "fly under the ground; the deepest, ",
+                         fixed(g.value.depth_m, 2) + " m at " + seconds(g.value.deepest_s) +
+                             in_segment(g.value.segment, g.segments)));
   return lines;
 }
 

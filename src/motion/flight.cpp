@@ -8,6 +8,7 @@
 #include "motion/fast_math.h"
 #include "motion/head_tail.h"
 #include "motion/mode_choice.h"
+#include "motion/phase.h"
 #include "motion/power.h"
 #include "motion/timing.h"
 
@@ -59,14 +60,6 @@ ArmJoints blended_joints(const Flight& f, int e, double alpha, const Phase& ph,
           ? prev
           : blended_joints(f, e - 1, src_alpha, ph, prev, amplitude, depth + 1);
   return {nlerp(source.arm1, target.arm1, alpha), nlerp(source.arm2, target.arm2, alpha)};
-}
-
-// floor(x) without the call into libm: exact for every double (those of
-// magnitude 2⁵² and more are integers already).
-inline double floor_of(double x) {
-  if (!(std::abs(x) < 4503599627370496.0)) return x;
-  const double t = static_cast<double>(static_cast<long long>(x));
-  return t > x ? t - 1 : t;
 }
 
 // q · (a, 0, 0), as glm's q * v computes it, without the zero products.
@@ -227,7 +220,7 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     plan_climb_limit(f, directions);
     // Beats that follow the power required (power.h): deeper in a climb,
     // faster and deeper at low speed; before the bouts, which count beats.
-    if (follows_power(f)) h.phase_rate *= plan_power(f, directions);
+    if (follows_power(f)) plan_power(f, directions);
   }
   plan_holds(f, effective_flight_style(desc));
   // No hold in a take-off or landing: the bird beats there; a bounding bird's
@@ -270,17 +263,10 @@ namespace {
   return 0;
 }
 
-// Phase φ = 2π f τ + offset (spec §3), phase_rate = 2π f, with its sine and
-// cosine.
-[[gnu::always_inline]] inline Phase phase_at(const PoseConstants& h, double time) {
-  const double running = h.phase_rate * time + h.phase_base;
-  // Reduced by a multiple of 2π rather than fmod (a slow exact remainder);
-  // the difference is a rounding of 2π·n, 1e-14 rad after a thousand beats.
-  double phase = running - kTwoPi * floor_of(running / kTwoPi);
-  if (phase >= kTwoPi) phase -= kTwoPi;
-  if (phase < 0) phase += kTwoPi;
-  Phase ph{phase, 0, 1};
-  fast::sincos(phase, ph.sin_phi, ph.cos_phi);
+// The phase (phase.h) with its sine and cosine.
+[[gnu::always_inline]] inline Phase phase_at(const Flight& f, double time) {
+  Phase ph{wing_phase(f, time), 0, 1};
+  fast::sincos(ph.phi, ph.sin_phi, ph.cos_phi);
   return ph;
 }
 
@@ -390,12 +376,9 @@ inline EndsNow ends_now(const Flight& f, double time) {
   return n;
 }
 
-// The flare (docs/motion-beyond.md): wings spread forward and high, the hand
-// in line, as a landing bird brakes; its inner-wing flap before the stroke
+// The flare (takeoff_landing.h): wings spread forward and high, the hand in
+// line, as a landing bird brakes; its inner-wing flap before the stroke
 // offset, so that the wing stands kFlareElevation above the body's plane.
-inline constexpr double kFlareElevation = 0.8726646259971648;   // 50°
-inline constexpr double kFlareArm1Sweep = 0.5235987755982988;   // 30° forward
-inline constexpr double kFlareArm2Sweep = 0.17453292519943295;  // 10° forward
 inline WingAngles flare_pose(const Flight& f) {
   return {kFlareElevation - f.desc.species.stroke_offset_rad, 0, kFlareArm1Sweep, kFlareArm2Sweep};
 }
@@ -413,82 +396,114 @@ inline void pose_head_and_tail(const Flight& f, const BodyMotion& m, const glm::
   s.tail_spread = ht.tail_spread;
 }
 
+// Where the bird is and how it flies there (spec §4–§6): the route's sample,
+// heading, climb (clamped to the species' steepest) and bank.
+struct Course {
+  RouteSample r;
+  double horizontal, heading, climb, bank;
+  bool steep;
+};
+[[gnu::always_inline]] inline Course course_at(const Flight& f, double time) {
+  const PoseConstants& h = f.hot;
+  Course c;
+  // sample_route, its arc-length case on the constants above.
+  c.r = h.model != Model::Paper && !h.in_place && !f.ends.active()
+            ? sample_at_distance(f.route, h.speed_mps, time)
+            : sample_route(f, time);
+  const glm::dvec3& d = c.r.direction;
+  // A unit vector's components cannot overflow: no need for hypot's care.
+  c.horizontal = std::sqrt(d.x * d.x + d.z * d.z);
+  c.heading = heading_at(f.route, c.r.u, d, c.horizontal);
+  c.climb = climb_of(d, c.horizontal);
+  // A climb steeper than the species' (docs/motion-beyond.md, "Limits"): the
+  // body takes its steepest and flies the route on.
+  c.steep = !f.climb_spans.empty() && c.climb > f.desc.species.max_climb_rad;
+  if (c.steep) c.climb = f.desc.species.max_climb_rad;
+  c.bank = bank_at(f, c.r, time);
+  return c;
+}
+
+// The wing at one instant: the phase, the mode event in force and its blend
+// weight α (spec §7), the flap amplitude, the joints with any hold or flare
+// blended over them, and the style the record shows.
+struct WingNow {
+  Phase ph;
+  int e;
+  double alpha, amplitude;
+  Wing wing;
+  Style style;
+};
+[[gnu::always_inline]] inline WingNow wing_now(const Flight& f, double time, const EndsNow& ends) {
+  const PoseConstants& h = f.hot;
+  const Phase ph = phase_at(f, time);
+  // The timeline runs in frames for paper, seconds otherwise.
+  double alpha = 1;
+  const int e = event_at(f, time * h.timeline_scale, alpha);
+  // The flap amplitude: the species' Strouhal factor, times the power
+  // required's where the beats follow it (power.h), times a take-off's or
+  // landing's harder beats (takeoff_landing.h).
+  const double amplitude =
+      h.amplitude * ends.amplitude * power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
+  WingNow w{ph, e, alpha, amplitude, wing_at(f, e, alpha, ph, amplitude), Style::Flap};
+  if (!f.glides.empty()) {
+    bool gliding = false;
+    const double g = glide_weight(f.glides, time, gliding);
+    if (gliding) w.style = f.hold_style;
+    if (g > 0) apply_glide(f, ph, g, w.wing);
+  }
+  if (ends.which != 0) w.style = ends.which == 1 ? Style::Takeoff : Style::Landing;
+  if (ends.flare > 0) apply_held(flare_pose(f), ends.flare, w.wing);
+  return w;
+}
+
+// The body's rotation (spec §6). Where the heading is the direction's own
+// (not borrowed from a nearby point of a vertical stretch), it comes from
+// the direction. A take-off or landing pitches the nose up beyond the climb.
+[[gnu::always_inline]] inline glm::dquat body_at(const Course& c, const EndsNow& ends) {
+  return c.horizontal > 1e-9 && !c.steep && ends.pitch_up == 0
+             ? body_rotation(c.r.direction, c.horizontal, c.bank)
+             : body_rotation(c.heading, c.climb + ends.pitch_up, c.bank);
+}
+
 }  // namespace
 
 Pose pose(const Flight& f, double time) {
   // The record and the transforms are built in locals and the Pose made from
   // them, member by member, at the end: filling a default-constructed Pose
   // first would store its 600 bytes twice.
-  const PoseConstants& h = f.hot;
-  // sample_route, its arc-length case on the constants above.
-  const RouteSample r = h.model != Model::Paper && !h.in_place && !f.ends.active()
-                            ? sample_at_distance(f.route, h.speed_mps, time)
-                            : sample_route(f, time);
+  const Course c = course_at(f, time);
   const EndsNow ends = ends_now(f, time);
-  // A unit vector's components cannot overflow: no need for hypot's care.
-  const double horizontal =
-      std::sqrt(r.direction.x * r.direction.x + r.direction.z * r.direction.z);
-  const double heading = heading_at(f.route, r.u, r.direction, horizontal);
-  double climb = climb_of(r.direction, horizontal);
-  // A climb steeper than the species' (docs/motion-beyond.md, "Limits"): the
-  // body takes its steepest and flies the route on.
-  const bool steep = !f.climb_spans.empty() && climb > f.desc.species.max_climb_rad;
-  if (steep) climb = f.desc.species.max_climb_rad;
-  const double bank = bank_at(f, r, time);
-  const Phase ph = phase_at(h, f.ends.active() ? ends_clock(f.ends, time) : time);
-  // The event in force and its blend weight α (spec §7): the timeline runs in
-  // frames for paper, seconds otherwise.
-  double alpha = 1;
-  const int e = event_at(f, time * h.timeline_scale, alpha);
-  // The flap amplitude: the species' Strouhal factor, times the power
-  // required's where the beats follow it (power.h), times a take-off's or
-  // landing's harder beats (takeoff_landing.h).
-  const double amplitude = h.amplitude * ends.amplitude *
-                           power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
-  Wing wing = wing_at(f, e, alpha, ph, amplitude);
-  Style style = Style::Flap;
-  if (!f.glides.empty()) {
-    bool gliding = false;
-    const double g = glide_weight(f.glides, time, gliding);
-    if (gliding) style = f.hold_style;
-    if (g > 0) apply_glide(f, ph, g, wing);
-  }
-  if (ends.which != 0) style = ends.which == 1 ? Style::Takeoff : Style::Landing;
-  if (ends.flare > 0) apply_held(flare_pose(f), ends.flare, wing);
-  // Where the heading is the direction's own (not borrowed from a nearby
-  // point of a vertical stretch), the rotation comes from the direction.
-  // A take-off or landing pitches the nose up beyond the climb.
-  const glm::dquat body = horizontal > 1e-9 && !steep && ends.pitch_up == 0
-                              ? body_rotation(r.direction, horizontal, bank)
-                              : body_rotation(heading, climb + ends.pitch_up, bank);
+  const WingNow w = wing_now(f, time, ends);
+  const glm::dquat body = body_at(c, ends);
   // A bounding body's ballistic arc about the route (glide_plan.h).
-  glm::dvec3 position = r.position;
+  glm::dvec3 position = c.r.position;
   if (!f.arcs.empty()) position.y += arc_offset(f.arcs, time);
-  Kinematics k = forward_kinematics(h, body, position, wing.joints);
+  Kinematics k = forward_kinematics(f.hot, body, position, w.wing.joints);
   // Most flights have no limited stretch: no call for them.
-  const bool limited = steep || (!f.limited_spans.empty() && limited_at(f, time));
+  const bool limited = c.steep || (!f.limited_spans.empty() && limited_at(f, time));
   BirdState head_tail_state;
-  const double slowness = std::max(0.0, 1 - r.speed / f.desc.species.cruise_mps);
+  const double slowness = std::max(0.0, 1 - c.r.speed / f.desc.species.cruise_mps);
   pose_head_and_tail(
       f,
-      {heading, climb, bank, ends.pitch_up, std::max(slowness, ends.slowness),
+      {c.heading, c.climb, c.bank, ends.pitch_up, std::max(slowness, ends.slowness),
        ends.which == 1 ? ends.slowness : 0, ends.which == 2 ? ends.slowness : 0, ends.flare},
       body, k, head_tail_state);
+  const bool blending = w.wing.blending;
   return Pose{BirdState{.time = time,
-                        .u = r.u,
+                        .u = c.r.u,
                         .position = position,
-                        .speed = r.speed,
-                        .heading = heading,
-                        .climb = climb,
-                        .bank = bank,
-                        .mode = f.events[e].target,
-                        .from_mode = wing.blending ? std::optional<Mode>(f.events[e - 1].target)
-                                                   : std::nullopt,
-                        .alpha = wing.blending ? alpha : 0.0,
-                        .phase = ph.phi,
-                        .left_wing = wing.left_wing,
-                        .amplitude = amplitude,
-                        .style = style,
+                        .speed = c.r.speed,
+                        .heading = c.heading,
+                        .climb = c.climb,
+                        .bank = c.bank,
+                        .mode = f.events[w.e].target,
+                        .from_mode =
+                            blending ? std::optional<Mode>(f.events[w.e - 1].target) : std::nullopt,
+                        .alpha = blending ? w.alpha : 0.0,
+                        .phase = w.ph.phi,
+                        .left_wing = w.wing.left_wing,
+                        .amplitude = w.amplitude,
+                        .style = w.style,
                         .tail_pitch = head_tail_state.tail_pitch,
                         .tail_spread = head_tail_state.tail_spread,
                         .limited = limited},

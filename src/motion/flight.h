@@ -113,7 +113,9 @@ struct PoseConstants {
   // The stroke offset, a rotation about Z: (w, 0, 0, z).
   double stroke_w = 1, stroke_z = 0;
   // Phase (spec §3): φ = phase_rate·τ + phase_base, phase_rate = 2π·frequency
-  // (0 for a frozen phase), phase_base = the frozen phase + the offset.
+  // (0 for a frozen phase; natural: times the power's frequency factor in
+  // level flight), phase_base = the frozen phase + the offset. Where the
+  // frequency varies, Flight::phase_table holds φ instead (phase.h).
   double phase_rate = 0, phase_base = 0;
   // The blend timeline's position = timeline_scale·τ (frames for paper), and
   // what a blend's elapsed time adds (paper: the first frame shows one step).
@@ -142,6 +144,12 @@ struct Flight {
   // natural, beats following the power required (power.h): the amplitude
   // factor on the bank table's steps; empty otherwise.
   std::vector<double> power_table;
+  // natural, where the beats follow the power required and its frequency
+  // varies: the running phase φ(τ) = phase_base + ∫ 2π·f(τ) dτ (radians,
+  // unreduced) every phase_step seconds from phase_t0 on, read by
+  // running_phase() (phase.h); empty where φ = phase_rate·τ + phase_base.
+  std::vector<double> phase_table;
+  double phase_t0 = 0, phase_step = 1;
   // natural flap-glide: the switches between flapping and the glide pose
   // (empty otherwise), and that pose's inner-wing flap before the stroke
   // offset: a slight dihedral of kGlideDihedral in all.

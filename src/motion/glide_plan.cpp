@@ -29,22 +29,22 @@ std::vector<GlideEvent> plan_glides(const Flight& f, std::uint64_t seed) {
   const double rate_out = blend_rate_per_frame(Mode::Level) * 60.0;
   beats::SplitMix rng{seed};
   const double end = beats::plan_end(f);
-  const double beat = beats::beat_seconds(f);
-  const int min_flap = static_cast<int>(std::ceil(1.0 / (rate_out * beat)));
-  double t = beats::first_top(f) + beat * rng.beats(kFirstFlapBeats);
+  double t = beats::after(f, beats::first_top(f), rng.beats(kFirstFlapBeats));
   double weight = 0;  // the glide weight at the last event's end
   while (t < end) {
-    const double glide = beat * rng.beats(kGlideBeats);
-    if (beats::max_rise(f, t, t + glide + 1.0 / rate_out) > kMaxGlideRise) {
-      t += beat;
+    const double glide_end = beats::after(f, t, rng.beats(kGlideBeats));
+    if (beats::max_rise(f, t, glide_end + 1.0 / rate_out) > kMaxGlideRise) {
+      t = beats::after(f, t, 1);
       continue;
     }
     events.push_back({t, true, weight, rate_in});
-    weight = std::min(1.0, weight + rate_in * glide);
-    events.push_back({t + glide, false, weight, rate_out});
-    const double flap = beat * std::max(min_flap, rng.beats(kFlapBeats));
-    weight = std::max(0.0, weight - rate_out * flap);
-    t += glide + flap;
+    weight = std::min(1.0, weight + rate_in * (glide_end - t));
+    events.push_back({glide_end, false, weight, rate_out});
+    // At least the blend back's seconds of flapping.
+    const double flap_end =
+        beats::after_at_least(f, glide_end, rng.beats(kFlapBeats), 1.0 / rate_out);
+    weight = std::max(0.0, weight - rate_out * (flap_end - glide_end));
+    t = flap_end;
   }
   return events;
 }

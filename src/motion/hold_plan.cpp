@@ -55,24 +55,24 @@ void push(std::vector<GlideEvent>& events, double t, bool hold, const Rates& r) 
 
 std::vector<GlideEvent> plan_bounds(const Flight& f, std::uint64_t seed) {
   std::vector<GlideEvent> events;
-  const double beat = beats::beat_seconds(f);
-  const Rates r = hold_rates(1.0 / beat);
+  // The blends' rates per beat, for the beat that begins at `top`.
+  const auto rates = [&](double top) { return hold_rates(1.0 / (beats::after(f, top, 1) - top)); };
   const double share = f.hot.speed_mps / f.desc.species.cruise_mps;
   const int burst[2] = {kBurstBeats[0], kBurstBeats[1] - (share >= 1.3 ? 1 : 0)};
   const int bound[2] = {kBoundBeats[0], kBoundBeats[1] + (share >= 1.0) + (share >= 1.3)};
   beats::SplitMix rng{seed};
   const double end = beats::plan_end(f);
-  double t = beats::first_top(f) + beat * rng.beats(kFirstBurstBeats);
+  double t = beats::after(f, beats::first_top(f), rng.beats(kFirstBurstBeats));
   while (t < end) {
-    const double held = beat * rng.beats(bound);
+    const double held_end = beats::after(f, t, rng.beats(bound));
     // No bound in a climb (the ascent mode's rise): flap on, try a beat later.
-    if (beats::max_rise(f, t, t + held) > kModeThreshold) {
-      t += beat;
+    if (beats::max_rise(f, t, held_end) > kModeThreshold) {
+      t = beats::after(f, t, 1);
       continue;
     }
-    push(events, t, true, r);
-    push(events, t + held, false, r);
-    t += held + beat * rng.beats(burst);
+    push(events, t, true, rates(t));
+    push(events, held_end, false, rates(held_end));
+    t = beats::after(f, held_end, rng.beats(burst));
   }
   return events;
 }
@@ -111,19 +111,23 @@ std::vector<ArcPiece> plan_arcs(const std::vector<GlideEvent>& bounds) {
 
 std::vector<GlideEvent> plan_soaring(const Flight& f, std::uint64_t seed) {
   const Rates r = hold_rates(1.0);
-  const double beat = beats::beat_seconds(f);
-  const int min_beats = static_cast<int>(std::ceil(1.0 / (r.out * beat)));
   // Held from before the clip on, so the first frame shows the held wings.
   std::vector<GlideEvent> events{{-2.0, true, 1.0, r.in}};
   beats::SplitMix rng{seed};
   const double end = beats::plan_end(f);
-  for (double t = beats::first_top(f); t < end; t += beat) {
+  for (double t = beats::first_top(f); t < end; t = beats::after(f, t, 1)) {
     if (beats::max_rise(f, t, t + 1.0) <= kSoarClimb) continue;
     push(events, t, false, r);
-    t += beat * (std::max(min_beats, rng.beats(kSoarBeats)) - 1);
+    // A bout of beats, at least as long as the blend back to full beats; the
+    // top of its last beat.
+    double last = beats::after(f, t, rng.beats(kSoarBeats) - 1);
+    while (beats::after(f, last, 1) - t < 1.0 / r.out) last = beats::after(f, last, 1);
     // Beat on while the route still climbs, then hold again.
-    while (t + beat < end && beats::max_rise(f, t + beat, t + beat + 1.0) > kSoarClimb) t += beat;
-    t += beat;
+    for (double next = beats::after(f, last, 1);
+         next < end && beats::max_rise(f, next, next + 1.0) > kSoarClimb;
+         next = beats::after(f, last, 1))
+      last = next;
+    t = beats::after(f, last, 1);
     push(events, t, true, r);
   }
   return events;

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "motion/flight.h"
+#include "motion/phase.h"
 #include "motion/timing.h"
 
 namespace wingbeat::motion::beats {
@@ -28,15 +29,27 @@ struct SplitMix {
   }
 };
 
-// One wing beat, seconds.
-inline double beat_seconds(const Flight& f) {
-  return kTwoPi / f.hot.phase_rate;
+// The first top of the stroke (φ ≡ 0 mod 2π) at or after `time`: every
+// switch comes at one, where eq. 4.1's inner wing rests. The frequency may
+// vary (phase.h), so beats are counted through the phase, not in seconds.
+inline double next_top(const Flight& f, double time) {
+  return time_of_phase(f, kTwoPi * std::ceil(running_phase(f, time) / kTwoPi));
+}
+inline double first_top(const Flight& f) {
+  return next_top(f, 0);
 }
 
-// The first top of the stroke (φ = phase_rate·t + phase_base ≡ 0) at or
-// after 0: every switch comes at one, where eq. 4.1's inner wing rests.
-inline double first_top(const Flight& f) {
-  return (kTwoPi * std::ceil(f.hot.phase_base / kTwoPi) - f.hot.phase_base) / f.hot.phase_rate;
+// The top of the stroke `n` beats after the top at `top`.
+inline double after(const Flight& f, double top, int n) {
+  return time_of_phase(f, kTwoPi * (std::round(running_phase(f, top) / kTwoPi) + n));
+}
+
+// The top of the first beat from `top` on that ends the bout at least
+// `seconds` after it, taking at least `n` beats.
+inline double after_at_least(const Flight& f, double top, int n, double seconds) {
+  double end = after(f, top, n);
+  while (end - top < seconds) end = after(f, end, 1);
+  return end;
 }
 
 // The most the route's direction rises (its y) from `from` to `to` seconds.

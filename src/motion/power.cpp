@@ -4,6 +4,7 @@
 
 #include "motion/attitude.h"
 #include "motion/flight.h"
+#include "motion/phase.h"
 
 namespace wingbeat::motion {
 
@@ -40,14 +41,24 @@ std::vector<double> moving_average(const std::vector<double>& raw, int w) {
   return out;
 }
 
-double plan_power(Flight& f, const std::vector<glm::dvec3>& directions) {
+void plan_power(Flight& f, const std::vector<glm::dvec3>& directions) {
   const double cruise = f.desc.species.cruise_mps, speed = f.hot.speed_mps;
-  std::vector<double> raw(directions.size());
-  for (std::size_t i = 0; i < directions.size(); ++i)
-    raw[i] = amplitude_factor(power_ratio(cruise, speed, directions[i].y));
+  const std::size_t n = directions.size();
+  std::vector<double> amplitude(n), frequency(n);
+  bool steady = true;  // whether the power's frequency factor is the same throughout
+  const double level = power_ratio(cruise, speed, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ratio = power_ratio(cruise, speed, directions[i].y);
+    amplitude[i] = amplitude_factor(ratio);
+    frequency[i] = frequency_factor(ratio);
+    steady = steady && ratio == level;
+  }
   const int w = std::max(1, static_cast<int>(kBankSmoothing / f.bank_step));
-  f.power_table = moving_average(raw, w);
-  return frequency_factor(power_ratio(cruise, speed, 0));
+  f.power_table = moving_average(amplitude, w);
+  const double base_rate = f.hot.phase_rate;
+  f.hot.phase_rate *= frequency_factor(level);
+  // A level flight at one speed keeps φ = phase_rate·τ + offset exactly.
+  if (!steady) plan_phase(f, base_rate, moving_average(frequency, w));
 }
 
 }  // namespace wingbeat::motion

@@ -31,12 +31,14 @@ double amplitude_factor(double ratio);
 // any flight_style but an explicit "flap" (the figure scenes' paper beats).
 bool follows_power(const Flight& flight);
 
-// The amplitude factor over time (climb and speed), on the bank table's
-// steps (`directions`: the route's there) and smoothed as the bank is
-// (±0.25 s), into flight.power_table;
-// returns the frequency factor (speed only, so the phase stays linear in
-// time and the bouts' switches stay at the top of the stroke).
-double plan_power(Flight& flight, const std::vector<glm::dvec3>& directions);
+// The amplitude and frequency factors over time (climb and speed), on the
+// bank table's steps (`directions`: the route's there) and smoothed as the
+// bank is (±0.25 s): the amplitude's into flight.power_table, the
+// frequency's integrated into flight.phase_table (phase.h) unless it is the
+// same throughout; flight.hot.phase_rate becomes level flight's rate. The
+// phase stays continuous, and the bouts count beats through it, so their
+// switches stay at the top of the stroke.
+void plan_power(Flight& flight, const std::vector<glm::dvec3>& directions);
 
 // A moving average over ±w samples by prefix sums (the bank table's and
 // this one's smoothing): removes the jitter of curvature and slope changes

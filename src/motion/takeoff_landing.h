@@ -20,6 +20,13 @@ inline constexpr double kEndsAmplitude = 1.2;                // inner-wing flap 
 inline constexpr double kTakeoffPitch = 0.5235987755982988;  // 30° nose up at rest
 inline constexpr double kLandingPitch = 1.0471975511965976;  // 60° nose up at rest
 inline constexpr double kFlareSeconds = 0.5;                 // the flare pose blends in before rest
+// The flare pose (docs/motion-beyond.md): the inner wing this far above the
+// body's plane and swept forward, the hand in line with it, swept forward
+// only as far as the wrist's joint closes (eq. 4.5's +2°, the hand's most
+// forward sweep in flapping; EveryBird.WristLeavesNoGapWhenTheHandSweeps).
+inline constexpr double kFlareElevation = 0.8726646259971648;   // 50°
+inline constexpr double kFlareArm1Sweep = 0.5235987755982988;   // 30° forward
+inline constexpr double kFlareArm2Sweep = 0.03490658503988659;  // 2° forward
 inline constexpr double kSettleSeconds = 0.25;  // a derived clip shows the landed bird this long
 
 // When the speed changes, planned once per flight (plan()).

@@ -66,21 +66,15 @@ motion::Species read_custom(const TableReader& t, const motion::Species& base) {
   return custom;
 }
 
-// `takeoff`, `landing` (docs/motion-beyond.md): the natural model on a route
-// only; the derived clip includes the time they add.
+// `takeoff`, `landing` on a [[bird]] (docs/motion-beyond.md): the natural
+// model on a route only; the derived clip includes the time they add.
 void read_takeoff_landing(const TableReader& t, motion::FlightDesc& bird, BirdTiming& time) {
+  read_ends(t, bird.model, bird.takeoff, bird.landing);
   for (const std::string_view key : {"takeoff", "landing"}) {
     if (!t.has(key)) continue;
-    if (bird.model != motion::Model::Natural) {
-      t.fail(key, "is flown by model \"natural\" only; model \"" +
-                      std::string(motion::model_name(bird.model)) +
-                      "\" has no take-off or landing");
-    }
     if (bird.in_place) t.fail(key, "needs a route; a bird flapping in place at 'position' stays");
     if (bird.forced_mode) t.fail(key, "not with a forced 'mode' (one motion for the whole clip)");
   }
-  bird.takeoff = t.boolean("takeoff").value_or(false);
-  bird.landing = t.boolean("landing").value_or(false);
   if (!time.flies_route || !(bird.takeoff || bird.landing)) return;
   const double speed = bird.speed_mps > 0 ? bird.speed_mps : bird.species.cruise_mps;
   time.seconds = motion::ends_flight_seconds(
@@ -88,6 +82,17 @@ void read_takeoff_landing(const TableReader& t, motion::FlightDesc& bird, BirdTi
 }
 
 }  // namespace
+
+void read_ends(const TableReader& t, motion::Model model, bool& takeoff, bool& landing) {
+  for (const std::string_view key : {"takeoff", "landing"}) {
+    if (t.has(key) && model != motion::Model::Natural) {
+      t.fail(key, "is flown by model \"natural\" only; model \"" +
+                      std::string(motion::model_name(model)) + "\" has no take-off or landing");
+    }
+  }
+  takeoff = t.boolean("takeoff").value_or(false);
+  landing = t.boolean("landing").value_or(false);
+}
 
 const motion::Species& lookup_species(const std::string& file, SourcePos pos,
                                       const std::string& path, std::string_view name) {

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "motion/species.h"
+#include "motion/takeoff_landing.h"
 #include "scene/flock_behaviour.h"
 #include "scene/hash_random.h"
 #include "scene/parse_parts.h"
@@ -16,11 +17,11 @@
 namespace wingbeat::scene::detail {
 namespace {
 
-constexpr std::array<std::string_view, 19> kFlockKeys = {
-    "name",        "count",     "species",    "model",       "route",        "waypoints",
-    "spread",      "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
-    "phase",       "behaviour", "neighbours", "min_spacing", "formation",    "mesh",
-    "flight_style"};
+constexpr std::array<std::string_view, 21> kFlockKeys = {
+    "name",         "count",     "species",    "model",       "route",        "waypoints",
+    "spread",       "seed",      "speed",      "frequency",   "speed_jitter", "frequency_jitter",
+    "phase",        "behaviour", "neighbours", "min_spacing", "formation",    "mesh",
+    "flight_style", "takeoff",   "landing"};
 
 // The routes reach this far past the clip's last frame: the shutter and the
 // follow camera look a little beyond it.
@@ -97,6 +98,7 @@ struct FlockKeys {
   std::vector<WeightedSpecies> mix;
   motion::Model model = motion::Model::Natural;
   motion::FlightStyle flight_style{};
+  bool takeoff = false, landing = false;  // each bird at its own route's ends
   Behaviour behaviour = Behaviour::Flock;
   FlockBehaviourInput flocking;
   RouteInput route;
@@ -155,6 +157,7 @@ FlockKeys read_flock_keys(const TableReader& t, const SceneDesc& scene) {
   k.mix = read_species_mix(t);
   k.model = read_model(t);
   k.flight_style = read_flight_style(t, k.model);
+  read_ends(t, k.model, k.takeoff, k.landing);
   k.behaviour = read_behaviour(t, k.model, k.flocking);
   k.route = read_route(t);
   if (k.count * static_cast<std::int64_t>(k.route.points.size()) > kMaxFlockPoints) {
@@ -191,6 +194,8 @@ motion::FlightDesc flock_bird(const TableReader& t, const FlockKeys& k, std::uin
   bird.species = pick(k.mix, u(kSpecies));
   bird.model = k.model;
   bird.flight_style = k.flight_style;
+  bird.takeoff = k.takeoff;
+  bird.landing = k.landing;
   bird.route_kind = k.route.kind;
   const glm::dvec3 offset{k.spread.x * (2 * u(kOffsetX) - 1), k.spread.y * (2 * u(kOffsetY) - 1),
                           k.spread.z * (2 * u(kOffsetZ) - 1)};
@@ -219,6 +224,38 @@ motion::FlightDesc flock_bird(const TableReader& t, const FlockKeys& k, std::uin
   return bird;
 }
 
+// A flock bird's seconds on a route of `length` m at `speed`: with a
+// take-off or landing, a third of each end's seconds more
+// (takeoff_landing.h), and a landed bird's time on its perch.
+double flight_seconds(const FlockKeys& k, double length, double speed) {
+  if (!k.takeoff && !k.landing) return length / speed;
+  return motion::ends_flight_seconds(motion::plan_ends(k.takeoff, k.landing, length, speed));
+}
+
+// How long the flock's routes are simulated for a clip of `seconds`. Each
+// simulated route is as long as its bird flies in that time at its speed
+// (flock::simulate), so a landing bird, which comes to rest on its route's
+// last point, needs it shorter by what the ends add: then every bird of
+// the flock lands kSettleSeconds before the clip's end.
+double simulated_seconds(const TableReader& t, const FlockKeys& k, double seconds) {
+  if (!k.landing) return seconds + kFlockTail;
+  const double ends = k.takeoff ? 2 : 1;
+  const double flown = seconds - motion::kSettleSeconds - ends * motion::kEndsSeconds / 3;
+  // Long enough for the ends at their full kEndsSeconds (2/3 of them flown
+  // at cruise, each).
+  const double least = ends * 2 * motion::kEndsSeconds / 3;
+  if (flown < least) {
+    t.fail("landing", "a flock that lands by the clip's end at " +
+                          format_number(std::round(seconds * 100) / 100) + " s flies " +
+                          format_number(std::round(flown * 100) / 100) +
+                          " s before its landing, less than the " +
+                          format_number(std::round(least * 100) / 100) + " s " +
+                          (k.takeoff ? "its take-off and landing need" : "its landing needs") +
+                          "; lengthen the clip");
+  }
+  return flown;
+}
+
 // behaviour = "flock": the last `count` birds of the scene fly the
 // simulation's routes, for the clip's time (or the longest bird's).
 void fly_flock_birds(const TableReader& t, FlockKeys& k, SceneDesc& scene,
@@ -229,7 +266,7 @@ void fly_flock_birds(const TableReader& t, FlockKeys& k, SceneDesc& scene,
     for (const BirdTiming& b : timing) seconds = std::max(seconds, b.seconds);
   k.flocking.spread = k.spread;
   k.flocking.seed = k.seed;
-  k.flocking.duration_s = seconds + kFlockTail;
+  k.flocking.duration_s = simulated_seconds(t, k, seconds);
   const auto first = scene.birds.end() - static_cast<std::ptrdiff_t>(k.count);
   std::vector<motion::FlightDesc> flock(std::make_move_iterator(first),
                                         std::make_move_iterator(scene.birds.end()));
@@ -255,7 +292,7 @@ void parse_flock(const std::string& file, const toml::node& node, SceneDesc& sce
   for (std::int64_t i = 0; i < k.count; ++i) {
     motion::FlightDesc bird = flock_bird(t, k, static_cast<std::uint64_t>(i));
     if (k.model != motion::Model::Paper)
-      longest.seconds = std::max(longest.seconds, length / bird.speed_mps);
+      longest.seconds = std::max(longest.seconds, flight_seconds(k, length, bird.speed_mps));
     std::string name = k.prefix + std::to_string(i);
     if (const auto it = taken.find(name); it != taken.end()) {
       t.fail("name", "flock bird \"" + printable(name) + "\" would have the name of " +

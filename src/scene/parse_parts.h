@@ -47,6 +47,9 @@ struct BirdTiming {
 };
 
 const motion::Species& read_species(const TableReader& table, std::string_view key);
+// `takeoff` and `landing` ([[bird]], [flock]): true or false, and only for
+// the natural model (docs/motion-beyond.md).
+void read_ends(const TableReader& table, motion::Model model, bool& takeoff, bool& landing);
 const motion::Species& lookup_species(const std::string& file, SourcePos pos,
                                       const std::string& path, std::string_view name);
 motion::Model read_model(const TableReader& table);
