@@ -1,5 +1,6 @@
 #include "app/bench_probes.h"
 
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <string>
 #include <thread>
 
 #include "app/bench_clock.h"
@@ -139,6 +141,27 @@ double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double 
   return count / (cpu_seconds() - start);
 }
 
+namespace {
+
+// A process's peak resident set so far, /proc/PID/status's VmHWM in KiB (0
+// once it has exited).
+long vm_hwm_kib(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
+  return 0;
+}
+
+}  // namespace
+
+// The child's own peak, read from /proc while it runs, not wait4's
+// ru_maxrss: a forked child starts with its parent's pages and exec keeps
+// that high-water mark, so a bench holding the planned 100 000-bird flock
+// read 1366 MB for a render that peaks at 383 MB. A close-on-exec pipe says
+// when the exec has happened; from then on VmHWM is the render's alone,
+// polled every millisecond (a render's last millisecond frees, it does not
+// grow). A child too quick to be polled falls back to ru_maxrss.
 double child_peak_rss_mb(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   std::string self = "/proc/self/exe";
@@ -146,18 +169,30 @@ double child_peak_rss_mb(const std::vector<std::string>& args) {
   std::vector<std::string> copy = args;
   for (std::string& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
+  int exec_pipe[2];
+  if (pipe2(exec_pipe, O_CLOEXEC) != 0)
+    throw RunError(std::string("peak RSS: cannot make a pipe: ") + std::strerror(errno));
   const pid_t pid = fork();
   if (pid < 0) throw RunError(std::string("peak RSS: cannot fork: ") + std::strerror(errno));
   if (pid == 0) {
     execv(argv[0], argv.data());
     _exit(127);
   }
+  close(exec_pipe[1]);
+  char byte = 0;
+  while (read(exec_pipe[0], &byte, 1) < 0 && errno == EINTR) {
+  }
+  close(exec_pipe[0]);
   int status = 0;
   struct rusage usage {};
   pid_t waited;
-  do {
-    waited = wait4(pid, &status, 0, &usage);
-  } while (waited < 0 && errno == EINTR);
+  long peak_kib = 0;
+  for (;;) {
+    peak_kib = std::max(peak_kib, vm_hwm_kib(pid));
+    waited = wait4(pid, &status, WNOHANG, &usage);
+    if (waited == pid || (waited < 0 && errno != EINTR)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   if (waited < 0) throw RunError(std::string("peak RSS: wait4 failed: ") + std::strerror(errno));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::string command = "wingbeat";
@@ -167,7 +202,7 @@ double child_peak_rss_mb(const std::vector<std::string>& args) {
                                       : "signal " + std::to_string(WTERMSIG(status))) +
                    ")");
   }
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
+  return static_cast<double>(peak_kib > 0 ? peak_kib : usage.ru_maxrss) / 1024.0;  // KiB
 }
 
 }  // namespace wingbeat::app
