@@ -24,8 +24,9 @@ constexpr double kDeg = std::numbers::pi / 180;
 
 struct Row {
   int frame;
-  double time, x, y, z, speed, heading, climb, bank, tip_l_y, tip_r_y, span;
+  double time, x, y, z, speed, heading, climb, bank, tip_l_y, tip_r_y, span, arm1_flap;
   std::string bird, mode;
+  bool limited;  // the route asks for more bank or climb than the species has
 };
 
 struct Record {
@@ -50,7 +51,7 @@ Record record_of(const std::string& scene, const std::string& extra = "") {
   const auto header = split_csv_line(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* name : {"species", "span_m", "x", "heading_deg", "bank_deg"})
+  for (const char* name : {"species", "span_m", "x", "heading_deg", "bank_deg", "limited"})
     EXPECT_TRUE(col.count(name)) << name;
   while (std::getline(in, line)) {
     const auto c = split_csv_line(line);
@@ -58,7 +59,8 @@ Record record_of(const std::string& scene, const std::string& extra = "") {
     rec.rows.push_back({std::stoi(c[col["frame"]]), num("time_s"), num("x"), num("y"), num("z"),
                         num("speed"), num("heading_deg") * kDeg, num("climb_deg") * kDeg,
                         num("bank_deg") * kDeg, num("tip_l_y"), num("tip_r_y"), num("span_m"),
-                        c[col["bird"]], c[col["mode"]]});
+                        num("arm1_flap_deg") * kDeg, c[col["bird"]], c[col["mode"]],
+                        c.at(col.at("limited")) == "1"});
   }
   for (const Row& row : rec.rows) {
     rec.frames[row.frame].push_back(&row);
@@ -190,6 +192,24 @@ TEST(FlockRecord, HeadingsStayAlignedInStraightFlight) {
   EXPECT_LT(worst, 5 * kDeg);
 }
 
+// The simulation turns and climbs within each species' limits (with a
+// margin for the route's cubic): no simulated route asks a bird for more
+// bank or a steeper climb than it has, so a flock scene warns of neither.
+TEST(FlockRecord, SimulatedRoutesStayWithinTheSpeciesLimits) {
+  for (const char* scene : {"scenes/flock.toml", "scenes/flock_1000.toml", "scenes/flock_turn.toml",
+                            "tests/flock_scenes/turn200.toml"}) {
+    const Record rec = record_of(scene);
+    ASSERT_FALSE(rec.rows.empty()) << scene;
+    std::size_t limited = 0;
+    std::string first;
+    for (const Row& row : rec.rows)
+      if (row.limited && limited++ == 0) first = row.bird + " frame " + std::to_string(row.frame);
+    std::printf("%s: %zu of %zu bird-frames beyond their species' limits\n", scene, limited,
+                rec.rows.size());
+    EXPECT_EQ(limited, 0u) << scene << ": the first is " << first;
+  }
+}
+
 TEST(FlockRecord, SameRecordWithOneAndTwoThreads) {
   const Record one = record_of("tests/flock_scenes/dense.toml", "--threads 1");
   const Record two = record_of("tests/flock_scenes/dense.toml", "--threads 2");
@@ -220,8 +240,10 @@ TEST(FlockRecord, TheNaturalModelsRulesHoldAlongSimulatedRoutes) {
       ++modes;
       // Banks into the turn: heading towards +X is a left turn, the left
       // wingtip is then the lower one. The turn rate over ±0.25 s, the
-      // natural model's bank smoothing.
-      if (k < 6 || k + 6 >= rows.size()) continue;
+      // natural model's bank smoothing. Only with the wings near level: at
+      // the bottom of the stroke (flap -85°) both tips hang under the body
+      // and their heights no longer show the roll.
+      if (k < 6 || k + 6 >= rows.size() || std::abs(b.arm1_flap) > 45 * kDeg) continue;
       const double rate = angle_diff(rows[k + 6]->heading, rows[k - 6]->heading) /
                           (rows[k + 6]->time - rows[k - 6]->time);
       if (std::abs(rate) > 15 * kDeg && std::abs(b.bank) > 5 * kDeg) {

@@ -2,7 +2,7 @@
 // nearest neighbours (separation, alignment, cohesion; Reynolds 1987, with
 // Ballerini et al. 2008's topological neighbours) and towards its own place
 // around the flock's base route, at its own constant speed and within its
-// species' turn limit. The simulation runs at a fixed step of its own, not
+// species' turn and climb limits. The simulation runs at a fixed step of its own, not
 // the clip's frame rate; its positions become each bird's own route, which
 // motion::plan flies like any other.
 #pragma once
@@ -21,6 +21,9 @@ struct FlockBird {
   double span_m = 1;
   double speed_mps = 10;      // constant: the natural model flies a route at one speed
   double max_turn_rad_s = 1;  // heading change per second at most (coordinated turn at max bank)
+  // The steepest climb its body takes (the natural model's max_climb): no
+  // step, steered or pushed, climbs more steeply. Dives are not limited.
+  double max_climb_rad = 1.5707963267948966;
   // The bird's place around the path in the path's frame: x along its left
   // normal, y along its up, z along the path (ahead > 0), metres.
   glm::dvec3 place{0};

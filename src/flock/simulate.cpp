@@ -35,6 +35,10 @@ constexpr double kLookAhead = 1.0;
 constexpr double kSeparationWeight = 3.0;
 constexpr double kCohesionWeight = 0.15;
 constexpr double kPlaceWeight = 1.0;
+// Steps turn and climb at most this fraction of the species' limits: a
+// margin, like the spacing's, for the route's cubic between nodes, which
+// rounds the simulated corners a little more tightly than the steps flew.
+constexpr double kLimitMargin = 0.85;
 // Jacobi passes that push birds apart which steering let come too close.
 constexpr int kSpacingPasses = 2;
 
@@ -59,6 +63,23 @@ glm::dvec3 turn_towards(const glm::dvec3& from, const glm::dvec3& to, double max
     side = glm::cross(from, std::abs(from.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0));
   side = glm::normalize(side);
   return cos_max * from + std::sin(max_angle) * side;
+}
+
+// The most a bird's direction turns in one step, radians.
+double turn_per_step(const FlockBird& b) {
+  return kLimitMargin * b.max_turn_rad_s * kStep;
+}
+
+// `d` (unit) climbing at most asin(sin_max): a steeper climb keeps its
+// horizontal heading (or, straight up, `heading`'s) at the steepest climb.
+glm::dvec3 limit_climb(const glm::dvec3& d, double sin_max, double cos_max,
+                       const glm::dvec3& heading) {
+  if (d.y <= sin_max) return d;
+  glm::dvec3 level(d.x, 0, d.z);
+  double l = glm::length(level);
+  if (l < 1e-12) level = glm::dvec3(heading.x, 0, heading.z), l = glm::length(level);
+  if (l < 1e-12) level = glm::dvec3(1, 0, 0), l = 1;
+  return level * (cos_max / l) + glm::dvec3(0, sin_max, 0);
 }
 
 // Arc length of one cubic Bézier by 5-point Gauss–Legendre.
@@ -168,8 +189,9 @@ class Simulation {
   std::vector<std::uint32_t> close_;  // kMaxClose per bird, by index
   std::vector<std::uint32_t> close_count_;
   std::vector<double> kth_;
-  std::vector<double> cos_turn_;  // per bird, the cosine of its largest turn in a step
-  std::vector<double> span_;      // birds_[i].span_m, packed: the neighbours' are read often
+  std::vector<double> cos_turn_;               // per bird, the cosine of its largest turn in a step
+  std::vector<double> sin_climb_, cos_climb_;  // per bird, of its steepest climb
+  std::vector<double> span_;  // birds_[i].span_m, packed: the neighbours' are read often
   std::vector<glm::dvec3> push_;
   std::vector<std::vector<glm::dvec3>> node_positions_;
 };
@@ -214,9 +236,13 @@ Simulation::Simulation(const motion::Route& base, std::span<const FlockBird> bir
                         (4 * 3.14159265358979 * static_cast<double>(std::max<std::size_t>(n_, 1))));
   renumber(birds);
   cos_turn_.resize(n_);
+  sin_climb_.resize(n_);
+  cos_climb_.resize(n_);
   span_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i) {
-    cos_turn_[i] = std::cos(birds_[i].max_turn_rad_s * kStep);
+    cos_turn_[i] = std::cos(turn_per_step(birds_[i]));
+    sin_climb_[i] = std::sin(kLimitMargin * birds_[i].max_climb_rad);
+    cos_climb_[i] = std::cos(kLimitMargin * birds_[i].max_climb_rad);
     span_[i] = birds_[i].span_m;
   }
   // Bird i's close birds are those within its spacing from the largest
@@ -350,7 +376,8 @@ void Simulation::steer(std::size_t i) {
   want += kPlaceWeight * safe_normalize(place - p, dir);
 
   const glm::dvec3 d =
-      turn_towards(dir, safe_normalize(want, dir), b.max_turn_rad_s * kStep, cos_turn_[i]);
+      limit_climb(turn_towards(dir, safe_normalize(want, dir), turn_per_step(b), cos_turn_[i]),
+                  sin_climb_[i], cos_climb_[i], dir);
   next_.direction[i] = d;
   next_.position[i] = p + d * (b.speed_mps * kStep);
   next_.along[i] = path_.project(next_.position[i],
@@ -389,7 +416,9 @@ void Simulation::keep_apart(State& s, const State* before) {
       // step's length, take the push's change of direction. The heading
       // the bird steers by stays its own: pushes are not turns.
       const glm::dvec3 p0 = before->position[i];
-      const glm::dvec3 dir = safe_normalize(s.position[i] - p0, s.direction[i]);
+      // Nor make it climb more steeply than its species can.
+      const glm::dvec3 dir = limit_climb(safe_normalize(s.position[i] - p0, s.direction[i]),
+                                         sin_climb_[i], cos_climb_[i], s.direction[i]);
       s.position[i] = p0 + dir * (birds_[i].speed_mps * kStep);
     });
   }

@@ -75,6 +75,7 @@ void fly_as_flock(const TableReader& t, const RouteInput& route, const FlockBeha
     flock[i].speed_mps = b.speed_mps;
     // A coordinated turn at the species' largest bank: ω = g·tan(φ_max)/v.
     flock[i].max_turn_rad_s = motion::kGravity * std::tan(b.species.max_bank_rad) / b.speed_mps;
+    if (b.species.max_climb_rad > 0) flock[i].max_climb_rad = b.species.max_climb_rad;
     largest_span = std::max(largest_span, b.species.span_m);
   }
 
