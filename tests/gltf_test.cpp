@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "geometry/bird_mesh.h"
@@ -47,11 +48,13 @@ struct Exported {
   tinygltf::Model model;
 };
 
-std::unique_ptr<Exported> export_scene(int samples_per_frame, gltf::Container container,
-                                       const char* text = kScene, bool skinned = false) {
+std::unique_ptr<Exported> export_scene(
+    int samples_per_frame, gltf::Container container, const char* text = kScene,
+    bool skinned = false, std::size_t birds_per_animation = gltf::ExportDesc::kBirdsPerAnimation) {
   auto e = std::make_unique<Exported>();
   e->sc = scene::parse_scene(text, "test.toml");
   e->desc.skinned = skinned;
+  e->desc.birds_per_animation = birds_per_animation;
   for (const auto& d : e->sc.birds) e->flights.push_back(motion::plan(d, e->sc.clip));
   std::vector<int> frames;
   for (int k = 1; k <= e->sc.clip.frame_count; ++k) frames.push_back(k);
@@ -182,6 +185,51 @@ TEST(GltfExport, AnimationReproducesEveryPartsWorldTransform) {
     EXPECT_LT(max_m, 2e-5);
     EXPECT_LT(max_deg, 5e-3);
   }
+}
+
+// More birds than birds_per_animation: an animation per that many birds
+// (the validator's duplicate-target check is quadratic in an animation's
+// channels, docs/gltf.md), each bird wholly in one, the camera in the first,
+// and every part's pose at every key the one-animation form's.
+TEST(GltfExport, BirdsPastBirdsPerAnimationGoInTheNextAnimation) {
+  const auto one = export_scene(1, gltf::Container::Glb);
+  const auto split = export_scene(1, gltf::Container::Glb, kScene, false, 2);
+  const tinygltf::Model& m = split->model;
+  ASSERT_EQ(m.animations.size(), 2u);
+  EXPECT_EQ(m.animations[0].name, "test");
+  EXPECT_EQ(m.animations[1].name, "test.2");
+  // The animations animating each root's nodes ("gull.LeftArm1" is gull's).
+  std::map<std::string, std::set<size_t>> animations_of;
+  size_t channels = 0;
+  for (size_t a = 0; a < m.animations.size(); ++a)
+    for (const tinygltf::AnimationChannel& c : m.animations[a].channels) {
+      const std::string& node = m.nodes[static_cast<size_t>(c.target_node)].name;
+      animations_of[node.substr(0, node.find('.'))].insert(a);
+      ++channels;
+    }
+  const std::set<size_t> first{0}, second{1};
+  EXPECT_EQ(animations_of["gull"], first);
+  EXPECT_EQ(animations_of["second"], first);
+  EXPECT_EQ(animations_of["sparrow"], second);
+  EXPECT_EQ(animations_of["camera"], first);
+  ASSERT_EQ(one->model.animations.size(), 1u);
+  EXPECT_EQ(channels, one->model.animations[0].channels.size());
+  // The same keys, only regrouped: every node's world transform the same bits.
+  size_t compared = 0, differ = 0;
+  for (size_t n = 0; n < m.nodes.size(); ++n) {
+    const int same = node_named(one->model, m.nodes[n].name);
+    ASSERT_GE(same, 0) << m.nodes[n].name;
+    for (size_t k = 0; k < split->desc.times.size(); ++k) {
+      const motion::RigidTransform a = world_at(m, static_cast<int>(n), k);
+      const motion::RigidTransform b = world_at(one->model, same, k);
+      differ += a.translation != b.translation || a.rotation != b.rotation;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 3u * 8 * 24);
+  EXPECT_EQ(differ, 0u);
+  // 0: every bird in one animation, whatever the flock's size.
+  EXPECT_EQ(export_scene(1, gltf::Container::Glb, kScene, false, 0)->model.animations.size(), 1u);
 }
 
 TEST(GltfExport, WingsAreAnimatedAtEverySampleAndKeysAreLinear) {

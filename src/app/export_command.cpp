@@ -1,9 +1,12 @@
 #include "app/export_command.h"
 
+#include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <span>
+#include <sstream>
 
 #include "app/cli_error.h"
 #include "app/preflight.h"
@@ -18,6 +21,7 @@
 #include "gltf/posed_vertices.h"
 #include "gltf/web_page.h"
 #include "render/camera.h"
+#include "render/renderer.h"
 #include "scene/prop_transform.h"
 
 namespace wingbeat::app {
@@ -38,6 +42,7 @@ struct ExportArgs {
   bool no_route = false;
   bool no_camera = false;
   bool skinned = false;
+  std::size_t birds_per_animation = gltf::ExportDesc::kBirdsPerAnimation;
 };
 
 std::optional<gltf::Container> container_for(const std::string& path) {
@@ -145,24 +150,34 @@ gltf::CameraTrack camera_track(const scene::SceneDesc& sc,
   return track;
 }
 
-void write_outputs(const ExportArgs& args, const scene::SceneDesc& sc, const gltf::ExportDesc& desc,
-                   gltf::Container container) {
-  const std::vector<unsigned char> bytes = args.out.empty() && args.html.empty()
-                                               ? std::vector<unsigned char>()
-                                               : gltf::export_gltf(desc, container);
+// tinygltf writes into the temporary itself: the file's bytes are never all
+// in memory (267 MB for the murmuration at two frames) beside its JSON.
+void write_model(const std::string& path, const gltf::GltfModel& model, gltf::Container container) {
+  image::write_atomically(path, [&](const std::string& temp, int) {
+    std::ofstream file(temp, std::ios::binary | std::ios::trunc);
+    model.write(container, file);
+    file.close();
+    if (file.fail()) throw image::WriteError("cannot write " + path + ": writing " + temp);
+  });
+}
+
+// The model is built before anything is written, so a failure writes
+// nothing; `release` then frees the flights, which the model no longer
+// needs, before tinygltf builds its JSON tree beside the model.
+void write_outputs(const ExportArgs& args, const gltf::WebPageDesc& page,
+                   const gltf::ExportDesc& desc, gltf::Container container,
+                   const std::function<void()>& release) {
+  std::optional<gltf::GltfModel> model;
+  if (!args.out.empty() || !args.html.empty()) model.emplace(desc);
   try {
     if (!args.vertices.empty()) write_text(args.vertices, gltf::posed_vertices_csv(desc));
-    if (!args.out.empty()) image::write_file_atomically(args.out, bytes);
+    release();
+    if (!args.out.empty()) write_model(args.out, *model, container);
     if (!args.html.empty()) {
-      gltf::WebPageDesc page;
-      page.title = sc.name + " — wingbeat";
-      page.start_s = desc.times.front();
-      page.end_s = desc.times.back();
-      page.background = sc.sky.horizon;
-      write_text(args.html, gltf::web_page(container == gltf::Container::Glb
-                                               ? bytes
-                                               : gltf::export_gltf(desc, gltf::Container::Glb),
-                                           page));
+      std::ostringstream glb;
+      model->write(gltf::Container::Glb, glb);
+      const std::string bytes = glb.str();
+      write_text(args.html, gltf::web_page({bytes.begin(), bytes.end()}, page));
     }
   } catch (const image::WriteError& e) {
     throw RunError(e.what());
@@ -180,20 +195,30 @@ int run_export(const ExportArgs& args) {
   for (const std::string* path : {&args.out, &args.html, &args.vertices})
     if (!path->empty()) check_output_folder(*path);
 
-  std::vector<motion::Flight> flights;
-  for (const motion::FlightDesc& d : sc.birds) flights.push_back(motion::plan(d, sc.clip));
+  // Each bird's plan on its own, in parallel (as the renderer plans them).
+  std::vector<motion::Flight> flights = render::plan_flights(sc);
   gltf::ExportDesc desc;
   desc.clip_name = sc.name;
   desc.times = gltf::sample_times(sc.clip, frames, args.samples_per_frame);
   desc.routes = !args.no_route;
   desc.skinned = args.skinned;
+  desc.birds_per_animation = args.birds_per_animation;
   desc.route_color = glm::vec3(sc.render.route_color);
   desc.sun = sc.sun;
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;
   add_birds(sc, chosen, flights, user_models, models, desc);
   add_props(sc, props, desc);
   if (!args.no_camera) desc.camera = camera_track(sc, flights, desc.times);
-  write_outputs(args, sc, desc, container);
+  gltf::WebPageDesc page;
+  page.title = sc.name + " — wingbeat";
+  page.start_s = desc.times.front();
+  page.end_s = desc.times.back();
+  page.background = sc.sky.horizon;
+  write_outputs(args, page, desc, container, [&] {
+    // desc's birds point into these: desc is not read after this.
+    std::vector<motion::Flight>().swap(flights);
+    std::vector<motion::FlightDesc>().swap(sc.birds);
+  });
   return kOk;
 }
 
@@ -215,6 +240,10 @@ std::function<int()> add_export_command(CLI::App& app) {
                   "animation keys per frame interval (fast wing beats need more)");
   cmd->add_flag("--no-route", args->no_route, "leave the routes out");
   cmd->add_flag("--no-camera", args->no_camera, "leave the camera out");
+  cmd->add_option("--birds-per-animation", args->birds_per_animation,
+                  "birds whose channels share one animation (default 1000; 0: every bird in "
+                  "one animation, which the glTF validator checks in time quadratic in its "
+                  "channels)");
   cmd->add_flag("--skinned", args->skinned,
                 "one skinned mesh per bird, the rig's parts its joints (weights 1.0 per part)");
   return run_if_given(cmd, args, run_export);

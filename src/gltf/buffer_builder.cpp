@@ -60,6 +60,9 @@ void BufferBuilder::finish() {
   view.byteOffset = buffer.size();
   view.byteLength = shared_.size();
   buffer.insert(buffer.end(), shared_.begin(), shared_.end());
+  // The keys now live in the buffer: a second copy would stay beside it
+  // through the serialisation (1.1 GB for the murmuration's whole clip).
+  std::vector<unsigned char>().swap(shared_);
   shared_view_ = -1;
 }
 

@@ -363,15 +363,16 @@ void smooth_weights(Part part, const glm::vec3& p, const motion::Rig& rig, unsig
   }
 }
 
-// One glTF model being filled: the scene's root nodes, the one animation
-// and its shared time accessor, the meshes already written per model key.
+// One glTF model being filled: the scene's root nodes, the animations (one
+// per ExportDesc::birds_per_animation birds) and their shared time accessor,
+// the meshes already written per model key.
 class Exporter {
  public:
   explicit Exporter(const ExportDesc& desc) : desc_(desc), buf_(m_) {
     m_.asset.version = "2.0";
     m_.asset.generator = std::string("wingbeat ") + WINGBEAT_VERSION;
     scene_.name = desc.clip_name;
-    anim_.name = desc.clip_name;
+    anims_.emplace_back().name = desc.clip_name;
     std::vector<float> times(desc.times.begin(), desc.times.end());
     input_ = buf_.add_floats(times, TINYGLTF_TYPE_SCALAR, 0, true);
   }
@@ -380,7 +381,8 @@ class Exporter {
   void add_prop(const ExportProp& prop);
   void add_camera(const CameraTrack& camera);
   void add_sun(const scene::SunDesc& sun);
-  std::vector<unsigned char> finish(Container container);
+  // The model, every animation with channels in it: call once, last.
+  tinygltf::Model finish();
 
  private:
   const PartMeshes& part_meshes(const ExportBird& bird);
@@ -403,12 +405,18 @@ class Exporter {
                                   const std::array<int, motion::kPartCount>& node);
   void animate_tail_fan(const ExportBird& bird, int node, const std::vector<double>& spread);
   void add_route(const ExportBird& bird);
+  void start_bird();
 
   const ExportDesc& desc_;
   tinygltf::Model m_;
   BufferBuilder buf_;
   tinygltf::Scene scene_;
-  tinygltf::Animation anim_;
+  // anims_[0] is named after the clip; anims_[k] `<clip>.<k + 1>` holds the
+  // channels of birds k·birds_per_animation ... (ExportDesc); anim_ is the
+  // one the bird being added goes in.
+  std::vector<tinygltf::Animation> anims_;
+  size_t anim_ = 0;
+  size_t birds_ = 0;
   int input_ = -1;
   int route_material_ = -1;
   // Species meshes: one glTF mesh per part per distinct model, shared by
@@ -491,7 +499,7 @@ std::vector<double> Exporter::animate_rig(const ExportBird& bird,
     motion::RigidTransform rest;
     rest.translation = part == Part::Body ? tracks[at(part)].translation.front()
                                           : bird.flight->desc.species.rig.pivot[at(part)];
-    finish_track(m_, anim_, buf_, input_, tracks[at(part)], rest);
+    finish_track(m_, anims_[anim_], buf_, input_, tracks[at(part)], rest);
   }
   return spread;
 }
@@ -514,7 +522,7 @@ void Exporter::animate_tail_fan(const ExportBird& bird, int node,
     if (k >= 0) ones.push_back(static_cast<unsigned>(key * n + static_cast<size_t>(k)));
   }
   const std::vector<float> values(ones.size(), 1.0f);
-  add_channel(anim_, input_, node, "weights",
+  add_channel(anims_[anim_], input_, node, "weights",
               buf_.add_sparse_floats(spread.size() * n, ones, values));
 }
 
@@ -526,7 +534,18 @@ void Exporter::add_route(const ExportBird& bird) {
   scene_.nodes.push_back(rn);
 }
 
+// Which animation the next bird's channels go in: a new one after every
+// birds_per_animation birds, so that no animation holds more than that many
+// birds' channels (the validator's check is quadratic in them, docs/gltf.md).
+void Exporter::start_bird() {
+  const size_t per = desc_.birds_per_animation;
+  anim_ = per == 0 ? 0 : birds_++ / per;
+  while (anims_.size() <= anim_)
+    anims_.emplace_back().name = desc_.clip_name + "." + std::to_string(anims_.size() + 1);
+}
+
 void Exporter::add_bird(const ExportBird& bird) {
+  start_bird();
   PartMeshes none;
   none.fill(-1);
   // A user's skinned bird is always written skinned: its rigid split would
@@ -667,7 +686,7 @@ void Exporter::add_camera(const CameraTrack& camera) {
     tr.translation.push_back(k.position);
     tr.rotation.push_back(k.rotation);
   }
-  finish_track(m_, anim_, buf_, input_, tr, {tr.rotation.front(), tr.translation.front()});
+  finish_track(m_, anims_.front(), buf_, input_, tr, {tr.rotation.front(), tr.translation.front()});
   scene_.nodes.push_back(tr.node);
 }
 
@@ -684,32 +703,47 @@ void Exporter::add_sun(const scene::SunDesc& sun) {
   scene_.nodes.push_back(sn);
 }
 
-std::vector<unsigned char> Exporter::finish(Container container) {
+tinygltf::Model Exporter::finish() {
   // The shared time accessor is unused when nothing moves; glTF then gets
   // no animation (one without channels is invalid, §3.11).
-  if (!anim_.channels.empty()) m_.animations.push_back(std::move(anim_));
+  for (tinygltf::Animation& anim : anims_)
+    if (!anim.channels.empty()) m_.animations.push_back(std::move(anim));
   m_.scenes.push_back(std::move(scene_));
   m_.defaultScene = 0;
   buf_.finish();
   m_.buffers[0].data.resize((m_.buffers[0].data.size() + 3) / 4 * 4, 0);
-  std::ostringstream out;
-  tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&m_, out, false, container == Container::Glb))
-    throw std::runtime_error("glTF serialisation failed");
-  const std::string bytes = out.str();
-  return {bytes.begin(), bytes.end()};
+  return std::move(m_);
 }
 
 }  // namespace
 
-std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container) {
+struct GltfModel::Impl {
+  tinygltf::Model model;
+};
+
+GltfModel::GltfModel(const ExportDesc& desc) : impl_(std::make_unique<Impl>()) {
   if (desc.times.empty()) throw std::invalid_argument("export_gltf: no sample times");
   Exporter exporter(desc);
   for (const ExportBird& bird : desc.birds) exporter.add_bird(bird);
   for (const ExportProp& prop : desc.props) exporter.add_prop(prop);
   if (desc.camera) exporter.add_camera(*desc.camera);
   if (desc.sun) exporter.add_sun(*desc.sun);
-  return exporter.finish(container);
+  impl_->model = exporter.finish();
+}
+
+GltfModel::~GltfModel() = default;
+
+void GltfModel::write(Container container, std::ostream& out) const {
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&impl_->model, out, false, container == Container::Glb))
+    throw std::runtime_error("glTF serialisation failed");
+}
+
+std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container) {
+  std::ostringstream out;
+  GltfModel(desc).write(container, out);
+  const std::string bytes = out.str();
+  return {bytes.begin(), bytes.end()};
 }
 
 }  // namespace wingbeat::gltf

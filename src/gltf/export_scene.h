@@ -1,11 +1,16 @@
 // A scene's generated flight as glTF 2.0 (docs/gltf.md): one node per bird,
 // the rig under it as `<bird>.<Part>` nodes parented as spec §2, meshes
-// shared per species part, one LINEAR animation of every moving node, the
-// camera, the sun (KHR_lights_punctual) and the routes (LINE_STRIP).
+// shared per species part, one LINEAR animation of every moving node (a
+// flock of more than ExportDesc::birds_per_animation birds: one animation per
+// that many birds), the camera, the sun (KHR_lights_punctual) and the routes
+// (LINE_STRIP).
 #pragma once
 
+#include <cstddef>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
+#include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +64,13 @@ struct ExportDesc {
   glm::vec3 route_color{1.0f, 0.35f, 0.1f};
   std::optional<CameraTrack> camera;
   std::optional<scene::SunDesc> sun;
+  // Birds whose channels share one animation: the first this many birds
+  // (and the camera) in the animation named after the clip, the next in
+  // `<clip>.2`, ...; 0 puts every bird in one animation. Why: the Khronos
+  // glTF-Validator checks each channel against every later one of its
+  // animation (quadratic in its channels), docs/gltf.md.
+  static constexpr std::size_t kBirdsPerAnimation = 1000;
+  std::size_t birds_per_animation = kBirdsPerAnimation;
 };
 
 // The sample times of `frames` (each at (k − 1)/fps) with `samples_per_frame`
@@ -74,5 +86,24 @@ enum class Container { Glb, Gltf };
 
 // The file's bytes: binary glTF, or JSON with the buffer as a data URI.
 std::vector<unsigned char> export_gltf(const ExportDesc& desc, Container container);
+
+// The same in two steps, so that a caller can free what the model no longer
+// needs (the flights, ExportDesc's pointees) before the serialiser builds
+// its JSON tree beside the model, and can stream the file instead of holding
+// its bytes: the 100 000-bird murmuration's flights are about 1 GB.
+class GltfModel {
+ public:
+  explicit GltfModel(const ExportDesc& desc);
+  ~GltfModel();
+  GltfModel(const GltfModel&) = delete;
+  GltfModel& operator=(const GltfModel&) = delete;
+  // Writes the file to `out` (binary glTF, or JSON with its buffer as a
+  // data URI); throws std::runtime_error when tinygltf fails.
+  void write(Container container, std::ostream& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace wingbeat::gltf

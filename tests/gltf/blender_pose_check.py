@@ -1,6 +1,6 @@
 # Run by Blender headless (tests/cli/gltf_blender.sh, gltf_skinned.sh):
 #   blender -b --factory-startup -noaudio --python-exit-code 1 -P blender_pose_check.py -- \
-#       FILE.glb PARTS.csv FPS [skinned]
+#       FILE.glb PARTS.csv FPS [skinned] [every-animation]
 # Imports wingbeat's glTF export with Blender's own glTF add-on and compares
 # every bird part's world transform at each frame of PARTS.csv (written by
 # `wingbeat motion SCENE --parts`) with Blender's: the part's object, or with
@@ -8,6 +8,9 @@
 # joints into bones of an armature and may turn each bone to point at its
 # child; the export's rest pose has every joint unrotated, so a bone's own
 # rest rotation is that turn, and pose · rest⁻¹ is the joint's rotation.
+# With `every-animation` (an export of more birds than --birds-per-animation)
+# it first runs docs/gltf.md's lines that play every animation, not only the
+# first that Blender's importer makes active.
 # Prints one line
 #   blender-agreement: <n> transforms, max <m> m, max <deg> deg
 # and fails (exit 1) past 1e-4 m or 0.05°.
@@ -30,7 +33,8 @@ MAX_DEG = 0.05
 args = sys.argv[sys.argv.index("--") + 1:]
 glb, parts_csv, fps = args[:3]
 fps = float(fps)
-skinned = args[3:4] == ["skinned"]
+skinned = "skinned" in args[3:]
+every_animation = "every-animation" in args[3:]
 
 bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
@@ -38,6 +42,16 @@ scene = bpy.context.scene
 scene.render.fps = round(fps)
 scene.render.fps_base = round(fps) / fps
 bpy.ops.import_scene.gltf(filepath=glb)
+
+if every_animation:
+    # docs/gltf.md, "Large flocks: an animation per 1000 birds", as a user runs it.
+    # Blender 3.4 makes the file's first animation active and stashes the
+    # others as muted NLA tracks: give every object (and shape-key set)
+    # that has no active action the one its track holds.
+    for owner in list(bpy.data.objects) + list(bpy.data.shape_keys):
+        ad = owner.animation_data
+        if ad and ad.action is None and ad.nla_tracks:
+            ad.action = ad.nla_tracks[0].strips[0].action
 
 # glTF is +Y up, Blender +Z up: the importer maps (x, y, z) to (x, -z, y),
 # vertices and transforms alike, so a world matrix M in Blender is C·M_gltf·C⁻¹.
