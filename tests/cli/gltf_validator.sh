@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # The Khronos glTF-Validator (npm gltf-validator, tools/node) on the export of
-# every scene in scenes/ but murmuration (below): 0 errors and 0 warnings
-# each, in .glb; also .gltf and --samples-per-frame for one scene. Label
-# real_tool: never skipped.
+# every scene in scenes/: 0 errors and 0 warnings each, in .glb; also .gltf
+# and --samples-per-frame for one scene. Label real_tool: never skipped.
+# murmuration (100 000 birds) is keyed at frames 1-2 without routes: its
+# JSON (800 002 nodes, 820 017 channels in 100 animations of 1000 birds,
+# 265.7 MB in all) is the same at any frame count; the whole clip would add
+# 1.1 GB of keys and the routes 1.1 GB of lines. It costs about 50 s CPU to
+# export (peak 4.0 GB) and 64 s CPU to validate (peak 5.3 GB, past node's
+# default 4 GB heap: hence --max-old-space-size), docs/gltf.md.
 # Arguments: the wingbeat binary, the source dir, a scratch dir.
 set -uo pipefail
 source "$(dirname "$0")/lib/setup.sh"
@@ -14,10 +19,6 @@ validator=$src/tools/node/validate-gltf.mjs
 files=()
 for scene in "$src"/scenes/*.toml; do
   name=$(basename "$scene" .toml)
-  # 100 000 birds: even keyed at two frames without routes the export is
-  # 267 MB (800 002 nodes, 820 017 channels) and 6.8 GB to write, and the
-  # validator's time grows faster than the bird count (10 000 birds 19 s CPU,
-  # 20 000 over 63 s; 100 000 unfinished after 4.5 min CPU): docs/gltf.md.
   [[ $name == murmuration ]] && continue
   "$bin" export "$scene" -o "$scratch/$name.glb" || fail "export of $name failed"
   files+=("$scratch/$name.glb")
@@ -34,4 +35,14 @@ node "$validator" "${files[@]}" >"$scratch/report.txt" 2>&1 || fail "validator f
 cat "$scratch/report.txt"
 clean=$(grep -c ': 0 errors, 0 warnings' "$scratch/report.txt")
 ((clean == ${#files[@]})) || fail "$clean of ${#files[@]} files validate clean"
-finish gltf_validator "$clean of ${#files[@]} files clean"
+
+"$bin" export "$src/scenes/murmuration.toml" -o "$scratch/murmuration.glb" --frames 1-2 --no-route \
+  2>"$scratch/murmuration.log" || fail "export of murmuration failed: $(tail -n 1 "$scratch/murmuration.log")"
+node --max-old-space-size=8192 "$validator" "$scratch/murmuration.glb" >"$scratch/murmuration.txt" 2>&1 ||
+  fail "validator found problems in murmuration (or ran out of memory): $(head -n 3 "$scratch/murmuration.txt")"
+cat "$scratch/murmuration.txt"
+grep -q ': 0 errors, 0 warnings' "$scratch/murmuration.txt" || fail "murmuration does not validate clean"
+# All 100 000 birds, an animation per 1000 of them.
+grep -q ', 100 animations$' "$scratch/murmuration.txt" || fail "murmuration: not 100 animations"
+rm -f "$scratch/murmuration.glb"
+finish gltf_validator "$((clean + 1)) of $((${#files[@]} + 1)) files clean (murmuration's 100 000 birds too)"
