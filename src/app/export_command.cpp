@@ -42,7 +42,7 @@ struct ExportArgs {
   bool no_route = false;
   bool no_camera = false;
   bool skinned = false;
-  std::size_t birds_per_animation = gltf::ExportDesc::kBirdsPerAnimation;
+  int birds_per_animation = static_cast<int>(gltf::ExportDesc::kBirdsPerAnimation);
 };
 
 std::optional<gltf::Container> container_for(const std::string& path) {
@@ -109,6 +109,9 @@ gltf::Container check_args(const ExportArgs& args) {
   if (args.samples_per_frame < 1 || args.samples_per_frame > kMaxSamplesPerFrame)
     throw UsageError("--samples-per-frame: expected 1.." + std::to_string(kMaxSamplesPerFrame) +
                      ", got " + std::to_string(args.samples_per_frame));
+  if (args.birds_per_animation < 0)
+    throw UsageError("--birds-per-animation: expected 0 (all in one) or more, got " +
+                     std::to_string(args.birds_per_animation));
   return *container;
 }
 
@@ -202,7 +205,7 @@ int run_export(const ExportArgs& args) {
   desc.times = gltf::sample_times(sc.clip, frames, args.samples_per_frame);
   desc.routes = !args.no_route;
   desc.skinned = args.skinned;
-  desc.birds_per_animation = args.birds_per_animation;
+  desc.birds_per_animation = static_cast<std::size_t>(args.birds_per_animation);
   desc.route_color = glm::vec3(sc.render.route_color);
   desc.sun = sc.sun;
   std::map<std::string, std::unique_ptr<geometry::BirdModel>> models;

@@ -17,6 +17,7 @@ refused "expected a .html" "$scene" --html "$out/a.txt"
 refused "is not a regular file" "$scene" -o "$out/a.glb" --vertices /dev/null
 refused "--samples-per-frame: expected 1..64, got 0" "$scene" -o "$out/a.glb" --samples-per-frame 0
 refused "--samples-per-frame: expected 1..64, got 65" "$scene" -o "$out/a.glb" --samples-per-frame 65
+refused "--birds-per-animation: expected 0 (all in one) or more, got -1" "$scene" -o "$out/a.glb" --birds-per-animation -1
 refused "--bird: no bird named or numbered 'crow'" "$scene" -o "$out/a.glb" --bird crow
 refused "--frames:" "$scene" -o "$out/a.glb" --frames 1-100000
 refused "no such file" "$src/scenes/nope.toml" -o "$out/a.glb"
