@@ -96,12 +96,15 @@ void add_to_spans(std::vector<std::pair<double, double>>& spans, double t, doubl
 // The shown bank (the clamped coordinated turn, averaged) into f.bank_table,
 // and the stretches where the bank the turn needs, averaged alike, is more
 // than the species' max_bank into f.limited_spans (the record's `limited`).
-// Returns the route's direction at each step, for the tables after it.
-std::vector<glm::dvec3> plan_bank(Flight& f, double t0, double t1, double step) {
+// `directions` gets the route's direction at each step, for the tables after
+// it. The scratch is kept per thread: a flock plans 100 000 birds in turn.
+void plan_bank(Flight& f, double t0, double t1, double step, std::vector<glm::dvec3>& directions) {
   const int n = static_cast<int>(std::ceil((t1 - t0) / step)) + 1;
   const double limit = f.desc.species.max_bank_rad;
-  std::vector<double> needed(n), clamped(n);
-  std::vector<glm::dvec3> directions(n);
+  thread_local std::vector<double> needed, clamped, asked;
+  needed.resize(n);
+  clamped.resize(n);
+  directions.resize(n);
   for (int i = 0; i < n; ++i) {
     const RouteSample r = sample_route(f, t0 + i * step);
     directions[i] = r.direction;
@@ -109,11 +112,10 @@ std::vector<glm::dvec3> plan_bank(Flight& f, double t0, double t1, double step) 
     clamped[i] = std::clamp(needed[i], -limit, limit);
   }
   const int w = std::max(1, static_cast<int>(kBankSmoothing / step));
-  f.bank_table = moving_average(clamped, w);
-  const std::vector<double> asked = moving_average(needed, w);
+  moving_average(clamped, w, f.bank_table);
+  moving_average(needed, w, asked);
   for (int i = 0; i < n; ++i)
     if (std::abs(asked[i]) > limit) add_to_spans(f.limited_spans, t0 + i * step, step);
-  return directions;
 }
 
 // The stretches where the route climbs more steeply than the species'
@@ -218,7 +220,8 @@ Flight plan(const FlightDesc& desc, const Clip& clip) {
     f.bank_t0 = -1.0;
     const double t1 = clip.duration() + 1.0;
     f.bank_step = std::max(sample_step(f), (t1 - f.bank_t0) / 2e5);
-    const std::vector<glm::dvec3> directions = plan_bank(f, f.bank_t0, t1, f.bank_step);
+    thread_local std::vector<glm::dvec3> directions;
+    plan_bank(f, f.bank_t0, t1, f.bank_step, directions);
     plan_climb_limit(f, directions);
     // Beats that follow the power required (power.h): deeper in a climb,
     // faster and deeper at low speed; before the bouts, which count beats.

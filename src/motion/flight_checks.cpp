@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "motion/attitude.h"
 #include "motion/timing.h"
@@ -93,7 +94,26 @@ double tightest_turn_m(const Species& species, double speed_mps) {
   return speed_mps * speed_mps / (kGravity * std::tan(species.max_bank_rad));
 }
 
+namespace {
+
+// Whether every frame of the clip shows the bird on its route (not flown
+// straight on past an end) with every control point above `ground_y`: the
+// Bézier curve stays in its points' convex hull, so none is under the
+// ground and below_ground need not sample it (a flock's 100 000 birds).
+bool surely_above(const Flight& f, double ground_y) {
+  if (f.in_place() || f.ends.active()) return false;
+  if (f.model() != Model::Paper && f.hot.speed_mps * f.clip.duration() > f.route.length())
+    return false;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const glm::dvec3& p : f.route.control_points()) lowest = std::min(lowest, p.y);
+  // A margin far above the Bézier sum's rounding.
+  return lowest - ground_y > 1e-9 * (1 + std::abs(lowest));
+}
+
+}  // namespace
+
 std::optional<BelowGround> below_ground(const Flight& f, double ground_y) {
+  if (surely_above(f, ground_y)) return std::nullopt;
   const auto s =
       positive_stretch(f, [&](double t) { return ground_y - sample_route(f, t).position.y; });
   if (!s) return std::nullopt;

@@ -33,7 +33,7 @@ std::vector<GlideEvent> plan_glides(const Flight& f, std::uint64_t seed) {
   double weight = 0;  // the glide weight at the last event's end
   while (t < end) {
     const double glide_end = beats::after(f, t, rng.beats(kGlideBeats));
-    if (beats::max_rise(f, t, glide_end + 1.0 / rate_out) > kMaxGlideRise) {
+    if (beats::rises_above(f, t, glide_end + 1.0 / rate_out, kMaxGlideRise)) {
       t = beats::after(f, t, 1);
       continue;
     }

@@ -66,7 +66,7 @@ std::vector<GlideEvent> plan_bounds(const Flight& f, std::uint64_t seed) {
   while (t < end) {
     const double held_end = beats::after(f, t, rng.beats(bound));
     // No bound in a climb (the ascent mode's rise): flap on, try a beat later.
-    if (beats::max_rise(f, t, held_end) > kModeThreshold) {
+    if (beats::rises_above(f, t, held_end, kModeThreshold)) {
       t = beats::after(f, t, 1);
       continue;
     }
@@ -116,7 +116,7 @@ std::vector<GlideEvent> plan_soaring(const Flight& f, std::uint64_t seed) {
   beats::SplitMix rng{seed};
   const double end = beats::plan_end(f);
   for (double t = beats::first_top(f); t < end; t = beats::after(f, t, 1)) {
-    if (beats::max_rise(f, t, t + 1.0) <= kSoarClimb) continue;
+    if (!beats::rises_above(f, t, t + 1.0, kSoarClimb)) continue;
     push(events, t, false, r);
     // A bout of beats, at least as long as the blend back to full beats; the
     // top of its last beat.
@@ -124,7 +124,7 @@ std::vector<GlideEvent> plan_soaring(const Flight& f, std::uint64_t seed) {
     while (beats::after(f, last, 1) - t < 1.0 / r.out) last = beats::after(f, last, 1);
     // Beat on while the route still climbs, then hold again.
     for (double next = beats::after(f, last, 1);
-         next < end && beats::max_rise(f, next, next + 1.0) > kSoarClimb;
+         next < end && beats::rises_above(f, next, next + 1.0, kSoarClimb);
          next = beats::after(f, last, 1))
       last = next;
     t = beats::after(f, last, 1);

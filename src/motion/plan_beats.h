@@ -52,12 +52,16 @@ inline double after_at_least(const Flight& f, double top, int n, double seconds)
   return end;
 }
 
-// The most the route's direction rises (its y) from `from` to `to` seconds.
-inline double max_rise(const Flight& f, double from, double to) {
+// Whether the route's direction rises (its y) more than `threshold`
+// anywhere from `from` to `to` seconds, sampled every 1/60 s from `from`
+// and at `to`: the most it rises there is more than `threshold`, found at
+// the first sample above it (a plan asks only that, at every beat).
+inline bool rises_above(const Flight& f, double from, double to, double threshold) {
   constexpr double kStep = 1.0 / 60.0;
-  double most = sample_route(f, to).direction.y;
-  for (double t = from; t <= to; t += kStep) most = std::max(most, sample_route(f, t).direction.y);
-  return most;
+  if (sample_route(f, to).direction.y > threshold) return true;
+  for (double t = from; t <= to; t += kStep)
+    if (sample_route(f, t).direction.y > threshold) return true;
+  return false;
 }
 
 // What a plan ends at: one second past the clip's last frame (the shutter).

@@ -1,6 +1,7 @@
 #include "motion/power.h"
 
 #include <cmath>
+#include <limits>
 
 #include "motion/attitude.h"
 #include "motion/flight.h"
@@ -31,34 +32,54 @@ bool follows_power(const Flight& f) {
 }
 
 std::vector<double> moving_average(const std::vector<double>& raw, int w) {
+  std::vector<double> out;
+  moving_average(raw, w, out);
+  return out;
+}
+
+void moving_average(const std::vector<double>& raw, int w, std::vector<double>& out) {
   const int n = static_cast<int>(raw.size());
-  std::vector<double> prefix(raw.size() + 1, 0), out(raw.size());
+  thread_local std::vector<double> prefix;
+  prefix.assign(raw.size() + 1, 0);
+  out.resize(raw.size());
   for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + raw[i];
   for (int i = 0; i < n; ++i) {
     const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
     out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
   }
-  return out;
 }
 
 void plan_power(Flight& f, const std::vector<glm::dvec3>& directions) {
   const double cruise = f.desc.species.cruise_mps, speed = f.hot.speed_mps;
   const std::size_t n = directions.size();
-  std::vector<double> amplitude(n), frequency(n);
+  // Scratch kept per thread (a flock's birds are planned one after another).
+  thread_local std::vector<double> amplitude, frequency, smoothed;
+  amplitude.resize(n);
+  frequency.resize(n);
   bool steady = true;  // whether the power's frequency factor is the same throughout
   const double level = power_ratio(cruise, speed, 0);
+  // The factors of the last ratio: a level or descending stretch repeats
+  // one ratio (a descent needs no less than level), so most steps reuse it.
+  double last = std::numeric_limits<double>::quiet_NaN(), last_amplitude = 1, last_frequency = 1;
   for (std::size_t i = 0; i < n; ++i) {
     const double ratio = power_ratio(cruise, speed, directions[i].y);
-    amplitude[i] = amplitude_factor(ratio);
-    frequency[i] = frequency_factor(ratio);
+    if (!(ratio == last)) {
+      last = ratio;
+      last_amplitude = amplitude_factor(ratio);
+      last_frequency = frequency_factor(ratio);
+    }
+    amplitude[i] = last_amplitude;
+    frequency[i] = last_frequency;
     steady = steady && ratio == level;
   }
   const int w = std::max(1, static_cast<int>(kBankSmoothing / f.bank_step));
-  f.power_table = moving_average(amplitude, w);
+  moving_average(amplitude, w, f.power_table);
   const double base_rate = f.hot.phase_rate;
   f.hot.phase_rate *= frequency_factor(level);
   // A level flight at one speed keeps φ = phase_rate·τ + offset exactly.
-  if (!steady) plan_phase(f, base_rate, moving_average(frequency, w));
+  if (steady) return;
+  moving_average(frequency, w, smoothed);
+  plan_phase(f, base_rate, smoothed);
 }
 
 }  // namespace wingbeat::motion

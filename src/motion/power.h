@@ -44,6 +44,9 @@ void plan_power(Flight& flight, const std::vector<glm::dvec3>& directions);
 // this one's smoothing): removes the jitter of curvature and slope changes
 // at segment joins without lagging them.
 std::vector<double> moving_average(const std::vector<double>& raw, int w);
+// The same into `out` (resized), reusing its storage: a flock plans 100 000
+// birds, and each table's scratch would be an allocation a bird.
+void moving_average(const std::vector<double>& raw, int w, std::vector<double>& out);
 
 // The amplitude factor at `time` (1 where the beats do not follow power).
 inline double power_amplitude(const std::vector<double>& table, double t0, double step,

@@ -31,6 +31,12 @@ struct RouteTables {
   // A simulated route's nodes are a quarter second apart and its bank is
   // averaged over half a second, so a flock's birds sample it coarser.
   double sample_step_s = 0;
+  // Whether the inverse is the exact one (the search two Newton steps deep,
+  // cells split at segment joins and halved where their polynomial does not
+  // hold: every lookup on a polynomial) or session 6's (one Newton step,
+  // those cells searched), kept bit for bit for a flock's base route: its
+  // steering simulation turns a change in the last bits into centimetres.
+  bool split_cells = true;
 };
 
 class Route {
@@ -38,7 +44,8 @@ class Route {
   // 4 control points (the paper's one cubic) or a chain of 3n+1 sharing ends.
   static Route from_control_points(std::vector<glm::dvec3> points, const RouteTables& tables = {});
   // A smooth curve through >= 2 waypoints (Catmull–Rom, as Bézier segments).
-  static Route through_waypoints(const std::vector<glm::dvec3>& waypoints);
+  static Route through_waypoints(const std::vector<glm::dvec3>& waypoints,
+                                 const RouteTables& tables = {});
   static Route make(RouteKind kind, std::vector<glm::dvec3> points, const RouteTables& tables = {});
 
   int segment_count() const { return static_cast<int>((points_.size() - 1) / 3); }
@@ -76,18 +83,30 @@ class Route {
     if (s <= 0) return 0;
     if (s >= length()) return 1;
     const double x = s * inverse_scale_;
-    const size_t k = std::min(static_cast<size_t>(x), inverse_.size() - 1);
-    const InverseCell& c = inverse_[k];
-    // A NaN coefficient flags a cell (near a cusp, a vanishing tangent or a
-    // segment join) where the interpolant does not hold: search there.
-    if (std::isnan(c.c[5])) return u_at_distance_searched(s);
-    // The cell's quintic Hermite interpolant of u(s), in powers of the
-    // cell-local f ∈ [0, 1].
-    const double f = x - static_cast<double>(k);
+    const size_t k = std::min(static_cast<size_t>(x), cells_ - 1);
+    const InverseCell* c = &inverse_[k];
+    // The cell-local f ∈ [0, 1].
+    double f = x - static_cast<double>(k);
+    // A NaN coefficient flags a cell that is not one polynomial: one split
+    // at a segment join (where the curvature jumps) into two pieces, each
+    // in its own local f, or (near a cusp or a vanishing tangent) one where
+    // no interpolant holds: search there.
+    while (std::isnan(c->c[5])) [[unlikely]] {
+        if (!(c->c[kPieceIndex] >= 0)) return u_at_distance_searched(s);
+        const bool right = f >= c->c[kJoinF];
+        f = right ? (f - c->c[kJoinF]) * c->c[kRightScale] : f * c->c[kLeftScale];
+        c = &inverse_[static_cast<size_t>(c->c[kPieceIndex]) + (right ? 1 : 0)];
+      }
+    // The cell's quintic Hermite interpolant of u(s), in powers of f.
     const double u =
-        c.c[0] + f * (c.c[1] + f * (c.c[2] + f * (c.c[3] + f * (c.c[4] + f * c.c[5]))));
+        c->c[0] + f * (c->c[1] + f * (c->c[2] + f * (c->c[3] + f * (c->c[4] + f * c->c[5]))));
     return std::clamp(u, 0.0, 1.0);
   }
+  // u_at_distance by search and Newton steps on the arc table: what the
+  // inverse table is built from, checked against and falls back on.
+  double u_at_distance_searched(double s) const;
+  // Whether u_at_distance(s) reads a polynomial (no search).
+  bool on_fast_path(double s) const;
 
  private:
   Route(std::vector<glm::dvec3> points, const RouteTables& tables);
@@ -97,9 +116,19 @@ class Route {
     segment = std::min(static_cast<int>(x), n - 1);
     t = x - segment;
   }
-  // u_at_distance by search and one Newton step on the arc table; what the
-  // inverse table below is built from and falls back on.
-  double u_at_distance_searched(double s) const;
+  // u_at_distance_searched with the arc interval given (what
+  // std::lower_bound finds for s, at least 1).
+  double u_searched_in(int interval, double s) const;
+  struct InverseNode;
+  struct InverseCell;
+  InverseCell inverse_cell(const InverseNode& a, const InverseNode& b, double offset,
+                           double width_m) const;
+  static InverseNode inverse_node(double u, const glm::dvec3& d1, const glm::dvec3& d2);
+  InverseCell fit(const InverseNode& a, const InverseNode& b, double start_m, double width_m,
+                  int halvings);
+  InverseCell split(const InverseNode& a, const InverseNode& b, double start_m, double width_m,
+                    double at, const InverseNode& before, const InverseNode& after, int halvings);
+  InverseCell split_at_join(size_t k, const InverseNode& a, const InverseNode& b, int join);
   void build_inverse(int cells_per_segment);
   // Members in the order a pose reads them (points, inverse table, its
   // scale, the length), then the rest.
@@ -109,16 +138,28 @@ class Route {
   // polynomial coefficients in the cell-local f. build_inverse keeps a cell
   // only where it matches the searched inverse within 1e-11 of u (a few
   // 1e-12 on smooth routes), from a table small enough to stay in cache (48
-  // bytes a cell, 128 cells a segment). A NaN coefficient marks a cell where
-  // the search is used.
+  // bytes a cell, 128 cells a segment). A cell holding one segment join is
+  // split there into two pieces, stored after the cells_ whole ones (the
+  // curvature jumps at a join, which no one polynomial follows), and so is
+  // any other cell whose polynomial does not hold, in halves.
   struct InverseCell {
     double c[6];
   };
+  // A split cell's coefficients (c[5] NaN): the split's f, the index of the
+  // left piece (the right one follows it; < 0: search the whole cell), and
+  // the pieces' 1/width in f.
+  // A piece may be split again (in halves, where its polynomial does not hold).
+  static constexpr int kJoinF = 0, kPieceIndex = 1, kLeftScale = 2, kRightScale = 3;
+  static constexpr InverseCell kSearchCell{{__builtin_nan(""), -1.0, __builtin_nan(""),
+                                            __builtin_nan(""), __builtin_nan(""),
+                                            __builtin_nan("")}};
   std::vector<InverseCell> inverse_;
+  size_t cells_ = 1;          // whole cells; the split cells' pieces follow
   double inverse_scale_ = 1;  // cells per metre
   double length_ = 0;         // arc_.back()
   std::vector<double> arc_;   // arc length at u = i / (arc_.size() - 1)
   double inverse_step_ = 1;   // metres per cell
+  bool split_cells_ = true;   // RouteTables::split_cells
 };
 
 }  // namespace wingbeat::motion

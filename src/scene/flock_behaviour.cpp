@@ -78,7 +78,11 @@ void fly_as_flock(const TableReader& t, const RouteInput& route, const FlockBeha
     largest_span = std::max(largest_span, b.species.span_m);
   }
 
-  const motion::Route base = motion::Route::make(route.kind, route.points);
+  // Session 6's inverse table, bit for bit: the steering turns any change
+  // in the base route's last bits into centimetres (RouteTables::split_cells).
+  motion::RouteTables base_tables;
+  base_tables.split_cells = false;
+  const motion::Route base = motion::Route::make(route.kind, route.points, base_tables);
   if (in.formation == Formation::V) {
     // A wingspan (times min_spacing and the kept margin) out, half of it
     // back per rank: a goose's place behind and beside the one ahead.
