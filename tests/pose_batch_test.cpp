@@ -74,40 +74,86 @@ double pose_difference(const motion::Pose& a, const motion::Pose& b) {
 struct Tally {
   double worst = 0;
   long poses = 0, simd = 0, exact = 0;
+  // SIMD lanes by what they read: a phase table, a power table, holds
+  // (glide, bound, soar), a bound's arcs; and lanes of take-off or landing
+  // flights (pose()'s).
+  long phase_table = 0, power_table = 0, holds = 0, arcs = 0, ends = 0;
+  void add(const Tally& t) {
+    worst = std::max(worst, t.worst);
+    poses += t.poses, simd += t.simd, exact += t.exact;
+    phase_table += t.phase_table, power_table += t.power_table, holds += t.holds;
+    arcs += t.arcs, ends += t.ends;
+  }
 };
 
-// One scene: per frame, one batch of every bird at the frame's time and at
-// its shutter steps (birds outer, steps inner, as World::update asks).
-Tally compare_scene(const std::string& path) {
-  const scene::SceneDesc sc = scene::load_scene(path);
-  std::vector<motion::Flight> flights;
-  for (const motion::FlightDesc& b : sc.birds) flights.push_back(motion::plan(b, sc.clip));
-  const double open = sc.render.shutter / sc.clip.fps;
+void count(Tally& tally, const motion::Pose& expected, const motion::Pose& got,
+           const motion::Flight& f, bool in_lanes) {
+  const double diff = pose_difference(expected, got);
+  tally.worst = std::max(tally.worst, diff);
+  tally.exact += diff == 0;
+  ++tally.poses;
+  tally.ends += f.ends.active();
+  if (!in_lanes) return;
+  ++tally.simd;
+  tally.phase_table += !f.phase_table.empty(), tally.power_table += !f.power_table.empty();
+  tally.holds += !f.glides.empty(), tally.arcs += !f.arcs.empty();
+}
+
+// One scene's flights: per frame, every bird at the frame's time and at its
+// shutter steps (birds outer, steps inner, as World::update asks) through
+// pose_batch; the same lanes backwards through one PoseBatch built for the
+// whole clip; and every bird at the frame's time through its pose_all (as
+// the bench asks).
+Tally compare_flights(const std::vector<motion::Flight>& flights, const motion::Clip& clip,
+                      double shutter) {
+  const double open = shutter / clip.fps;
   constexpr int kSteps = 5;
   Tally tally;
+  const motion::PoseBatch batch_set(flights);
   std::vector<const motion::Flight*> lane_flights;
+  std::vector<std::uint32_t> lane_birds;
   std::vector<double> lane_times;
-  std::vector<motion::Pose> batch;
-  for (int frame = 1; frame <= sc.clip.frame_count; ++frame) {
-    const double t = sc.clip.time_of_frame(frame);
+  std::vector<motion::Pose> batch, all(flights.size());
+  for (int frame = 1; frame <= clip.frame_count; ++frame) {
+    const double t = clip.time_of_frame(frame);
     lane_flights.clear();
+    lane_birds.clear();
     lane_times.clear();
-    for (const motion::Flight& f : flights)
+    for (size_t b = 0; b < flights.size(); ++b)
       for (int s = -1; s < kSteps; ++s) {
-        lane_flights.push_back(&f);
+        lane_flights.push_back(&flights[b]);
+        lane_birds.push_back(static_cast<std::uint32_t>(b));
         lane_times.push_back(s < 0 ? t : t - open / 2 + open * s / (kSteps - 1));
       }
     batch.assign(lane_flights.size(), motion::Pose{});
     motion::pose_batch(lane_flights, lane_times, batch);
+    for (size_t i = 0; i < batch.size(); ++i)
+      count(tally, motion::pose(*lane_flights[i], lane_times[i]), batch[i], *lane_flights[i],
+            batch_set.in_lanes(lane_birds[i], lane_times[i]));
+    std::reverse(lane_birds.begin(), lane_birds.end());
+    std::reverse(lane_times.begin(), lane_times.end());
+    batch.assign(lane_birds.size(), motion::Pose{});
+    batch_set.pose(lane_birds, lane_times, batch);
     for (size_t i = 0; i < batch.size(); ++i) {
-      const double diff = pose_difference(motion::pose(*lane_flights[i], lane_times[i]), batch[i]);
-      tally.worst = std::max(tally.worst, diff);
-      tally.exact += diff == 0;
-      tally.simd += !motion::pose_inputs(*lane_flights[i], lane_times[i]).scalar;
-      ++tally.poses;
+      const motion::Flight& f = flights[lane_birds[i]];
+      count(tally, motion::pose(f, lane_times[i]), batch[i], f,
+            batch_set.in_lanes(lane_birds[i], lane_times[i]));
     }
+    batch_set.pose_all(t, all);
+    for (size_t b = 0; b < flights.size(); ++b)
+      count(tally, motion::pose(flights[b], t), all[b], flights[b], batch_set.in_lanes(b, t));
   }
   return tally;
+}
+
+Tally compare_scene(const scene::SceneDesc& sc) {
+  std::vector<motion::Flight> flights;
+  for (const motion::FlightDesc& b : sc.birds) flights.push_back(motion::plan(b, sc.clip));
+  return compare_flights(flights, sc.clip, sc.render.shutter);
+}
+
+Tally compare_scene(const std::string& path) {
+  return compare_scene(scene::load_scene(path));
 }
 
 std::vector<std::string> scenes_to_compare() {
@@ -139,8 +185,7 @@ void compare_on_target(std::int64_t target, bool all_scenes) {
         motion::pose_batch_target(), std::filesystem::path(path).filename().c_str(), t.poses,
         100.0 * double(t.simd) / double(t.poses), 100.0 * double(t.exact) / double(t.poses),
         t.worst);
-    all.worst = std::max(all.worst, t.worst);
-    all.poses += t.poses, all.simd += t.simd, all.exact += t.exact;
+    all.add(t);
   }
   hwy::SetSupportedTargetsForTest(0);
   EXPECT_LE(all.worst, kTolerance);
@@ -176,4 +221,45 @@ TEST(PoseBatch, AnyLengthAndOneFlightAtManyTimes) {
     for (size_t i = 0; i < n; ++i)
       EXPECT_LE(pose_difference(motion::pose(f, times[i]), out[i]), kTolerance) << n << " " << i;
   }
+}
+
+// Flocks of each intermittent style (bouts, folds and arcs, soaring holds,
+// beats following the power required, so phase and power tables), and a
+// flock that takes off and lands (its ends are pose()'s, the flight between
+// them not): every lane as pose() gives it.
+TEST(PoseBatch, EqualsScalarPoseInFlocksOfEveryStyleAndWithEnds) {
+  Tally all;
+  for (const char* flock : {R"(species = "gull"
+flight_style = "flap-glide")",
+                            R"(species = "sparrow"
+flight_style = "bound")",
+                            R"(species = "albatross"
+flight_style = "soar")",
+                            R"(species = {pigeon = 0.5, gull = 0.5}
+takeoff = true
+landing = true)"}) {
+    const std::string text = std::string(R"([clip]
+fps = 30
+duration = 6.0
+[flock]
+count = 16
+route = [[0, 4, 0], [12, 9, 0], [24, 7, -8], [36, 5, -16]]
+spread = [20, 4, 20]
+seed = 5
+)") + flock + "\n";
+    const Tally t = compare_scene(scene::parse_scene(text, "styles.toml"));
+    SCOPED_TRACE(text);
+    EXPECT_LE(t.worst, kTolerance) << t.poses << " poses";
+    std::printf("%7ld poses, %5.1f %% in SIMD lanes, worst %.3g\n", t.poses,
+                100.0 * double(t.simd) / double(t.poses), t.worst);
+    all.add(t);
+  }
+  // Each new path ran in the lanes, not only in pose().
+  EXPECT_GT(all.holds, 0);
+  EXPECT_GT(all.arcs, 0);
+  EXPECT_GT(all.phase_table, 0);
+  EXPECT_GT(all.power_table, 0);
+  EXPECT_GT(all.ends, 0);
+  std::printf("lanes with holds %ld, arcs %ld, phase table %ld, power table %ld; ends %ld\n",
+              all.holds, all.arcs, all.phase_table, all.power_table, all.ends);
 }

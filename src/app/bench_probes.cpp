@@ -113,11 +113,10 @@ double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double 
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
   };
-  // Batched: every bird at the frame's time in one motion::pose_batch call,
-  // as Renderer::update asks for them.
-  std::vector<const motion::Flight*> lanes;
-  for (const motion::Flight& f : flights) lanes.push_back(&f);
-  std::vector<double> times(flights.size());
+  // Batched: every bird at the frame's time in one call of a PoseBatch built
+  // once for the flock, outside the timing (it copies each flight's
+  // constants once; a set of flights posed frame after frame keeps one).
+  const motion::PoseBatch batch(flights);
   std::vector<motion::Pose> poses(batched ? flights.size() : 0);
   // Summed so that the compiler cannot drop the poses.
   volatile double sink = 0;
@@ -128,8 +127,7 @@ double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double 
     for (int frame = 1; frame <= flock.clip.frame_count; ++frame) {
       const double time = flock.clip.time_of_frame(frame);
       if (batched) {
-        std::fill(times.begin(), times.end(), time);
-        motion::pose_batch(lanes, times, poses);
+        batch.pose_all(time, poses);
         for (const motion::Pose& p : poses) sum += p.tip_left.x;
       } else {
         for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;

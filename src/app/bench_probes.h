@@ -27,7 +27,7 @@ std::vector<std::pair<int, double>> flock_update_seconds(const scene::SceneDesc&
                                                          const std::vector<int>& sizes);
 
 // Poses per second on this thread for the first `birds` birds of `flock` at
-// every frame of its clip: motion::pose_batch over all of them per frame
+// every frame of its clip: a motion::PoseBatch::pose_all of them per frame
 // (`batched`), or motion::pose one at a time.
 double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double min_seconds,
                                bool batched);

@@ -10,7 +10,6 @@
 #include "motion/head_tail.h"
 #include "motion/mode_choice.h"
 #include "motion/phase.h"
-#include "motion/pose_batch.h"
 #include "motion/power.h"
 #include "motion/timing.h"
 
@@ -250,14 +249,13 @@ namespace {
     case Model::Paper:
       return paper_bank(f.route, r.u);
     case Model::Natural: {
-      const double x = std::clamp((time - f.bank_t0) / f.bank_step, 0.0,
-                                  static_cast<double>(f.bank_table.size() - 1));
-      const size_t i = std::min(static_cast<size_t>(x), f.bank_table.size() - 2);
-      const double w = x - static_cast<double>(i);
       // The next frame of a clip reads a little further on: ask for that
       // line now (a hint only, no effect on the result).
-      __builtin_prefetch(&f.bank_table[std::min(i + 16, f.bank_table.size() - 1)]);
-      return f.bank_table[i] * (1 - w) + f.bank_table[i + 1] * w;
+      const double x = std::clamp((time - f.bank_t0) / f.bank_step, 0.0,
+                                  static_cast<double>(f.bank_table.size() - 1));
+      __builtin_prefetch(
+          &f.bank_table[std::min(static_cast<size_t>(x) + 16, f.bank_table.size() - 1)]);
+      return sampled_at(f.bank_table, f.bank_t0, f.bank_step, time);
     }
     case Model::Keyframe:
       break;
@@ -510,51 +508,6 @@ Pose pose(const Flight& f, double time) {
                         .tail_spread = head_tail_state.tail_spread,
                         .limited = limited},
               k.part_to_world, k.tip_left, k.tip_right};
-}
-
-// One lane of the batched poses (pose_batch.h): what pose() computes before
-// its trigonometry, for the common case, by the same helpers in the same
-// order; the other cases are left `scalar`, for pose() itself.
-PoseInputs pose_inputs(const Flight& f, double time) {
-  PoseInputs in;
-  const PoseConstants& h = f.hot;
-  if (h.model != Model::Natural || h.in_place || f.ends.active()) return in;
-  double alpha = 1;
-  const int e = event_at(f, time * h.timeline_scale, alpha);
-  in.blending = e > 0 && alpha < 1;
-  in.target = f.events[e].target;
-  in.source = in.blending ? f.events[e - 1].target : in.target;
-  // A blend from a blend still running (blended_joints' recursion), and the
-  // keyframe baseline's keys, are pose()'s.
-  if (in.blending && e - 1 != 0 && f.events[e].source_alpha < 1) return in;
-  if (in.target == Mode::Keyframe || in.source == Mode::Keyframe) return in;
-  in.scalar = false;
-  // sample_at_distance's u and speed (the lanes do its point and tangent).
-  in.distance = h.speed_mps * time;
-  in.route.u = f.route.u_at_distance(in.distance);
-  in.route.speed = h.speed_mps;
-  in.segment = f.route.segment_at(in.route.u, in.segment_t);
-  in.has_arc = !f.arcs.empty();
-  if (in.has_arc) in.arc = arc_offset(f.arcs, time);
-  in.bank = bank_at(f, in.route, time);
-  in.phi = wing_phase(f, time);
-  in.alpha = alpha;
-  const EndsNow ends = ends_now(f, time);
-  in.amplitude =
-      h.amplitude * ends.amplitude * power_amplitude(f.power_table, f.bank_t0, f.bank_step, time);
-  if (!f.glides.empty()) {
-    bool gliding = false;
-    in.hold = glide_weight(f.glides, time, gliding);
-    if (gliding) in.style = f.hold_style;
-  }
-  in.bound = f.hold_style == Style::Bound;
-  in.glide_arm1_flap = f.glide_arm1_flap;
-  in.limited = !f.limited_spans.empty() && limited_at(f, time);
-  in.max_climb = f.climb_spans.empty() ? std::numeric_limits<double>::infinity()
-                                       : f.desc.species.max_climb_rad;
-  in.slowness =
-      std::max(std::max(0.0, 1 - in.route.speed / f.desc.species.cruise_mps), ends.slowness);
-  return in;
 }
 
 }  // namespace wingbeat::motion

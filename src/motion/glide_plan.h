@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace wingbeat::motion {
@@ -58,7 +59,7 @@ void plan_holds(Flight& flight, FlightStyle style);
 
 // The glide weight at `time` (0 flapping, 1 the held pose) and whether the
 // bird is holding (a hold event in force, its blend in included).
-inline double glide_weight(const std::vector<GlideEvent>& events, double time, bool& gliding) {
+inline double glide_weight(std::span<const GlideEvent> events, double time, bool& gliding) {
   const auto it = std::upper_bound(events.begin(), events.end(), time,
                                    [](double t, const GlideEvent& e) { return t < e.start; });
   if (it == events.begin()) {
@@ -72,7 +73,7 @@ inline double glide_weight(const std::vector<GlideEvent>& events, double time, b
 }
 
 // The vertical offset of the arcs at `time` (0 outside them).
-inline double arc_offset(const std::vector<ArcPiece>& arcs, double time) {
+inline double arc_offset(std::span<const ArcPiece> arcs, double time) {
   const auto it = std::upper_bound(arcs.begin(), arcs.end(), time,
                                    [](double t, const ArcPiece& p) { return t < p.start; });
   if (it == arcs.begin()) return 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <span>
 #include <vector>
 
 #include "motion/flight.h"
@@ -25,17 +26,18 @@ Mode natural_mode(double direction_y, Mode current);
 std::vector<ModeEvent> choose_modes(const Flight& flight);
 
 // The index of the event in force at `position` (seconds or frames) and its
-// α (spec §7). Inline: pose() asks it once per pose.
-inline int event_at(const Flight& flight, double position, double& alpha) {
-  const auto& ev = flight.events;
+// α (spec §7), over the events `ev` of a timeline whose blends show `lead`
+// steps at their first frame. Inline: pose() asks it once per pose.
+inline int event_in(std::span<const ModeEvent> ev, double lead, double position, double& alpha) {
   const auto it = std::upper_bound(ev.begin(), ev.end(), position,
                                    [](double p, const ModeEvent& e) { return p < e.start; });
   const int e = std::max(0, static_cast<int>(it - ev.begin()) - 1);
   // paper: "the first frame of a blend already shows one step" (timeline_lead).
-  alpha =
-      e > 0 ? std::clamp(ev[e].rate * (position - ev[e].start + flight.hot.timeline_lead), 0.0, 1.0)
-            : 1.0;
+  alpha = e > 0 ? std::clamp(ev[e].rate * (position - ev[e].start + lead), 0.0, 1.0) : 1.0;
   return e;
+}
+inline int event_at(const Flight& flight, double position, double& alpha) {
+  return event_in(flight.events, flight.hot.timeline_lead, position, alpha);
 }
 
 // Blend rate per unit of the timeline (per frame or per second) for a target.

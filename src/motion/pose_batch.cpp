@@ -18,9 +18,13 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
+#include "motion/glide_plan.h"
 #include "motion/head_tail.h"
+#include "motion/mode_choice.h"
+#include "motion/phase.h"
 #include "util/angles.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -316,11 +320,105 @@ HWY_INLINE void decompose_joint(const Quat& q, V& flap, V& sweep) {
   sweep = atan2(d.z, d.x);
 }
 
-// One chunk's inputs (pose_inputs and the flight's PoseConstants), a column
-// per value.
+// One lane's inputs before the trigonometry, from its BatchFlight and the
+// route, each by the helper pose() itself calls (or its formula on the
+// record's copy), so that a change there reaches both.
+struct PoseInputs {
+  // The route sample's u; its position and direction are the SIMD lanes',
+  // from the segment's control points at its local t, the distance flown and
+  // a bound's arc offset.
+  double u = 0;
+  const glm::dvec3* segment = nullptr;
+  double segment_t = 0, distance = 0, arc = 0;
+  double bank = 0;
+  double running = 0;                               // the running phase (reduced in the lanes)
+  Mode target = Mode::Level, source = Mode::Level;  // source: the blend's from-mode
+  bool blending = false;
+  double alpha = 1;
+  double amplitude = 1;
+  double hold = 0;  // the held pose's weight (glide_weight)
+  Style style = Style::Flap;
+  bool limited = false;  // limited_at (a steep climb sends the lane to pose())
+};
+
+// Whether `time` lies in one of `spans` (flight.h's limited_at).
+bool in_spans(std::span<const std::pair<double, double>> spans, double time) {
+  for (const auto& [from, to] : spans)
+    if (time >= from && time <= to) return true;
+  return false;
+}
+
+// The blend timeline's event and α (mode_choice.h); false where the lane is
+// pose()'s: a blend from a blend still running (blended_joints' recursion),
+// the keyframe baseline's keys.
+HWY_INLINE bool lane_events(const BatchFlight& b, double time, PoseInputs& in) {
+  if (b.scalar) return false;
+  const int e = event_in(b.events, b.timeline_lead, time * b.timeline_scale, in.alpha);
+  in.blending = e > 0 && in.alpha < 1;
+  in.target = b.events[e].target;
+  in.source = in.blending ? b.events[e - 1].target : in.target;
+  if (in.blending && e - 1 != 0 && b.events[e].source_alpha < 1) return false;
+  return in.target != Mode::Keyframe && in.source != Mode::Keyframe;
+}
+
+// sample_at_distance's u (timing.h), and the segment holding it, whose
+// lines are asked for now: the lanes read them after the tables.
+HWY_INLINE void lane_route(const BatchFlight& b, double time, PoseInputs& in) {
+  in.distance = b.speed * time;
+  const Route& route = b.flight->route;
+  in.u = route.u_at_distance(in.distance);
+  in.segment = route.segment_at(in.u, in.segment_t);
+  __builtin_prefetch(in.segment);
+  __builtin_prefetch(in.segment + 3);
+}
+
+// pose()'s time tables for a lane on a route without take-off or landing
+// (whose amplitude factor and slowness are then 1 and 0): bank_at,
+// running_phase, power_amplitude, glide_weight, arc_offset, limited_at.
+HWY_INLINE void lane_tables(const BatchFlight& b, double time, PoseInputs& in) {
+  if (!b.arcs.empty()) in.arc = arc_offset(b.arcs, time);
+  in.bank = sampled_at(b.bank, b.bank_t0, b.bank_step, time);
+  in.running = b.phase.empty() ? b.phase_rate * time + b.phase_base
+                               : table_phase(b.phase, b.phase_t0, b.phase_step, time);
+  in.amplitude =
+      b.amplitude * (b.power.empty() ? 1.0 : sampled_at(b.power, b.bank_t0, b.bank_step, time));
+  if (!b.glides.empty()) {
+    bool gliding = false;
+    in.hold = glide_weight(b.glides, time, gliding);
+    if (gliding) in.style = b.hold_style;
+  }
+  in.limited = !b.limited_spans.empty() && in_spans(b.limited_spans, time);
+}
+
+// The line of `table` that sampled_at reads at `time`, asked for ahead.
+HWY_INLINE void prefetch_sample(std::span<const double> table, double t0, double step,
+                                double time) {
+  if (table.size() < 2) return;
+  const double x = std::clamp((time - t0) / step, 0.0, static_cast<double>(table.size() - 2));
+  const double* at = table.data() + static_cast<size_t>(x);
+  __builtin_prefetch(at);
+  __builtin_prefetch(at + 1);
+}
+// Every line a lane at `time` will read of its flight, but for the route's
+// inverse cell and segment (whose addresses the route keeps to itself).
+HWY_INLINE void prefetch_lane(const BatchFlight& b, double time) {
+  if (b.scalar) return;
+  const char* route = reinterpret_cast<const char*>(&b.flight->route);
+  __builtin_prefetch(route);
+  __builtin_prefetch(route + 64);
+  prefetch_sample(b.bank, b.bank_t0, b.bank_step, time);
+  prefetch_sample(b.power, b.bank_t0, b.bank_step, time);
+  prefetch_sample(b.phase, b.phase_t0, b.phase_step, time);
+  __builtin_prefetch(b.events.data());
+  if (!b.glides.empty()) __builtin_prefetch(b.glides.data());
+  if (!b.arcs.empty()) __builtin_prefetch(b.arcs.data());
+}
+
+// One chunk's inputs (the lanes' PoseInputs and their flights' constants),
+// a column per value.
 struct InputColumns {
   Column segment[4][3], t, distance, length, derivative_scale, arc, has_arc;
-  Column bank, phi, alpha, amplitude, hold, glide_flap;
+  Column bank, running, alpha, amplitude, hold, glide_flap;
   Column max_climb, slowness, target, source, blending, bound;
   Column head[3], tail[3], left_shoulder[3], right_shoulder[3];
   Column left_wrist, right_wrist, arm2, stroke_w, stroke_z;
@@ -337,22 +435,21 @@ double mode_code(Mode m) {
 // A straight stand-in segment for pose()'s lanes: any finite values will do.
 const glm::dvec3 kStandIn[4] = {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}};
 
-void fill_lane(InputColumns& c, size_t i, const PoseInputs& in, const Flight& f) {
-  const glm::dvec3* b = in.segment ? in.segment : kStandIn;
-  for (int k = 0; k < 4; ++k) set3(c.segment[k], i, b[k]);
-  c.t.v[i] = in.segment_t, c.distance.v[i] = in.distance, c.length.v[i] = f.route.length();
-  c.derivative_scale.v[i] = 3.0 * f.route.segment_count();
-  c.arc.v[i] = in.arc, c.has_arc.v[i] = in.has_arc ? 1.0 : 0.0;
-  c.bank.v[i] = in.bank, c.phi.v[i] = in.phi, c.alpha.v[i] = in.alpha;
-  c.amplitude.v[i] = in.amplitude, c.hold.v[i] = in.hold, c.glide_flap.v[i] = in.glide_arm1_flap;
-  c.max_climb.v[i] = in.max_climb, c.slowness.v[i] = in.slowness;
+void fill_lane(InputColumns& c, size_t i, const PoseInputs& in, const BatchFlight& b) {
+  const glm::dvec3* s = in.segment ? in.segment : kStandIn;
+  for (int k = 0; k < 4; ++k) set3(c.segment[k], i, s[k]);
+  c.t.v[i] = in.segment_t, c.distance.v[i] = in.distance, c.length.v[i] = b.length;
+  c.derivative_scale.v[i] = b.derivative_scale;
+  c.arc.v[i] = in.arc, c.has_arc.v[i] = b.arcs.empty() ? 0.0 : 1.0;
+  c.bank.v[i] = in.bank, c.running.v[i] = in.running, c.alpha.v[i] = in.alpha;
+  c.amplitude.v[i] = in.amplitude, c.hold.v[i] = in.hold, c.glide_flap.v[i] = b.glide_arm1_flap;
+  c.max_climb.v[i] = b.max_climb, c.slowness.v[i] = b.slowness;
   c.target.v[i] = mode_code(in.target), c.source.v[i] = mode_code(in.source);
-  c.blending.v[i] = in.blending ? 1.0 : 0.0, c.bound.v[i] = in.bound ? 1.0 : 0.0;
-  const PoseConstants& h = f.hot;
-  set3(c.head, i, h.head), set3(c.tail, i, h.tail);
-  set3(c.left_shoulder, i, h.left_shoulder), set3(c.right_shoulder, i, h.right_shoulder);
-  c.left_wrist.v[i] = h.left_wrist_x, c.right_wrist.v[i] = h.right_wrist_x;
-  c.arm2.v[i] = h.arm2_length, c.stroke_w.v[i] = h.stroke_w, c.stroke_z.v[i] = h.stroke_z;
+  c.blending.v[i] = in.blending ? 1.0 : 0.0, c.bound.v[i] = b.bound ? 1.0 : 0.0;
+  set3(c.head, i, b.head), set3(c.tail, i, b.tail);
+  set3(c.left_shoulder, i, b.left_shoulder), set3(c.right_shoulder, i, b.right_shoulder);
+  c.left_wrist.v[i] = b.left_wrist_x, c.right_wrist.v[i] = b.right_wrist_x;
+  c.arm2.v[i] = b.arm2_length, c.stroke_w.v[i] = b.stroke_w, c.stroke_z.v[i] = b.stroke_z;
 }
 
 HWY_INLINE Vec3 load3(const Column& x, const Column& y, const Column& z) {
@@ -403,7 +500,7 @@ HWY_INLINE void wing_pose(const InputColumns& c, const V& phi, const V& sin_phi,
 struct Results {
   Column rotation[kPartCount][4], position[kPartCount][3], tip_left[3], tip_right[3];
   Column heading, climb, tail_pitch, tail_spread, wing[4];
-  Column route_position[3];
+  Column route_position[3], phase;
   Column off;  // 1: a vertical or degenerate direction or too steep a climb: pose()'s lane
 };
 
@@ -495,6 +592,14 @@ HWY_INLINE void route_sample(const InputColumns& c, Vec3& position, Vec3& direct
   off = hn::Or(hn::Not(n > K(1e-9)), hn::Not(horizontal > K(1e-9)));
 }
 
+// phase.h's reduced_phase: the running phase to [0, 2π), by the same steps.
+HWY_INLINE V reduced_phase(const V& running) {
+  const V two_pi = K(2 * kPi);
+  const V phase = running - two_pi * hn::Floor(running / two_pi);
+  const V below = hn::IfThenElse(phase >= two_pi, phase - two_pi, phase);
+  return hn::IfThenElse(below < hn::Zero(D()), below + two_pi, below);
+}
+
 // pose() for a chunk of lanes, from the route sample on.
 void pose_columns(const InputColumns& c, Results& r) {
   Vec3 position, direction;
@@ -506,11 +611,13 @@ void pose_columns(const InputColumns& c, Results& r) {
   const V heading = atan2(direction.x, direction.z);
   const V climb = atan2(direction.y, horizontal);
   store(hn::IfThenElseZero(hn::Or(off, climb > load(c.max_climb)), K(1.0)), r.off);
+  const V phi = reduced_phase(load(c.running));
+  store(phi, r.phase);
   V sin_phi, cos_phi;
-  sincos(load(c.phi), sin_phi, cos_phi);
+  sincos(phi, sin_phi, cos_phi);
   Arms joints;
   Angles shown;
-  wing_pose(c, load(c.phi), sin_phi, joints, shown);
+  wing_pose(c, phi, sin_phi, joints, shown);
   const Quat body = body_rotation(direction, horizontal, bank);
   forward_kinematics(c, body, position, joints, r);
   head_and_tail(heading, climb, bank, load(c.slowness), body, r);
@@ -520,20 +627,21 @@ void pose_columns(const InputColumns& c, Results& r) {
 }
 
 // Lane i of the results as pose() returns it.
-void write_lane(const Results& r, size_t i, const PoseInputs& in, double time, Pose& out) {
+void write_lane(const Results& r, size_t i, const PoseInputs& in, double time, double speed,
+                Pose& out) {
   BirdState& s = out.state;
   s = BirdState{
       .time = time,
-      .u = in.route.u,
+      .u = in.u,
       .position = {r.route_position[0].v[i], r.route_position[1].v[i], r.route_position[2].v[i]},
-      .speed = in.route.speed,
+      .speed = speed,
       .heading = r.heading.v[i],
       .climb = r.climb.v[i],
       .bank = in.bank,
       .mode = in.target,
       .from_mode = in.blending ? std::optional<Mode>(in.source) : std::nullopt,
       .alpha = in.blending ? in.alpha : 0.0,
-      .phase = in.phi,
+      .phase = r.phase.v[i],
       .left_wing = {r.wing[0].v[i], r.wing[1].v[i], r.wing[2].v[i], r.wing[3].v[i]},
       .amplitude = in.amplitude,
       .style = in.style,
@@ -550,33 +658,65 @@ void write_lane(const Results& r, size_t i, const PoseInputs& in, double time, P
   out.tip_right = {r.tip_right[0].v[i], r.tip_right[1].v[i], r.tip_right[2].v[i]};
 }
 
+// Whether lane `b` at `time` starts in the SIMD lanes (PoseBatch::in_lanes).
+bool simd_lane(const BatchFlight& b, double time) {
+  PoseInputs in;
+  return lane_events(b, time, in);
+}
+
+// How many lanes ahead a lane's lines are asked for: a lane takes some
+// 100 ns, a line from memory about as long.
+constexpr size_t kAhead = 16;
+
 }  // namespace
 
-void pose_lanes(const Flight* const* flights, const double* times, Pose* out, size_t n) {
+bool lane_in_simd(const BatchFlight& b, double time) {
+  return simd_lane(b, time);
+}
+
+// Lane i = flights[which ? which[i] : i] at times[i] (or at `time` where
+// times is null).
+void pose_lanes(const BatchFlight* flights, const std::uint32_t* which, const double* times,
+                double time, Pose* out, size_t n) {
   const size_t lanes = hn::Lanes(D());
+  auto flight_of = [&](size_t k) -> const BatchFlight& { return flights[which ? which[k] : k]; };
+  auto time_of = [&](size_t k) { return times ? times[k] : time; };
   InputColumns c;
   Results r;
   PoseInputs in[kMaxLanes];
+  bool simd[kMaxLanes];
   for (size_t start = 0; start < n; start += lanes) {
     const size_t count = std::min(lanes, n - start);
+    for (size_t k = start + kAhead; k < std::min(n, start + kAhead + count); ++k)
+      prefetch_lane(flight_of(k), time_of(k));
+    // The route first, lane after lane, so that their inverse cells are
+    // fetched side by side; then the tables, while the segments arrive.
     bool any = false;
+    for (size_t i = 0; i < count; ++i) {
+      in[i] = PoseInputs{};
+      simd[i] = lane_events(flight_of(start + i), time_of(start + i), in[i]);
+      if (simd[i]) lane_route(flight_of(start + i), time_of(start + i), in[i]);
+      any = any || simd[i];
+    }
+    if (!any) {
+      for (size_t i = 0; i < count; ++i)
+        out[start + i] = pose(*flight_of(start + i).flight, time_of(start + i));
+      continue;
+    }
     for (size_t i = 0; i < lanes; ++i) {
       // Lanes past the end repeat the last one and are not written.
-      const size_t k = start + std::min(i, count - 1);
-      if (i < count)
-        in[i] = pose_inputs(*flights[k], times[k]);
-      else
-        in[i] = in[count - 1];
-      any = any || !in[i].scalar;
-      fill_lane(c, i, in[i], *flights[k]);
+      const size_t j = std::min(i, count - 1);
+      if (i < count && simd[i]) lane_tables(flight_of(start + i), time_of(start + i), in[i]);
+      fill_lane(c, i, i < count ? in[i] : in[j], flight_of(start + j));
     }
-    if (any) pose_columns(c, r);
+    pose_columns(c, r);
     for (size_t i = 0; i < count; ++i) {
-      const size_t k = start + i;
-      if (in[i].scalar || r.off.v[i] != 0) {
-        out[k] = pose(*flights[k], times[k]);
+      const BatchFlight& b = flight_of(start + i);
+      const double t = time_of(start + i);
+      if (!simd[i] || r.off.v[i] != 0) {
+        out[start + i] = pose(*b.flight, t);
       } else {
-        write_lane(r, i, in[i], times[k], out[k]);
+        write_lane(r, i, in[i], t, b.speed, out[start + i]);
       }
     }
   }
@@ -589,11 +729,70 @@ HWY_AFTER_NAMESPACE();
 namespace wingbeat::motion {
 
 HWY_EXPORT(pose_lanes);
+HWY_EXPORT(lane_in_simd);
+
+BatchFlight batch_flight(const Flight& f) {
+  BatchFlight b;
+  const PoseConstants& h = f.hot;
+  b.flight = &f;
+  // pose_lanes' lanes: natural flights on a route without take-off or landing.
+  b.scalar = h.model != Model::Natural || h.in_place || f.ends.active();
+  b.bound = f.hold_style == Style::Bound;
+  b.hold_style = f.hold_style;
+  b.speed = h.speed_mps;
+  b.length = f.route.length();
+  b.derivative_scale = 3.0 * f.route.segment_count();
+  b.amplitude = h.amplitude;
+  b.max_climb = f.climb_spans.empty() ? std::numeric_limits<double>::infinity()
+                                      : f.desc.species.max_climb_rad;
+  // pose()'s max(max(0, 1 − v/U), the ends' slowness), the latter 0 here.
+  b.slowness = std::max(std::max(0.0, 1 - h.speed_mps / f.desc.species.cruise_mps), 0.0);
+  b.glide_arm1_flap = f.glide_arm1_flap;
+  b.bank = f.bank_table, b.power = f.power_table, b.phase = f.phase_table;
+  b.bank_t0 = f.bank_t0, b.bank_step = f.bank_step;
+  b.phase_t0 = f.phase_t0, b.phase_step = f.phase_step;
+  b.phase_rate = h.phase_rate, b.phase_base = h.phase_base;
+  b.timeline_scale = h.timeline_scale, b.timeline_lead = h.timeline_lead;
+  b.events = f.events, b.glides = f.glides, b.arcs = f.arcs, b.limited_spans = f.limited_spans;
+  b.head = h.head, b.tail = h.tail, b.left_shoulder = h.left_shoulder;
+  b.right_shoulder = h.right_shoulder;
+  b.left_wrist_x = h.left_wrist_x, b.right_wrist_x = h.right_wrist_x;
+  b.arm2_length = h.arm2_length, b.stroke_w = h.stroke_w, b.stroke_z = h.stroke_z;
+  return b;
+}
+
+PoseBatch::PoseBatch(std::span<const Flight> flights) {
+  flights_.reserve(flights.size());
+  for (const Flight& f : flights) flights_.push_back(batch_flight(f));
+}
+
+PoseBatch::PoseBatch(std::span<const Flight* const> flights) {
+  flights_.reserve(flights.size());
+  for (const Flight* f : flights) flights_.push_back(batch_flight(*f));
+}
+
+void PoseBatch::pose_all(double time, std::span<Pose> out) const {
+  HWY_DYNAMIC_DISPATCH(pose_lanes)
+  (flights_.data(), nullptr, nullptr, time, out.data(), std::min(flights_.size(), out.size()));
+}
+
+void PoseBatch::pose(std::span<const std::uint32_t> which, std::span<const double> times,
+                     std::span<Pose> out) const {
+  HWY_DYNAMIC_DISPATCH(pose_lanes)
+  (flights_.data(), which.data(), times.data(), 0.0, out.data(),
+   std::min({which.size(), times.size(), out.size()}));
+}
+
+bool PoseBatch::in_lanes(std::size_t i, double time) const {
+  return HWY_DYNAMIC_DISPATCH(lane_in_simd)(flights_[i], time);
+}
 
 void pose_batch(std::span<const Flight* const> flights, std::span<const double> times,
                 std::span<Pose> out) {
-  HWY_DYNAMIC_DISPATCH(pose_lanes)
-  (flights.data(), times.data(), out.data(), std::min({flights.size(), times.size(), out.size()}));
+  const PoseBatch batch(flights);
+  std::vector<std::uint32_t> which(std::min({flights.size(), times.size(), out.size()}));
+  for (std::size_t i = 0; i < which.size(); ++i) which[i] = static_cast<std::uint32_t>(i);
+  batch.pose(which, times, out);
 }
 
 const char* pose_batch_target() {

@@ -10,44 +10,72 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "motion/flight.h"
 #include "motion/timing.h"
 
 namespace wingbeat::motion {
 
-// One lane's inputs before the trigonometry, each taken by the helper that
-// pose() itself calls (flight.cpp), so that a change there reaches both.
-// A lane whose route direction turns out vertical or degenerate, or whose
-// climb is past the species' limit, is still pose()'s.
-struct PoseInputs {
-  bool scalar = true;  // a rare path: the lane is posed by pose() instead
-  // The route sample's u and speed; its position and direction are the SIMD
-  // lanes', from the segment's control points at its local t, the distance
-  // flown and a bound's arc offset.
-  RouteSample route;
-  const glm::dvec3* segment = nullptr;
-  double segment_t = 0, distance = 0, arc = 0;
-  bool has_arc = false;
-  double bank = 0;
-  double phi = 0;                                   // the wing phase in [0, 2π)
-  Mode target = Mode::Level, source = Mode::Level;  // source: the blend's from-mode
-  bool blending = false;
-  double alpha = 1;
-  double amplitude = 1;
-  double hold = 0;     // the held pose's weight (glide_weight)
+// What a batch's lane reads of its flight besides the route, copied once
+// when the batch is built (issue 15): a flock's frame visits a thousand
+// flights, and a Flight's members lie on some twenty cache lines in a dozen
+// heap blocks. With these records side by side, a frame reads each flight's
+// record in order and, of the flight itself, only its route and the places
+// in its time tables that the time asks for (their lines prefetched a few
+// lanes ahead, from the record alone).
+struct alignas(64) BatchFlight {
+  const Flight* flight = nullptr;
+  bool scalar = true;  // a rare path: paper, keyframe, in place, take-off or landing
   bool bound = false;  // the held pose is the folded wing (else the glide's)
-  double glide_arm1_flap = 0;
-  Style style = Style::Flap;
-  bool limited = false;  // limited_at (a steep climb sends the lane to pose())
+  Style hold_style = Style::Glide;
+  double speed = 0, length = 0, derivative_scale = 0;  // route: m/s, metres, 3n
+  double amplitude = 1;  // the species' Strouhal factor (PoseConstants::amplitude)
   double max_climb = 0;  // the climb past which the lane goes to pose() (∞: no climb limit)
   double slowness = 0;   // 1 − speed/cruise, ≥ 0 (head and tail)
+  double glide_arm1_flap = 0;
+  // The time tables (phase.h's sampled_at and table_phase) and the blend
+  // timeline (mode_choice.h's event_at).
+  std::span<const double> bank, power, phase;
+  double bank_t0 = 0, bank_step = 1, phase_t0 = 0, phase_step = 1;
+  double phase_rate = 0, phase_base = 0, timeline_scale = 1, timeline_lead = 0;
+  std::span<const ModeEvent> events;
+  std::span<const GlideEvent> glides;
+  std::span<const ArcPiece> arcs;
+  std::span<const std::pair<double, double>> limited_spans;
+  // The rig (PoseConstants).
+  glm::dvec3 head{0}, tail{0}, left_shoulder{0}, right_shoulder{0};
+  double left_wrist_x = 0, right_wrist_x = 0, arm2_length = 0, stroke_w = 1, stroke_z = 0;
 };
-PoseInputs pose_inputs(const Flight& flight, double time);
+BatchFlight batch_flight(const Flight& flight);
+
+// Many flights posed together: built once per set of flights (they must
+// outlive it and stay unchanged), then asked for any lanes at any times.
+class PoseBatch {
+ public:
+  PoseBatch() = default;
+  explicit PoseBatch(std::span<const Flight> flights);
+  explicit PoseBatch(std::span<const Flight* const> flights);
+  std::size_t size() const { return flights_.size(); }
+
+  // out[i] = pose(flight i, time) for every flight of the batch.
+  void pose_all(double time, std::span<Pose> out) const;
+  // out[i] = pose(flight which[i], times[i]); the three spans have the same length.
+  void pose(std::span<const std::uint32_t> which, std::span<const double> times,
+            std::span<Pose> out) const;
+  // Whether flight i at `time` is posed in SIMD lanes (else by pose()).
+  bool in_lanes(std::size_t i, double time) const;
+
+ private:
+  std::vector<BatchFlight> flights_;
+};
 
 // out[i] = pose(*flights[i], times[i]) within 1e-9 (bit for bit on the
-// machines measured); the three spans have the same length.
+// machines measured); the three spans have the same length. A PoseBatch
+// built for the call: one built once and kept is faster.
 void pose_batch(std::span<const Flight* const> flights, std::span<const double> times,
                 std::span<Pose> out);
 
