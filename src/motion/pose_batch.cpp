@@ -397,15 +397,17 @@ HWY_INLINE void prefetch_sample(std::span<const double> table, double t0, double
   const double x = std::clamp((time - t0) / step, 0.0, static_cast<double>(table.size() - 2));
   const double* at = table.data() + static_cast<size_t>(x);
   __builtin_prefetch(at);
-  __builtin_prefetch(at + 1);
+  // at[1] is on the next line only where at[0] ends one.
+  if ((reinterpret_cast<std::uintptr_t>(at + 1) & 63) == 0) __builtin_prefetch(at + 1);
 }
 // Every line a lane at `time` will read of its flight, but for the route's
 // inverse cell and segment (whose addresses the route keeps to itself).
 HWY_INLINE void prefetch_lane(const BatchFlight& b, double time) {
   if (b.scalar) return;
   const char* route = reinterpret_cast<const char*>(&b.flight->route);
+  // What u_at_distance and segment_at read of it: its first 64 bytes.
   __builtin_prefetch(route);
-  __builtin_prefetch(route + 64);
+  __builtin_prefetch(route + 63);
   prefetch_sample(b.bank, b.bank_t0, b.bank_step, time);
   prefetch_sample(b.power, b.bank_t0, b.bank_step, time);
   prefetch_sample(b.phase, b.phase_t0, b.phase_step, time);
@@ -693,7 +695,9 @@ void pose_lanes(const BatchFlight* flights, const std::uint32_t* which, const do
     // fetched side by side; then the tables, while the segments arrive.
     bool any = false;
     for (size_t i = 0; i < count; ++i) {
-      in[i] = PoseInputs{};
+      // What lane_route and lane_tables set only on some paths (a whole
+      // PoseInputs{} here would be stored in pieces and read back whole).
+      in[i].segment = nullptr, in[i].arc = 0, in[i].hold = 0, in[i].style = Style::Flap;
       simd[i] = lane_events(flight_of(start + i), time_of(start + i), in[i]);
       if (simd[i]) lane_route(flight_of(start + i), time_of(start + i), in[i]);
       any = any || simd[i];
