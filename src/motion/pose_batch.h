@@ -1,12 +1,13 @@
-// Many poses at once (issue 15): lane i is flights[i] at times[i], so a
-// flock's birds at one frame and one bird's shutter steps are both a batch.
+// Many poses at once (issue 15): a PoseBatch is built once for a set of
+// flights, then lane i is one of them at one time, so a flock's birds at
+// one frame and one bird's shutter steps are both a batch.
 // The common lanes — natural flapping, blends and holds (glide, bound,
 // soar) on a route — are posed in SIMD lanes (Highway, dispatched to the
 // CPU's widest of AVX-512, AVX2 and SSE4 at run time, one lane on plain
-// x86-64); the rest
-// (paper, keyframe, in place, take-off and landing, a climb past the
-// species' limit, a vertical stretch, a blend from a blend) by pose() itself.
-// Every lane equals pose(flights[i], times[i]) (tests/pose_batch_test.cpp).
+// x86-64); the rest (paper, keyframe, in place, take-off and landing, a
+// climb past the species' limit, a vertical stretch, a blend from a blend)
+// by pose() itself. Every lane equals pose() of its flight at its time
+// (tests/pose_batch_test.cpp).
 #pragma once
 
 #include <cstddef>
