@@ -793,9 +793,15 @@ bool PoseBatch::in_lanes(std::size_t i, double time) const {
 
 void pose_batch(std::span<const Flight* const> flights, std::span<const double> times,
                 std::span<Pose> out) {
-  const PoseBatch batch(flights);
+  // One record per run of lanes of one flight (World::update asks each
+  // bird at its shutter steps in a row), not one per lane.
+  std::vector<const Flight*> distinct;
   std::vector<std::uint32_t> which(std::min({flights.size(), times.size(), out.size()}));
-  for (std::size_t i = 0; i < which.size(); ++i) which[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < which.size(); ++i) {
+    if (distinct.empty() || distinct.back() != flights[i]) distinct.push_back(flights[i]);
+    which[i] = static_cast<std::uint32_t>(distinct.size() - 1);
+  }
+  const PoseBatch batch(distinct);
   batch.pose(which, times, out);
 }
 
