@@ -1,13 +1,20 @@
 // The bird parts as one Embree user geometry: each part's transform over the
 // shutter, its bound (step boxes and the sag of the rotation arcs), and the
 // intersect/occluded callbacks that carry a ray into the part's prototype.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
 #include <limits>
+#include <stdexcept>
 
 #include "render/embree_world_impl.h"
+#include "render/part_ids.h"
 
 namespace wingbeat::render {
 
@@ -80,34 +87,38 @@ void World::Impl::part_occluded(const RTCOccludedFunctionNArguments* args) {
   ctx->instID[0] = outer;
 }
 
-// Steps, slerp angles and shutter box of instance `inst` from its poses.
-void World::Impl::set_motion(unsigned inst, const PartSteps& steps) {
+template <class StepAt>
+void World::Impl::set_motion(unsigned inst, const StepAt& step) {
   const size_t base = static_cast<size_t>(inst) * time_steps;
+  glm::quat* rot = rotation.data() + base;
+  glm::vec3* shift = translation.data() + base;
   for (int s = 0; s < time_steps; ++s) {
-    const motion::RigidTransform& r = steps[std::min<size_t>(s, steps.size() - 1)];
+    const motion::RigidTransform& r = step(s);
     glm::quat q(static_cast<float>(r.rotation.w), static_cast<float>(r.rotation.x),
                 static_cast<float>(r.rotation.y), static_cast<float>(r.rotation.z));
     q = glm::normalize(q);
     // The short way round, as Embree's slerp goes: q and −q are one rotation.
-    if (s > 0 && glm::dot(q, rotation[base + s - 1]) < 0) q = -q;
-    rotation[base + s] = q;
-    translation[base + s] = glm::vec3(r.translation);
+    if (s > 0 && glm::dot(q, rot[s - 1]) < 0) q = -q;
+    rot[s] = q;
+    shift[s] = glm::vec3(r.translation);
   }
   if (instances[inst].prototype < 0) {  // a skinned bird's part: drawn as a skin, not here
-    const glm::vec3& t = translation[base];
+    const glm::vec3& t = shift[0];
     bounds[inst] = {t.x, t.y, t.z, 0, t.x, t.y, t.z, 0};
     return;
   }
   const Prototype& p = prototypes[static_cast<size_t>(instances[inst].prototype)];
+  // Each step's box of the rotated part box: centre R·c + t, half extent
+  // |R|·h (the box of its 8 corners, in a fifth of the operations).
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (int s = 0; s < time_steps; ++s)
-    for (int c = 0; c < 8; ++c) {
-      const glm::vec3 corner(c & 1 ? p.hi.x : p.lo.x, c & 2 ? p.hi.y : p.lo.y,
-                             c & 4 ? p.hi.z : p.lo.z);
-      const glm::vec3 x = rotation[base + s] * corner + translation[base + s];
-      lo = glm::min(lo, x);
-      hi = glm::max(hi, x);
-    }
+  for (int s = 0; s < time_steps; ++s) {
+    const glm::mat3 m = glm::mat3_cast(rot[s]);
+    const glm::vec3 c = m * p.centre + shift[s];
+    const glm::vec3 h =
+        glm::abs(m[0]) * p.half.x + glm::abs(m[1]) * p.half.y + glm::abs(m[2]) * p.half.z;
+    lo = glm::min(lo, c - h);
+    hi = glm::max(hi, c + h);
+  }
   // Between two steps a point turns on a circular arc about a fixed axis
   // (slerp), whose chord the step boxes contain; the arc leaves the chord
   // by at most radius · (1 − cos θ), θ the slerp angle. The arc point at
@@ -117,17 +128,82 @@ void World::Impl::set_motion(unsigned inst, const PartSteps& steps) {
   float sag = 0;
   const int segments = time_steps - 1;
   for (int s = 0; s < segments; ++s) {
-    const float c = std::min(1.0f, glm::dot(rotation[base + s], rotation[base + s + 1]));
+    const float c = std::min(1.0f, glm::dot(rot[s], rot[s + 1]));
     const float theta = std::acos(c);
     slerp[static_cast<size_t>(inst) * segments + s] =
         theta > 1e-6f ? glm::vec2(theta, 1.0f / std::sin(theta)) : glm::vec2(0);
-    const float drift = glm::length(translation[base + s + 1] - translation[base + s]);
+    const float drift = glm::length(shift[s + 1] - shift[s]);
     sag = std::max(sag, (p.radius + drift) * (1 - c));
   }
-  // Float rounding in the ray's transform: a margin far below any pixel.
-  const float margin = sag + 1e-5f * (p.radius + glm::length(translation[base]));
+  // Float rounding in the ray's transform and in the box above: a margin
+  // far below any pixel.
+  const float margin = sag + 1e-5f * (p.radius + glm::length(shift[0]));
   bounds[inst] = {lo.x - margin, lo.y - margin, lo.z - margin, 0,
                   hi.x + margin, hi.y + margin, hi.z + margin, 0};
+}
+
+template <class TransformAt>
+void World::Impl::set_bird_motion(int bird, double spread, const TransformAt& at) {
+  const TailFans& fans = tail_fans[static_cast<size_t>(bird)];
+  const int tail = motion::index(motion::Part::Tail);
+  if (!std::isnan(spread) && !fans.model->skin) {  // a skin has no part prototypes to swap
+    const int k = geometry::tail_fan_index(*fans.model, spread);
+    instances[part_primitive(bird, tail)].prototype = k < 0 ? fans.closed : fans.first_fan + k;
+  }
+  for (int part = 0; part < motion::kPartCount; ++part)
+    set_motion(part_primitive(bird, part),
+               [&](int s) -> const motion::RigidTransform& { return at(part, s); });
+  if (skin_of_bird.empty() || skin_of_bird[static_cast<size_t>(bird)] < 0) return;
+  SkinnedBird& sb = skinned[static_cast<size_t>(skin_of_bird[static_cast<size_t>(bird)])];
+  for (int s = 0; s < time_steps; ++s)
+    for (int part = 0; part < motion::kPartCount; ++part)
+      sb.steps[static_cast<size_t>(s)][static_cast<size_t>(part)] = at(part, s);
+}
+
+void World::set_bird(int bird, std::span<const motion::Pose> steps) {
+  if (bird < 0 || static_cast<size_t>(bird) >= impl_->tail_fans.size() || steps.empty())
+    throw std::logic_error("World::set_bird: no such bird, or no poses");
+  // The tail's fan at the shutter's middle (a mesh per spread step).
+  impl_->set_bird_motion(bird, steps[steps.size() / 2].state.tail_spread,
+                         [&](int part, int s) -> const motion::RigidTransform& {
+                           return steps[std::min<size_t>(s, steps.size() - 1)]
+                               .part_to_world[static_cast<size_t>(part)];
+                         });
+}
+
+void World::update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses,
+                   const std::vector<double>* tail_spread) {
+  Impl& w = *impl_;
+  if (poses.size() != w.tail_fans.size())
+    throw std::logic_error("World::update: pose count does not match the birds");
+  // Birds are independent: each one's steps, angles and boxes on any thread.
+  tbb::task_arena arena(w.threads > 0 ? w.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, poses.size(), 16), [&](const auto& range) {
+      for (size_t b = range.begin(); b != range.end(); ++b) {
+        const double spread = tail_spread && b < tail_spread->size()
+                                  ? (*tail_spread)[b]
+                                  : std::numeric_limits<double>::quiet_NaN();
+        w.set_bird_motion(static_cast<int>(b), spread,
+                          [&](int part, int s) -> const motion::RigidTransform& {
+                            const PartSteps& steps = poses[b][static_cast<size_t>(part)];
+                            return steps[std::min<size_t>(s, steps.size() - 1)];
+                          });
+      }
+    });
+  });
+  commit();
+}
+
+void World::commit() {
+  Impl& w = *impl_;
+  if (!w.skinned.empty()) {
+    tbb::task_arena arena(w.threads > 0 ? w.threads : tbb::task_arena::automatic);
+    arena.execute([&] { w.pose_skins(); });
+  }
+  if (w.parts) rtcCommitGeometry(w.parts);
+  rtcCommitScene(w.top);
+  check_device(w.device, "updating the bird parts");
 }
 
 }  // namespace wingbeat::render

@@ -24,6 +24,8 @@ void World::Impl::add_skins(const std::vector<const geometry::BirdModel*>& birds
   for (size_t b = 0; b < birds.size(); ++b) {
     const geometry::Skin* skin = birds[b]->skin.get();
     if (!skin) continue;
+    if (skin_of_bird.empty()) skin_of_bird.assign(birds.size(), -1);
+    skin_of_bird[b] = static_cast<int>(skinned.size());
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(time_steps));
     const size_t n = skin->mesh.positions.size();
@@ -42,27 +44,23 @@ void World::Impl::add_skins(const std::vector<const geometry::BirdModel*>& birds
     const unsigned id = first_id + static_cast<unsigned>(skinned.size());
     rtcAttachGeometryByID(top, g, id);
     skinned.push_back({skin, static_cast<int>(b), g,
-                       std::vector<glm::vec3>(n * static_cast<size_t>(time_steps))});
+                       std::vector<glm::vec3>(n * static_cast<size_t>(time_steps)),
+                       std::vector<geometry::PartTransforms>(static_cast<size_t>(time_steps))});
   }
   if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
     throw std::runtime_error("Embree failed while building the skinned birds");
 }
 
-void World::Impl::pose_skins(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses) {
+void World::Impl::pose_skins() {
   const size_t steps = static_cast<size_t>(time_steps);
   // Each (bird, step) writes only its own buffer: any thread order, same bytes.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, skinned.size() * steps), [&](const auto& r) {
     for (size_t k = r.begin(); k != r.end(); ++k) {
       SkinnedBird& sb = skinned[k / steps];
       const size_t s = k % steps;
-      geometry::PartTransforms m;
-      for (int p = 0; p < motion::kPartCount; ++p) {
-        const PartSteps& ps = poses[static_cast<size_t>(sb.bird)][static_cast<size_t>(p)];
-        m[static_cast<size_t>(p)] = ps[std::min(s, ps.size() - 1)];
-      }
       auto* v = static_cast<float*>(
           rtcGetGeometryBufferData(sb.geometry, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s)));
-      pose_skin(*sb.skin, m, v, sb.normals.data() + s * sb.skin->mesh.positions.size());
+      pose_skin(*sb.skin, sb.steps[s], v, sb.normals.data() + s * sb.skin->mesh.positions.size());
     }
   });
   for (SkinnedBird& sb : skinned) {

@@ -2,9 +2,6 @@
 // files that speak Embree): the device, one prototype scene per bird-part
 // mesh, the bird parts as one user geometry in a top-level scene, the routes
 // as Bézier curves, and tracing rays into it.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,13 +19,6 @@
 
 namespace wingbeat::render {
 namespace {
-
-void check(RTCDevice device, const char* what) {
-  const RTCError e = rtcGetDeviceError(device);
-  if (e != RTC_ERROR_NONE)
-    throw std::runtime_error(std::string("Embree failed while ") + what + " (error " +
-                             std::to_string(static_cast<int>(e)) + ")");
-}
 
 constexpr int kRouteSplit = 32;
 
@@ -75,6 +65,8 @@ World::Impl::Prototype World::Impl::build_prototype(const geometry::Mesh& mesh,
     p.hi = glm::max(p.hi, mesh.positions[i]);
   }
   if (mesh.positions.empty()) p.lo = p.hi = glm::vec3(0);
+  p.centre = 0.5f * (p.lo + p.hi);
+  p.half = 0.5f * (p.hi - p.lo);
   for (int c = 0; c < 8; ++c)
     p.radius =
         std::max(p.radius, glm::length(glm::vec3(c & 1 ? p.hi.x : p.lo.x, c & 2 ? p.hi.y : p.lo.y,
@@ -89,7 +81,7 @@ World::Impl::Prototype World::Impl::build_prototype(const geometry::Mesh& mesh,
   rtcAttachGeometry(p.scene, g);
   rtcReleaseGeometry(g);
   rtcCommitScene(p.scene);
-  check(device, "building a bird-part prototype");
+  check_device(device, "building a bird-part prototype");
   p.mesh = &mesh;
   p.material = material;
   return p;
@@ -251,43 +243,10 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   }
   w.add_props(desc.props, route_id);
   w.add_skins(desc.birds, route_id + 1);
-  check(w.device, "creating the scene");
+  check_device(w.device, "creating the scene");
 }
 
 World::~World() = default;
-
-void World::update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses,
-                   const std::vector<double>* tail_spread) {
-  Impl& w = *impl_;
-  if (poses.size() * motion::kPartCount != w.instances.size())
-    throw std::logic_error("World::update: pose count does not match the birds");
-  for (size_t b = 0; tail_spread && b < tail_spread->size() && b < w.tail_fans.size(); ++b) {
-    const Impl::TailFans& t = w.tail_fans[b];
-    if (t.model->skin) continue;  // a skin has no part prototypes to swap (embree_skins.cpp)
-    const int k = geometry::tail_fan_index(*t.model, (*tail_spread)[b]);
-    w.instances[part_primitive(static_cast<int>(b), motion::index(motion::Part::Tail))].prototype =
-        k < 0 ? t.closed : t.first_fan + k;
-  }
-  if (w.instances.empty()) {
-    rtcCommitScene(w.top);
-    return;
-  }
-  // Parts are independent: each one's steps, angles and box on any thread.
-  tbb::task_arena arena(w.threads > 0 ? w.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, w.instances.size(), 64),
-                      [&](const auto& range) {
-                        for (size_t i = range.begin(); i != range.end(); ++i) {
-                          const Impl::Instance& in = w.instances[i];
-                          w.set_motion(static_cast<unsigned>(i), poses[in.bird][in.part]);
-                        }
-                      });
-    w.pose_skins(poses);
-  });
-  rtcCommitGeometry(w.parts);
-  rtcCommitScene(w.top);
-  check(w.device, "updating the bird parts");
-}
 
 bool World::intersect(const Ray& ray, SurfaceHit& hit) const {
   RTCIntersectContext ctx;

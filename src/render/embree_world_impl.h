@@ -12,13 +12,24 @@
 #include <cstddef>
 #include <glm/gtc/quaternion.hpp>
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "geometry/skin.h"
 #include "render/world.h"
 
 namespace wingbeat::render {
 
 inline constexpr unsigned kInvalid = RTC_INVALID_GEOMETRY_ID;
+
+// Embree's last error, if any, as an exception naming `what` it was doing.
+inline void check_device(RTCDevice device, const char* what) {
+  const RTCError e = rtcGetDeviceError(device);
+  if (e != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("Embree failed while ") + what + " (error " +
+                             std::to_string(static_cast<int>(e)) + ")");
+}
 
 // One lane of an Embree ray structure: element i of a packet's arrays, or
 // the single ray's own field (RTCRay, RTCHit).
@@ -104,8 +115,9 @@ struct World::Impl {
     RTCScene scene = nullptr;
     const geometry::Mesh* mesh = nullptr;
     geometry::Material material;
-    glm::vec3 lo{0}, hi{0};  // the mesh's box in the part's frame
-    float radius = 0;        // farthest corner of that box from the pivot
+    glm::vec3 lo{0}, hi{0};        // the mesh's box in the part's frame
+    glm::vec3 centre{0}, half{0};  // the same box as centre and half extent
+    float radius = 0;              // farthest corner of that box from the pivot
   };
   std::vector<Prototype> prototypes;
 
@@ -162,9 +174,11 @@ struct World::Impl {
     const geometry::Skin* skin = nullptr;
     int bird = 0;
     RTCGeometry geometry = nullptr;
-    std::vector<glm::vec3> normals;  // per step, per vertex: the posed normals
+    std::vector<glm::vec3> normals;               // per step, per vertex: the posed normals
+    std::vector<geometry::PartTransforms> steps;  // the frame's part transforms per step
   };
   std::vector<SkinnedBird> skinned;  // index = geometry ID − skin_first_id
+  std::vector<int> skin_of_bird;     // per bird, its index in `skinned` or −1 (empty: none)
   unsigned skin_first_id = 0;
 
   ~Impl() {
@@ -213,8 +227,15 @@ struct World::Impl {
 
   static void part_occluded(const RTCOccludedFunctionNArguments* args);
 
-  // Steps, slerp angles and shutter box of instance `inst` from its poses.
-  void set_motion(unsigned inst, const PartSteps& steps);
+  // Steps, slerp angles and shutter box of instance `inst`: step(s) is its
+  // part's transform at time step s (embree_parts.cpp).
+  template <class StepAt>
+  void set_motion(unsigned inst, const StepAt& step);
+  // Bird `bird`'s parts: at(part, s) is part's transform at step s, `spread`
+  // (when not NaN) its tail's fan. Skinned birds keep their steps for
+  // pose_skins.
+  template <class TransformAt>
+  void set_bird_motion(int bird, double spread, const TransformAt& at);
 
   Prototype build_prototype(const geometry::Mesh& mesh, const geometry::Material& material);
 
@@ -228,8 +249,9 @@ struct World::Impl {
 
   // One triangle geometry per skinned bird of `birds`, IDs from `first_id`.
   void add_skins(const std::vector<const geometry::BirdModel*>& birds, unsigned first_id);
-  // Every skinned bird posed at every step (the frame's poses), committed.
-  void pose_skins(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses);
+  // Every skinned bird posed at every step (its steps from set_bird_motion),
+  // committed.
+  void pose_skins();
   // A hit on a skinned bird: shading normal (world) at the ray's time, albedo.
   void resolve_skin(unsigned geom, unsigned prim, float u, float v, float time, glm::vec3& ns,
                     SurfaceHit& hit) const;

@@ -98,10 +98,14 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
       for (const motion::Flight& f : flights_)
         for (const glm::dvec3& p : f.route.control_points()) bounds_.add(p);
   }
-  poses_.resize(wd.birds.size());
-  tail_spread_.assign(wd.birds.size(), 0.0);
-  for (auto& bird : poses_)
-    for (PartSteps& steps : bird) steps.resize(static_cast<size_t>(time_steps_));
+  // Only the vector pass reads the steps back (renderer_passes.cpp); the
+  // world keeps its own float copy. Not kept, 100 000 birds' steps would be
+  // 700 000 small vectors (about 220 MB) written every frame.
+  if (scene_.render.passes.vector && !strobe) {
+    poses_.resize(wd.birds.size());
+    for (auto& bird : poses_)
+      for (PartSteps& steps : bird) steps.resize(static_cast<size_t>(time_steps_));
+  }
 }
 
 std::vector<double> Renderer::step_times(int frame) const {
@@ -122,16 +126,14 @@ void Renderer::update(int frame) {
     for (size_t k = 0; k < variant_.strobe_times.size(); ++k)
       for (size_t b = 0; b < n; ++b) {
         const motion::Pose p = motion::pose(flights_[b], variant_.strobe_times[k]);
-        for (int part = 0; part < motion::kPartCount; ++part)
-          poses_[k * n + b][part][0] = p.part_to_world[part];
-        tail_spread_[k * n + b] = p.state.tail_spread;
+        world_->set_bird(static_cast<int>(k * n + b), std::span(&p, 1));
       }
-    world_->update(poses_, &tail_spread_);
+    world_->commit();
     return;
   }
   const std::vector<double> times = step_times(frame);
   // Poses are pure functions of (flight, time): birds in parallel, each
-  // writing only its own slots.
+  // writing only its own slots, in the world straight from the batch.
   tbb::task_arena arena(scene_.render.threads > 0 ? scene_.render.threads
                                                   : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -146,17 +148,17 @@ void Renderer::update(int frame) {
         for (double t : times) lane_flights.push_back(&flights_[b]), lane_times.push_back(t);
       lanes.resize(lane_flights.size());
       motion::pose_batch(lane_flights, lane_times, lanes);
-      for (size_t b = range.begin(), i = 0; b != range.end(); ++b)
-        for (size_t s = 0; s < times.size(); ++s, ++i) {
-          const motion::Pose& p = lanes[i];
+      const std::span<const motion::Pose> all(lanes);
+      for (size_t b = range.begin(), i = 0; b != range.end(); ++b, i += times.size()) {
+        world_->set_bird(static_cast<int>(b), all.subspan(i, times.size()));
+        if (poses_.empty()) continue;
+        for (size_t s = 0; s < times.size(); ++s)
           for (int part = 0; part < motion::kPartCount; ++part)
-            poses_[b][part][s] = p.part_to_world[part];
-          // The tail's fan at the shutter's middle (a mesh per spread step).
-          if (s == times.size() / 2) tail_spread_[b] = p.state.tail_spread;
-        }
+            poses_[b][part][s] = lanes[i + s].part_to_world[part];
+      }
     });
   });
-  world_->update(poses_, &tail_spread_);
+  world_->commit();
 }
 
 Camera Renderer::camera_for_frame(int frame) const {

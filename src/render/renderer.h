@@ -90,8 +90,9 @@ class Renderer {
   Bounds bounds_;
   RenderVariant variant_;
   int time_steps_ = 1;
+  // The frame's part transforms per bird and step, kept for the vector pass
+  // only (empty without it).
   std::vector<std::array<PartSteps, motion::kPartCount>> poses_;
-  std::vector<double> tail_spread_;  // per bird, the pose's tail fan (radians)
 };
 
 }  // namespace wingbeat::render

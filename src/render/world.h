@@ -7,11 +7,13 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "geometry/bird_mesh.h"
 #include "geometry/prop_model.h"
+#include "motion/flight.h"
 #include "motion/rig.h"
 
 namespace wingbeat::render {
@@ -96,8 +98,17 @@ class World {
   // poses[bird][part] holds desc.time_steps transforms evenly spaced over the
   // shutter. Only the instances change; only the top level is re-committed.
   // tail_spread[bird] (radians, optional) picks each tail's nearest fan.
+  // (set_bird for every bird, then commit.)
   void update(const std::vector<std::array<PartSteps, motion::kPartCount>>& poses,
               const std::vector<double>* tail_spread = nullptr);
+  // Bird `bird` at the frame's time steps: steps[s].part_to_world for step
+  // s (a shorter span repeats its last pose), its tail's fan from the middle
+  // step's spread. Each bird writes only its own slots, so birds may be set
+  // on any threads, straight from the batch that posed them (issue 15: no
+  // copy of 100 000 birds' poses between posing and the world). Then commit().
+  void set_bird(int bird, std::span<const motion::Pose> steps);
+  // Once every bird is set: skinned birds posed, the top level rebuilt.
+  void commit();
 
   bool intersect(const Ray& ray, SurfaceHit& hit) const;
   bool occluded(const Ray& ray) const;
