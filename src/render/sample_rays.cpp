@@ -59,22 +59,70 @@ template <bool kAvx>
   }
 }
 
+using D4 = double __attribute__((vector_size(32)));
+using I8 = int __attribute__((vector_size(32)));
+
+// PixelSampler's fract of (rotation + step) for eight pixels at once: the
+// same double addition and truncation lane by lane (so the same bits as
+// get2 and get1), the half-lanes in packed doubles.
+template <bool kAvx>
+[[gnu::always_inline]] inline void fract8(const F8& rotation, double step, F8& out) {
+  for (int h = 0; h < 8; h += 4) {
+    const D4 x = D4{double(rotation[h]), double(rotation[h + 1]), double(rotation[h + 2]),
+                    double(rotation[h + 3])} +
+                 step;
+    D4 whole;
+    if constexpr (kAvx) {
+      asm("vroundpd $3, %1, %0" : "=x"(whole) : "x"(x));  // towards zero, as the int casts
+    } else {
+      for (int l = 0; l < 4; ++l) whole[l] = std::trunc(x[l]);
+    }
+    const D4 f = x - whole;
+    for (int l = 0; l < 4; ++l) out[h + l] = static_cast<float>(f[l]);
+  }
+  out = out < 1.0f ? out : F8{};
+}
+
+// InverseFilter::offset of eight u at once (the two loads per lane stay
+// scalar: AVX has no gather), plus the centre's 0.5 as filter_sample adds it.
+template <bool kAvx>
+[[gnu::always_inline]] inline void filter8(const InverseFilter& table, F8& u) {
+  const F8 f = u * float(InverseFilter::kCells);
+  const I8 k = __builtin_convertvector(f, I8);  // truncation, as static_cast<int>
+  F8 v0, v1;
+  for (int l = 0; l < 8; ++l) v0[l] = table.value[k[l]], v1[l] = table.value[k[l] + 1];
+  u = 0.5f + (v0 + (v1 - v0) * (f - __builtin_convertvector(k, F8)));
+}
+
 template <bool kAvx>
 [[gnu::always_inline]] inline void rays8(const ShutterCameras& cams, const IntegratorSettings& st,
                                          const PixelSampler* samplers, int x, const int* xs, int y,
                                          std::uint32_t s, int count, Ray* out, RayBlock* block) {
   const FloatCamera c(cams, st);
   const InverseFilter* filter = inverse_filter(st.filter);
+  // PixelSampler::get2 and get1 at sample s: the step is the same for every pixel.
+  const double n = s + 1;
+  const double step_x = PixelSampler::kR2Step[0] * n, step_y = PixelSampler::kR2Step[1] * n,
+               step_t = PixelSampler::kGoldenStep * n;
   for (int i = 0; i < count; i += 8) {
-    F8 sx, sy, t;
+    F8 jx, jy, t, px;
     for (int l = 0; l < 8; ++l) {
       const int k = std::min(i + l, count - 1);  // lanes past the end repeat the last pixel
-      const glm::vec2 j = filter_sample(filter, samplers[k].get2(s, dim2::kPixel));
-      t[l] = st.motion_blur ? samplers[k].get1(s, dim1::kShutter) : 0.5f;
-      // (2·(x + j) / w − 1)·tan·aspect with the integer part exact.
-      sx[l] = (float(2 * (xs ? xs[k] : x + k) - st.width) + 2 * j.x) * c.kx;
-      sy[l] = (float(st.height - 2 * y) - 2 * j.y) * c.ky;
+      jx[l] = samplers[k].rotation2(dim2::kPixel, 0);
+      jy[l] = samplers[k].rotation2(dim2::kPixel, 1);
+      t[l] = samplers[k].shutter_rotation();
+      px[l] = float(2 * (xs ? xs[k] : x + k) - st.width);
     }
+    fract8<kAvx>(jx, step_x, jx);
+    fract8<kAvx>(jy, step_y, jy);
+    if (st.motion_blur)
+      fract8<kAvx>(t, step_t, t);
+    else
+      t = F8{} + 0.5f;
+    if (filter) filter8<kAvx>(*filter, jx), filter8<kAvx>(*filter, jy);
+    // (2·(x + j) / w − 1)·tan·aspect with the integer part exact.
+    const F8 sx = (px + 2 * jx) * c.kx;
+    const F8 sy = (float(st.height - 2 * y) - 2 * jy) * c.ky;
     F8 ox, oy, oz, fx, fy, fz, rx, ry, rz, ux, uy, uz;
     if (cams.moving) {
       // Camera::ray_between, in float.

@@ -60,7 +60,7 @@ class PixelSampler {
 
   // `pair` is a dim2 name, `dim` a dim1 name.
   glm::vec2 get2(std::uint32_t sample, std::uint32_t pair) const {
-    constexpr double a1 = 0.7548776662466927, a2 = 0.5698402909980532;  // R2 (plastic number)
+    constexpr double a1 = kR2Step[0], a2 = kR2Step[1];  // R2 (plastic number)
     double ox, oy;
     if (pair < kPairs) {
       ox = offset2_[pair][0], oy = offset2_[pair][1];
@@ -81,8 +81,20 @@ class PixelSampler {
 #endif
     return {fract(ox + a1 * (sample + 1)), fract(oy + a2 * (sample + 1))};
   }
+  // The pixel's rotation of a dim2 pair (axis 0 or 1) and of the shutter:
+  // get2 and get1 of many pixels at one sample are these plus one step each,
+  // which sample_rays.cpp computes eight pixels at a time.
+  float rotation2(std::uint32_t pair, int axis) const {
+    return offset2_[pair][axis];
+  }
+  float shutter_rotation() const {
+    return offset1_;
+  }
+  static constexpr double kR2Step[2] = {0.7548776662466927, 0.5698402909980532};
+  static constexpr double kGoldenStep = 0.6180339887498949;
+
   float get1(std::uint32_t sample, std::uint32_t dim) const {
-    constexpr double golden = 0.6180339887498949;
+    constexpr double golden = kGoldenStep;
     const double o =
         dim == dim1::kShutter ? offset1_ : to_unit_float(hash_combine(key_, 2 * dim + 1000));
     return fract(o + golden * (sample + 1));
