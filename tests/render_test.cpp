@@ -321,6 +321,57 @@ TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {
       }
 }
 
+// The row's lit samples set up eight lanes at a time from their arrays
+// (the integrator's path) give the same bits as the four-lane set-up from
+// Lane structs (the bench's path): origins, directions, times, extents.
+TEST(Render, LitSampleShadowRaysMatchTheFourLaneOnesToTheBit) {
+  scene::SceneDesc sc = side_view();
+  sc.sun.angular_diameter_rad = 0.05;
+  const render::Environment env = render::Environment::from(sc);
+  constexpr size_t kCount = 45;  // not a multiple of 8 or 16: padded lanes too
+  render::LitSamples lit;
+  lit.resize(kCount);
+  std::vector<render::Lane> lanes(kCount);
+  std::vector<render::PixelSampler> samplers;
+  for (size_t i = 0; i < kCount; ++i) {
+    samplers.emplace_back(3u, 4u, std::uint32_t(i), 9u);
+    const float a = 0.41f * float(i), b = 0.07f * float(i) - 1.0f;
+    render::Lane& l = lanes[i];
+    l.position = {30.0f * std::sin(a), 0.3f * float(i), -2.0f * b};
+    l.surface.normal = i % 4 == 0 ? glm::vec3(0, 1, 0)
+                                  : glm::normalize(glm::vec3(std::cos(a), std::sin(b), -0.4f));
+    const std::uint32_t s = std::uint32_t(i % 5);
+    const glm::vec2 u1 = samplers[i].get2(s, render::dim2::kSun),
+                    u2 = samplers[i].get2(s, render::dim2::kSky);
+    lit.px[i] = l.position.x, lit.py[i] = l.position.y, lit.pz[i] = l.position.z;
+    lit.nx[i] = l.surface.normal.x, lit.ny[i] = l.surface.normal.y;
+    lit.nz[i] = l.surface.normal.z;
+    lit.u1x[i] = u1.x, lit.u1y[i] = u1.y, lit.u2x[i] = u2.x, lit.u2y[i] = u2.y;
+    lit.time[i] = 0.02f * float(i);
+  }
+  lit.count = kCount;
+  lit.pad();
+  std::vector<render::RayBlock> sun((kCount + 15) / 16), sky(sun.size());
+  render::shadow_rays(env, lit, sun.data(), sky.data());
+  for (size_t i = 0; i < kCount; ++i) {
+    const render::Lane* lp[1] = {&lanes[i]};
+    const render::PixelSampler* sp[1] = {&samplers[i]};
+    const std::uint32_t s = std::uint32_t(i % 5);
+    render::Ray one_sun, one_sky;
+    render::shadow_rays4(env, lp, sp, &s, &lit.time[i], 1, &one_sun, &one_sky);
+    for (const auto& [one, block] :
+         {std::pair(one_sun, &sun[i / 16]), std::pair(one_sky, &sky[i / 16])}) {
+      const size_t l = i % 16;
+      const float got[9] = {block->org_x[l], block->org_y[l], block->org_z[l],
+                            block->dir_x[l], block->dir_y[l], block->dir_z[l],
+                            block->tnear[l], block->tfar[l],  block->time[l]};
+      const float want[9] = {one.org.x, one.org.y, one.org.z, one.dir.x, one.dir.y,
+                             one.dir.z, one.tnear, one.tfar,  one.time};
+      ASSERT_EQ(std::memcmp(got, want, sizeof got), 0) << i;
+    }
+  }
+}
+
 TEST(Render, SamplerPairsMatchTheirScalarFormula) {
   auto fract = [](double x) {
     const float f = static_cast<float>(x - static_cast<double>(static_cast<std::int64_t>(x)));

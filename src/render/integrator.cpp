@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <mutex>
@@ -23,6 +24,11 @@
 #include "render/sampler.h"
 #include "render/vector_libm.h"
 
+// F8 (eight floats, one AVX register) goes in and out of helpers that are
+// inlined into the AVX and the SSE kernels, never across a real call, so
+// GCC's note that its ABI differs with and without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace wingbeat::render {
 namespace {
 
@@ -33,67 +39,115 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 using F4 = float __attribute__((vector_size(16)));  // __m128, with + − × ÷
+using F8 = float __attribute__((vector_size(32)));
+using I8 = int __attribute__((vector_size(32)));
 
-// std::max(a, b) is (a < b) ? b : a, which is maxps(b, a).
-inline F4 max_of(F4 a, F4 b) {
-  return _mm_max_ps(b, a);
+template <bool kAvx>
+[[gnu::always_inline]] inline void sqrt8(const F8& v, F8& root) {
+  if constexpr (kAvx) {
+    // _mm256_sqrt_ps will not inline into a template: the instruction itself.
+    asm("vsqrtps %1, %0" : "=x"(root) : "x"(v));
+  } else {
+    const F4 lo = _mm_sqrt_ps(F4{v[0], v[1], v[2], v[3]}),
+             hi = _mm_sqrt_ps(F4{v[4], v[5], v[6], v[7]});
+    root = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
+  }
 }
+// libmvec's four-lane pow (vector_libm.h) on each half.
+[[gnu::always_inline]] inline void pow8(const F8& x, const F8& y, F8& out) {
+  const F4 lo = pow4(F4{x[0], x[1], x[2], x[3]}, F4{y[0], y[1], y[2], y[3]});
+  const F4 hi = pow4(F4{x[4], x[5], x[6], x[7]}, F4{y[4], y[5], y[6], y[7]});
+  out = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
+}
+
+// The row's shaded colours, per lit sample r.
+struct Colors {
+  std::vector<float> r, g, b;
+};
 
 // Diffuse plus a soft normalised Blinn–Phong lobe under the sun, and the sky
 // seen along a cosine-weighted direction (its pdf cancels the cosine), for
-// n ≤ 4 lit samples: lane[i], wo[i] (towards the eye), lane i of the sun
-// direction wsun and of the sky direction's height ky … belong to sample
-// i, its colour goes to out[i] (lanes from n on are copies of the last). Four lanes per SSE
-// instruction, with the float operations, their order and the powf calls of the one-sample version
-// it replaced (images unchanged to the bit).
-void shade4(const Environment& env, const Lane* const* lane, const glm::vec3* wo,
-            const F4 (&wsun)[3], const unsigned char* sun_blocked, F4 ky,
-            const unsigned char* sky_blocked, int n, glm::vec3* out) {
-  // Zeroed: GCC 12 otherwise warns (maybe-uninitialized) on the per-lane
-  // stores below once shade4 is inlined; every lane is written before use.
-  F4 nx{}, ny{}, nz{}, ax{}, ay{}, az{}, spec{}, rough{}, ox{}, oy{}, oz{};
-  for (int i = 0; i < 4; ++i) {
-    const int k = std::min(i, n - 1);  // lanes past the end repeat the last one
-    const SurfaceHit& h = lane[k]->surface;
-    nx[i] = h.normal.x, ny[i] = h.normal.y, nz[i] = h.normal.z;
-    ax[i] = h.albedo.x, ay[i] = h.albedo.y, az[i] = h.albedo.z;
-    spec[i] = h.specular, rough[i] = h.roughness;
-    ox[i] = wo[k].x, oy[i] = wo[k].y, oz[i] = wo[k].z;
-  }
-  const F4 sx = wsun[0], sy = wsun[1], sz = wsun[2];
-  const F4 zero = {0, 0, 0, 0};
-  const F4 cos_sun = (nx * sx + ny * sy) + nz * sz;
-  F4 hx = sx + ox, hy = sy + oy, hz = sz + oz;
-  const F4 inv = 1.0f / F4(_mm_sqrt_ps((hx * hx + hy * hy) + hz * hz));
+// lit samples [first, first + 8): the surface from `lit`, the sun's
+// direction and the sky direction's height from their rays' blocks, what
+// the rays found from the blocked flags. Eight lanes per AVX instruction
+// (pairs of SSE ones without AVX), the float operations and the powf calls
+// in the order of the one-sample version they replaced.
+template <bool kAvx>
+[[gnu::always_inline]] inline void shade8(const Environment& env, const LitSamples& lit,
+                                          size_t first, const RayBlock& sun, const RayBlock& sky,
+                                          const unsigned char* sun_blocked,
+                                          const unsigned char* sky_blocked, Colors& out) {
+  const auto load = [](const float* from, F8& v) { std::memcpy(&v, from, sizeof v); };
+  const auto open = [](const unsigned char* b, I8& m) {
+    for (int l = 0; l < 8; ++l) m[l] = b[l] ? 0 : -1;  // −1 where nothing blocked the ray
+  };
+  const size_t l0 = first % RayBlock::kLanes;
+  F8 nx, ny, nz, sx, sy, sz, wx, wy, wz, rough, spec, ax, ay, az, ky, lift, root, power;
+  load(lit.nx.data() + first, nx), load(lit.ny.data() + first, ny);
+  load(lit.nz.data() + first, nz), load(lit.wx.data() + first, wx);
+  load(lit.wy.data() + first, wy), load(lit.wz.data() + first, wz);
+  load(lit.roughness.data() + first, rough), load(lit.specular.data() + first, spec);
+  load(lit.ax.data() + first, ax), load(lit.ay.data() + first, ay);
+  load(lit.az.data() + first, az);
+  load(sun.dir_x + l0, sx), load(sun.dir_y + l0, sy), load(sun.dir_z + l0, sz);
+  load(sky.dir_y + l0, ky);
+  I8 sun_open, sky_open;
+  open(sun_blocked + first, sun_open), open(sky_blocked + first, sky_open);
+  const F8 zero{};
+  const F8 cos_sun = (nx * sx + ny * sy) + nz * sz;
+  F8 hx = sx + wx, hy = sy + wy, hz = sz + wz;
+  sqrt8<kAvx>((hx * hx + hy * hy) + hz * hz, root);
+  const F8 inv = 1.0f / root;
   hx = hx * inv, hy = hy * inv, hz = hz * inv;
-  const F4 shininess = 2.0f / max_of(F4{1e-3f, 1e-3f, 1e-3f, 1e-3f}, rough * rough) - 2.0f;
-  const F4 lobe = spec * (shininess + 8) / (8 * kPi);
-  const F4 cos_h = max_of(zero, (nx * hx + ny * hy) + nz * hz);
-  bool lit[4];
-  // pow for all four lanes at once (render/vector_libm.h); unlit lanes are
-  // not read. cos_h >= 0 and shininess > -2 keep every lane finite.
-  const F4 power = pow4(cos_h, shininess);
-  for (int i = 0; i < n; ++i) lit[i] = !sun_blocked[i] && cos_sun[i] > 0;
-  const F4 sp = lobe * power;
+  const F8 rough2 = rough * rough, least = zero + 1e-3f;
+  const F8 shininess = 2.0f / (least < rough2 ? rough2 : least) - 2.0f;
+  const F8 lobe = spec * (shininess + 8) / (8 * kPi);
+  const F8 dot_h = (nx * hx + ny * hy) + nz * hz;
+  const F8 cos_h = zero < dot_h ? dot_h : zero;
+  // cos_h >= 0 and shininess > -2 keep every lane finite.
+  pow8(cos_h, shininess, power);
+  const I8 lit_sun = sun_open & I8(cos_sun > 0);
+  const F8 sp = lobe * power;
   const glm::vec3& e = env.sun_irradiance;
-  const F4 tx = ((ax / kPi + sp) * e.x) * cos_sun, ty = ((ay / kPi + sp) * e.y) * cos_sun,
+  const F8 tx = ((ax / kPi + sp) * e.x) * cos_sun, ty = ((ay / kPi + sp) * e.y) * cos_sun,
            tz = ((az / kPi + sp) * e.z) * cos_sun;
   // Environment::sky_radiance: above the horizon per lane, below a constant.
   const glm::vec3 dz = env.zenith - env.horizon, below = env.sky_radiance({0, -1, 0});
-  const F4 root = _mm_sqrt_ps(max_of(zero, ky));  // only read where ky ≥ 0
-  const F4 rx = env.horizon.x + dz.x * root, ry = env.horizon.y + dz.y * root,
-           rz = env.horizon.z + dz.z * root;
-  for (int i = 0; i < n; ++i) {
-    glm::vec3 c(0);
-    if (lit[i]) c += glm::vec3(tx[i], ty[i], tz[i]);
-    if (!sky_blocked[i]) {
-      const glm::vec3 sky = !env.sky     ? glm::vec3(0)
-                            : ky[i] >= 0 ? glm::vec3(rx[i], ry[i], rz[i])
-                                         : below;
-      c += lane[i]->surface.albedo * sky;
-    }
-    out[i] = c;
-  }
+  sqrt8<kAvx>(zero < ky ? ky : zero, lift);  // only kept where ky ≥ 0
+  const I8 up = I8(ky >= 0);
+  const I8 sky_on = I8{} + (env.sky ? -1 : 0);
+  F8 rx = up ? env.horizon.x + dz.x * lift : zero + below.x;
+  F8 ry = up ? env.horizon.y + dz.y * lift : zero + below.y;
+  F8 rz = up ? env.horizon.z + dz.z * lift : zero + below.z;
+  rx = sky_on ? rx : zero, ry = sky_on ? ry : zero, rz = sky_on ? rz : zero;
+  // glm::vec3 c(0); c += the sun where lit; c += albedo · sky where open.
+  const auto color = [&](const F8& sun_part, const F8& albedo, const F8& sky_part, float* to) {
+    F8 c = lit_sun ? zero + sun_part : zero;
+    c = sky_open ? c + albedo * sky_part : c;
+    std::memcpy(to + first, &c, sizeof c);
+  };
+  color(tx, ax, rx, out.r.data());
+  color(ty, ay, ry, out.g.data());
+  color(tz, az, rz, out.b.data());
+}
+
+// AVX, not FMA: a fused multiply-add would round differently from the SSE
+// path's separate multiply and add, and machines would disagree.
+[[gnu::target("avx")]] void shade_avx(const Environment& env, const LitSamples& lit,
+                                      const RayBlock* sun, const RayBlock* sky,
+                                      const unsigned char* sun_blocked,
+                                      const unsigned char* sky_blocked, Colors& out) {
+  for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
+    shade8<true>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes], sun_blocked,
+                 sky_blocked, out);
+}
+
+void shade_sse(const Environment& env, const LitSamples& lit, const RayBlock* sun,
+               const RayBlock* sky, const unsigned char* sun_blocked,
+               const unsigned char* sky_blocked, Colors& out) {
+  for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
+    shade8<false>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes], sun_blocked,
+                  sky_blocked, out);
 }
 
 inline float luminance(const glm::vec3& c) {
@@ -120,10 +174,9 @@ struct RowWork {
   std::vector<Ray> prim;
   HitBlock packet{};  // the run being traced, as Embree takes it (kLanes ≤ 16)
   std::vector<SurfaceHit> hits;
-  std::vector<Lane> lanes;
-  std::vector<int> shadow;       // item → its sun and sky rays' index, −1 where it sees the sky
-  std::vector<int> lit;          // the other way: shadow ray index → item
-  std::vector<glm::vec3> color;  // per shadow ray index: the sample's shaded colour
+  std::vector<int> shadow;  // item → its lit sample (and shadow rays' index), −1: it sees the sky
+  LitSamples lit;           // per lit sample: its surface, then (by `item`) the other way
+  Colors color;             // per lit sample: its shaded colour
   std::vector<RayBlock> sun, sky;  // shadow ray index i: lane i % 16 of block i / 16
   std::vector<unsigned char> sun_blocked, sky_blocked;
   // Per pixel of the tile row, its compositing samples so far (every batch's
@@ -156,13 +209,12 @@ void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
                             static_cast<std::uint32_t>(row.y));
   w.prim.resize(items);
   w.hits.resize(items);
-  w.lanes.resize(items);
   w.shadow.resize(items);
   // At most one of each per item; `shadows` are in use.
   w.sun.resize((items + RayBlock::kLanes - 1) / RayBlock::kLanes);
   w.sky.resize(w.sun.size());
   w.lit.resize(items);
-  w.color.resize(items);
+  for (std::vector<float>* c : {&w.color.r, &w.color.g, &w.color.b}) c->resize(w.lit.px.size());
 }
 
 // Every sample's primary ray, one run of the row's pixels per sample,
@@ -183,90 +235,103 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
 
 // The filtered checker of every lit item on the ground, four at a time
 // (filtered_ground_albedo4); shading reads it, the shadow rays do not.
-void ground_albedos(const Environment& env, const PixelFootprint& fp, size_t shadows, RowWork& w) {
+void ground_albedos(const Environment& env, const PixelFootprint& fp, RowWork& w) {
+  LitSamples& lit = w.lit;
   const Ray* prim[4];
-  const glm::vec3* p[4];
-  glm::vec3* out[4];
+  glm::vec3 p[4], albedo[4];
+  const glm::vec3* pp[4] = {&p[0], &p[1], &p[2], &p[3]};
+  glm::vec3* out[4] = {&albedo[0], &albedo[1], &albedo[2], &albedo[3]};
+  size_t slot[4];
   int n = 0;
-  for (size_t r = 0; r < shadows; ++r) {
-    const size_t k = static_cast<size_t>(w.lit[r]);
-    Lane& l = w.lanes[k];
-    if (!l.ground) continue;
-    prim[n] = &w.prim[k], p[n] = &l.position, out[n] = &l.surface.albedo;
-    if (++n == 4) filtered_ground_albedo4(env, fp, prim, p, n, out), n = 0;
+  const auto flush = [&] {
+    filtered_ground_albedo4(env, fp, prim, pp, n, out);
+    for (int i = 0; i < n; ++i)
+      lit.ax[slot[i]] = albedo[i].x, lit.ay[slot[i]] = albedo[i].y, lit.az[slot[i]] = albedo[i].z;
+    n = 0;
+  };
+  for (size_t r = 0; r < lit.count; ++r) {
+    if (!lit.ground[r]) continue;
+    prim[n] = &w.prim[lit.item[r]], p[n] = {lit.px[r], lit.py[r], lit.pz[r]}, slot[n] = r;
+    if (++n == 4) flush();
   }
-  if (n > 0) filtered_ground_albedo4(env, fp, prim, p, n, out);
+  if (n > 0) flush();
 }
 
-// The items whose primary ray found a surface, given their sun and sky
-// shadow rays and, on the ground, its albedo; returns how many.
+// Item k as lit sample r, if its primary ray meets a surface (find_surface:
+// the scene's hit or the ground plane, whichever is nearer), with the
+// sampler's sun and sky pairs; false where it sees the sky.
+bool add_lit_sample(const Environment& env, const Ray& prim, const SurfaceHit& hit,
+                    const PixelSampler& sampler, std::uint32_t s, size_t k, LitSamples& lit) {
+  const float tg = env.intersect_ground(prim.org, prim.dir);
+  const bool scene = hit.kind != SurfaceHit::Kind::None;
+  const size_t r = lit.count;
+  float t;
+  if (scene && (tg < 0 || hit.t < tg)) {
+    t = hit.t;
+    lit.nx[r] = hit.normal.x, lit.ny[r] = hit.normal.y, lit.nz[r] = hit.normal.z;
+    lit.ax[r] = hit.albedo.x, lit.ay[r] = hit.albedo.y, lit.az[r] = hit.albedo.z;
+    lit.specular[r] = hit.specular, lit.roughness[r] = hit.roughness;
+    lit.ground[r] = 0;
+  } else if (tg >= 0) {
+    t = tg;
+    lit.nx[r] = 0, lit.ny[r] = 1, lit.nz[r] = 0;
+    lit.specular[r] = 0.02f, lit.roughness[r] = 0.8f;  // the albedo: ground_albedos
+    lit.ground[r] = 1;
+  } else {
+    return false;
+  }
+  const glm::vec3 p = prim.org + t * prim.dir;
+  lit.px[r] = p.x, lit.py[r] = p.y, lit.pz[r] = p.z, lit.t[r] = t;
+  lit.wx[r] = -prim.dir.x, lit.wy[r] = -prim.dir.y, lit.wz[r] = -prim.dir.z;
+  lit.time[r] = prim.time;
+  const glm::vec2 u1 = sampler.get2(s, dim2::kSun), u2 = sampler.get2(s, dim2::kSky);
+  lit.u1x[r] = u1.x, lit.u1y[r] = u1.y, lit.u2x[r] = u2.x, lit.u2y[r] = u2.y;
+  lit.item[r] = static_cast<std::uint32_t>(k);
+  ++lit.count;
+  return true;
+}
+
+// The items whose primary ray found a surface, as lit samples with their
+// sun and sky shadow rays and, on the ground, its albedo; returns how many.
 size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const RowSpan& row,
                          RowWork& w) {
-  size_t shadows = 0;
-  // Lit items four at a time: shadow_rays4 does each batch's arithmetic in
-  // SSE lanes.
-  const Lane* batch_lane[4];
-  const PixelSampler* batch_sampler[4];
-  std::uint32_t batch_s[4];
-  float batch_time[4];
-  int batched = 0;
-  auto flush = [&] {
-    // first is a multiple of four: the batch fills lanes of one block.
-    const size_t first = shadows - static_cast<size_t>(batched), b = first / RayBlock::kLanes;
-    shadow_rays4(env, batch_lane, batch_sampler, batch_s, batch_time, batched, w.sun[b], w.sky[b],
-                 static_cast<int>(first % RayBlock::kLanes));
-    batched = 0;
-  };
+  w.lit.count = 0;
   for (int x = row.x0; x < row.x_end; x += kLanes) {
     const int count = std::min(kLanes, row.x_end - x);
     for (int s = 0; s < row.spp; ++s)
       for (int i = 0; i < count; ++i) {
         const size_t k = row.item(x, count, s, i);
-        w.shadow[k] = -1;
-        if (!find_surface(env, w.prim[k], w.hits[k], w.lanes[k])) continue;
-        w.shadow[k] = static_cast<int>(shadows);
-        w.lit[shadows] = static_cast<int>(k);
-        batch_lane[batched] = &w.lanes[k];
-        batch_sampler[batched] = &w.samplers[x - row.x0 + i];
-        batch_s[batched] = row.first_sample + static_cast<std::uint32_t>(s);
-        batch_time[batched] = w.prim[k].time;
-        ++batched;
-        ++shadows;
-        if (batched == 4) flush();
+        const size_t r = w.lit.count;
+        w.shadow[k] = add_lit_sample(env, w.prim[k], w.hits[k], w.samplers[x - row.x0 + i],
+                                     row.first_sample + static_cast<std::uint32_t>(s), k, w.lit)
+                          ? static_cast<int>(r)
+                          : -1;
       }
   }
-  if (batched > 0) flush();
-  ground_albedos(env, fp, shadows, w);
-  return shadows;
+  ground_albedos(env, fp, w);
+  w.lit.pad();
+  shadow_rays(env, w.lit, w.sun.data(), w.sky.data());
+  return w.lit.count;
 }
 
 // Every lit item's sun and sky shadow rays, packed densely.
 void trace_shadows(const World& world, size_t items, size_t shadows, RowWork& w) {
-  w.sun_blocked.resize(items);
-  w.sky_blocked.resize(items);
+  // Shading reads whole groups of eight: room for the padding lanes too.
+  w.sun_blocked.resize(std::max(items, w.lit.px.size()));
+  w.sky_blocked.resize(w.sun_blocked.size());
   world.occluded_blocks(w.sun.data(), shadows, w.sun_blocked.data());
   world.occluded_blocks(w.sky.data(), shadows, w.sky_blocked.data());
 }
 
 // Each lit item's colour from its surface and what its shadow rays found;
-// the shadow rays' directions are read four lanes at a time from their blocks.
-void shade(const Environment& env, size_t shadows, RowWork& w) {
-  for (size_t first = 0; first < shadows; first += 4) {
-    const int n = static_cast<int>(std::min<size_t>(4, shadows - first));
-    const Lane* lane[4];
-    glm::vec3 wo[4];
-    for (int i = 0; i < n; ++i) {
-      const size_t k = static_cast<size_t>(w.lit[first + i]);
-      lane[i] = &w.lanes[k];
-      wo[i] = -w.prim[k].dir;
-    }
-    const RayBlock &sun = w.sun[first / RayBlock::kLanes], &sky = w.sky[first / RayBlock::kLanes];
-    const size_t l = first % RayBlock::kLanes;
-    const F4 wsun[3] = {_mm_load_ps(sun.dir_x + l), _mm_load_ps(sun.dir_y + l),
-                        _mm_load_ps(sun.dir_z + l)};
-    shade4(env, lane, wo, wsun, &w.sun_blocked[first], _mm_load_ps(sky.dir_y + l),
-           &w.sky_blocked[first], n, &w.color[first]);
-  }
+// the shadow rays' directions are read eight lanes at a time from their blocks.
+void shade(const Environment& env, RowWork& w) {
+  static const bool avx = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx") != 0;
+  }();
+  (avx ? shade_avx : shade_sse)(env, w.lit, w.sun.data(), w.sky.data(), w.sun_blocked.data(),
+                                w.sky_blocked.data(), w.color);
 }
 
 // The samples into the row's pixels: colour, alpha and the nearest surface's AOVs.
@@ -280,7 +345,6 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
       for (int s = 0; s < row.spp; ++s) {
         const size_t k = row.item(x, count, s, i);
         const Ray& prim = w.prim[k];
-        const Lane& l = w.lanes[k];
         if (w.shadow[k] < 0) {
           const glm::vec3 sky = env.sky_radiance(prim.dir);
           if (moments) px.moments.add(luminance(sky));
@@ -289,7 +353,7 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
           continue;
         }
         const size_t r = static_cast<size_t>(w.shadow[k]);
-        const glm::vec3& c = w.color[r];
+        const glm::vec3 c(w.color.r[r], w.color.g[r], w.color.b[r]);
         // A NaN never reaches the film: a degenerate normal drops one sample.
         if (std::isfinite(c.r + c.g + c.b)) {
           px.rgb += c * inv_spp;
@@ -299,11 +363,13 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
         }
         px.alpha += inv_spp;
         // AOVs keep the nearest surface any sample saw.
-        if (l.surface.t < px.depth) {
-          px.depth = l.surface.t;
-          px.normal = l.surface.normal;
-          px.id = l.surface.kind == SurfaceHit::Kind::Bird
-                      ? static_cast<float>(frame_id(l.surface.bird, l.surface.part))
+        const LitSamples& lit = w.lit;
+        if (lit.t[r] < px.depth) {
+          const SurfaceHit& h = w.hits[k];
+          px.depth = lit.t[r];
+          px.normal = {lit.nx[r], lit.ny[r], lit.nz[r]};
+          px.id = !lit.ground[r] && h.kind == SurfaceHit::Kind::Bird
+                      ? static_cast<float>(frame_id(h.bird, h.part))
                       : 0.0f;
         }
       }
@@ -323,12 +389,13 @@ void collect_compositing(const RowSpan& row, int tile_x0, RowWork& w) {
         CompositingSample c;
         c.time = w.prim[k].time;
         if (w.shadow[k] >= 0) {  // else the sky
-          const Lane& l = w.lanes[k];
+          const size_t r = static_cast<size_t>(w.shadow[k]);
+          const LitSamples& lit = w.lit;
+          const SurfaceHit& h = w.hits[k];
           c.hit = true;
-          if (l.surface.kind == SurfaceHit::Kind::Bird)
-            c.bird = l.surface.bird, c.part = l.surface.part;
-          c.t = l.surface.t;
-          c.position = l.position;
+          if (!lit.ground[r] && h.kind == SurfaceHit::Kind::Bird) c.bird = h.bird, c.part = h.part;
+          c.t = lit.t[r];
+          c.position = {lit.px[r], lit.py[r], lit.pz[r]};
         }
         samples.push_back(c);
       }
@@ -356,7 +423,7 @@ void render_row(const World& world, const ShutterCameras& cams, const Environmen
   const size_t shadows = batch_lit_samples(env, fp, row, w);
   trace_shadows(world, row.items(), shadows, w);
   rays += static_cast<double>(row.items() + 2 * shadows);
-  shade(env, shadows, w);
+  shade(env, w);
   accumulate(env, row, w, out, false);
   if (st.compositing) {
     collect_compositing(row, x0, w);
@@ -386,7 +453,7 @@ void render_row_adaptive(const World& world, const ShutterCameras& cams, const E
     trace_shadows(world, row.items(), shadows, w);
     rays += static_cast<double>(row.items() + 2 * shadows);
     samples += static_cast<double>(row.items());
-    shade(env, shadows, w);
+    shade(env, w);
     accumulate(env, row, w, pass, true);
     if (st.compositing) collect_compositing(row, x0, w);
     done += n;

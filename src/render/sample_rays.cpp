@@ -10,6 +10,11 @@
 
 #include "render/vector_libm.h"
 
+// F8 (eight floats, one AVX register) goes in and out of helpers that are
+// inlined into the AVX and the SSE kernels, never across a real call, so
+// GCC's note that its ABI differs with and without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace wingbeat::render {
 namespace {
 
@@ -184,82 +189,189 @@ void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
 namespace {
 
 using F4 = float __attribute__((vector_size(16)));  // __m128, with + − × ÷
+using I4 = int __attribute__((vector_size(16)));
 
-[[gnu::always_inline]] inline F4 sqrt_ps(F4 v) {
-  return _mm_sqrt_ps(v);
+// The shadow-ray set-up on V = F4 (four lanes, SSE) or F8 (eight, AVX or
+// pairs of SSE): the same IEEE float operations in the same order at either
+// width, so both give the same bits. Helpers take V by reference (by value
+// an F8 would change the ABI between the AVX and SSE builds, -Wpsabi).
+template <bool kAvx>
+[[gnu::always_inline]] inline void sqrt_v(const F4& v, F4& root) {
+  root = _mm_sqrt_ps(v);
 }
-// std::max(a, b) is (a < b) ? b : a, which is maxps(b, a).
-[[gnu::always_inline]] inline F4 max_of(F4 a, F4 b) {
-  return _mm_max_ps(b, a);
+template <bool kAvx>
+[[gnu::always_inline]] inline void sqrt_v(const F8& v, F8& root) {
+  sqrt8<kAvx>(v, root);
+}
+// libmvec's four-lane sin and cos (vector_libm.h), once or twice.
+[[gnu::always_inline]] inline void sincos_v(const F4& x, F4& s, F4& c) {
+  s = sin4(x), c = cos4(x);
+}
+[[gnu::always_inline]] inline void sincos_v(const F8& x, F8& s, F8& c) {
+  const F4 lo{x[0], x[1], x[2], x[3]}, hi{x[4], x[5], x[6], x[7]};
+  const F4 sl = sin4(lo), sh = sin4(hi), cl = cos4(lo), ch = cos4(hi);
+  s = F8{sl[0], sl[1], sl[2], sl[3], sh[0], sh[1], sh[2], sh[3]};
+  c = F8{cl[0], cl[1], cl[2], cl[3], ch[0], ch[1], ch[2], ch[3]};
+}
+// std::max(a, b), lane by lane: (a < b) ? b : a.
+template <class V>
+[[gnu::always_inline]] inline V max_v(const V& a, const V& b) {
+  return a < b ? b : a;
+}
+// fabs: the sign bit cleared.
+template <class V>
+[[gnu::always_inline]] inline V fabs_v(const V& v) {
+  using M = decltype(v < v);
+  return V(M(v) & (M{} + 0x7fffffff));
+}
+// copysign(1, v).
+template <class V>
+[[gnu::always_inline]] inline V sign_v(const V& v) {
+  using M = decltype(v < v);
+  return V((M(v) & (M{} + int(0x80000000u))) | M(V{} + 1.0f));
 }
 // glm::normalize: v · (1 / sqrt(v · v)).
-[[gnu::always_inline]] inline void normalize4f(F4& x, F4& y, F4& z) {
-  const F4 inv = 1.0f / sqrt_ps((x * x + y * y) + z * z);
+template <bool kAvx, class V>
+[[gnu::always_inline]] inline void normalize_v(V& x, V& y, V& z) {
+  V root;
+  sqrt_v<kAvx>((x * x + y * y) + z * z, root);
+  const V inv = 1.0f / root;
   x = x * inv, y = y * inv, z = z * inv;
 }
 
-// Four rays into lanes [lane0, lane0 + 4) of a block (lane0 a multiple of
-// four, so each field is one aligned store), from 0 to infinity, every mask
-// bit set.
-[[gnu::always_inline]] inline void store_rays4(F4 ox, F4 oy, F4 oz, F4 dx, F4 dy, F4 dz, F4 t,
-                                               int lane0, RayBlock& b) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  const auto put = [lane0](float* field, F4 v) { _mm_store_ps(field + lane0, v); };
-  put(b.org_x, ox), put(b.org_y, oy), put(b.org_z, oz), put(b.tnear, F4{0, 0, 0, 0});
-  put(b.dir_x, dx), put(b.dir_y, dy), put(b.dir_z, dz), put(b.time, t);
-  put(b.tfar, F4{kInf, kInf, kInf, kInf});
-  for (int l = 0; l < 4; ++l)
+// What shadow_rays makes of one surface point, lanes at once: the common
+// origin (o), the sun direction (sd) and the cosine-weighted sky one (h).
+template <bool kAvx, class V>
+[[gnu::always_inline]] inline void shadow_math(const Environment& env, const V (&p)[3],
+                                               const V (&n)[3], const V (&u1)[2], const V (&u2)[2],
+                                               V (&o)[3], V (&sd)[3], V (&h)[3]) {
+  constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
+  const V zero{}, one = V{} + 1.0f;
+  const V &nx = n[0], &ny = n[1], &nz = n[2];
+  // offset_scale and the origin.
+  const V m = max_v(max_v(fabs_v(p[0]), fabs_v(p[1])), fabs_v(p[2]));
+  const V off = 1e-4f * max_v(one, m * 0.1f);
+  o[0] = p[0] + nx * off, o[1] = p[1] + ny * off, o[2] = p[2] + nz * off;
+  // Environment::sample_sun.
+  const V cos_t = 1.0f - u1[0] * (1.0f - env.sun_cos_radius);
+  V sin_t;
+  sqrt_v<kAvx>(max_v(zero, 1.0f - cos_t * cos_t), sin_t);
+  V c1, s1, c2, s2;
+  sincos_v(kTwoPi * u1[1], s1, c1);
+  sincos_v(kTwoPi * u2[1], s2, c2);
+  const glm::vec3 &sun = env.sun_direction, &st = env.sun_tangent, &sb = env.sun_bitangent;
+  sd[0] = sun.x * cos_t + (st.x * c1 + sb.x * s1) * sin_t;
+  sd[1] = sun.y * cos_t + (st.y * c1 + sb.y * s1) * sin_t;
+  sd[2] = sun.z * cos_t + (st.z * c1 + sb.z * s1) * sin_t;
+  normalize_v<kAvx>(sd[0], sd[1], sd[2]);
+  // sample_cosine_hemisphere, with basis().
+  V r, z;
+  sqrt_v<kAvx>(u2[0], r);
+  const V sign = sign_v(nz);
+  const V a = -1.0f / (sign + nz);
+  const V c = nx * ny * a;
+  const V tx = 1.0f + sign * nx * nx * a, ty = sign * c, tz = -sign * nx;
+  const V bx = c, by = sign + ny * ny * a, bz = -ny;
+  sqrt_v<kAvx>(max_v(zero, 1.0f - u2[0]), z);
+  const V rc = r * c2, rs = r * s2;
+  h[0] = (tx * rc + bx * rs) + nx * z;
+  h[1] = (ty * rc + by * rs) + ny * z;
+  h[2] = (tz * rc + bz * rs) + nz * z;
+  normalize_v<kAvx>(h[0], h[1], h[2]);
+}
+
+// Rays into lanes [lane0, lane0 + width of V) of a block, from 0 to
+// infinity, every mask bit set: each field one store.
+template <class V>
+[[gnu::always_inline]] inline void store_rays_v(const V (&o)[3], const V (&d)[3], const V& t,
+                                                int lane0, RayBlock& b) {
+  constexpr int kWidth = sizeof(V) / sizeof(float);
+  const auto put = [lane0](float* field, const V& v) { std::memcpy(field + lane0, &v, sizeof v); };
+  put(b.org_x, o[0]), put(b.org_y, o[1]), put(b.org_z, o[2]), put(b.tnear, V{});
+  put(b.dir_x, d[0]), put(b.dir_y, d[1]), put(b.dir_z, d[2]), put(b.time, t);
+  put(b.tfar, V{} + std::numeric_limits<float>::infinity());
+  for (int l = 0; l < kWidth; ++l)
     b.mask[lane0 + l] = ~0u, b.id[lane0 + l] = unsigned(lane0 + l), b.flags[lane0 + l] = 0;
+}
+
+// Eight lit samples [first, first + 8) of `lit` into lanes first % 16 … of
+// the two blocks: contiguous loads, no gather.
+template <bool kAvx>
+[[gnu::always_inline]] inline void shadow_rays8(const Environment& env, const LitSamples& lit,
+                                                size_t first, RayBlock& sun, RayBlock& sky) {
+  F8 p[3], n[3], u1[2], u2[2], t;
+  const auto load = [first](const std::vector<float>& field, F8& v) {
+    std::memcpy(&v, field.data() + first, sizeof v);
+  };
+  load(lit.px, p[0]), load(lit.py, p[1]), load(lit.pz, p[2]);
+  load(lit.nx, n[0]), load(lit.ny, n[1]), load(lit.nz, n[2]);
+  load(lit.u1x, u1[0]), load(lit.u1y, u1[1]), load(lit.u2x, u2[0]), load(lit.u2y, u2[1]);
+  load(lit.time, t);
+  F8 o[3], sd[3], h[3];
+  shadow_math<kAvx>(env, p, n, u1, u2, o, sd, h);
+  const int lane0 = static_cast<int>(first % RayBlock::kLanes);
+  store_rays_v(o, sd, t, lane0, sun);
+  store_rays_v(o, h, t, lane0, sky);
+}
+
+// AVX, not FMA: a fused multiply-add would round differently from the SSE
+// path's separate multiply and add, and machines would disagree.
+[[gnu::target("avx")]] void shadows_avx(const Environment& env, const LitSamples& lit,
+                                        RayBlock* sun, RayBlock* sky) {
+  for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
+    shadow_rays8<true>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes]);
+}
+
+void shadows_sse(const Environment& env, const LitSamples& lit, RayBlock* sun, RayBlock* sky) {
+  for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
+    shadow_rays8<false>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes]);
 }
 
 }  // namespace
 
+void LitSamples::resize(size_t n) {
+  const size_t room = (n + kWidth - 1) / kWidth * kWidth;
+  for (std::vector<float>* f : {&px,   &py, &pz, &nx, &ny, &nz,       &u1x,       &u1y, &u2x, &u2y,
+                                &time, &t,  &ax, &ay, &az, &specular, &roughness, &wx,  &wy,  &wz})
+    f->resize(room);
+  ground.resize(room);
+  item.resize(room);
+}
+
+void LitSamples::pad() {
+  if (count == 0) return;
+  const size_t last = count - 1, end = (count + kWidth - 1) / kWidth * kWidth;
+  for (std::vector<float>* f : {&px,   &py, &pz, &nx, &ny, &nz,       &u1x,       &u1y, &u2x, &u2y,
+                                &time, &t,  &ax, &ay, &az, &specular, &roughness, &wx,  &wy,  &wz})
+    std::fill(f->begin() + static_cast<std::ptrdiff_t>(count),
+              f->begin() + static_cast<std::ptrdiff_t>(end), (*f)[last]);
+}
+
+void shadow_rays(const Environment& env, const LitSamples& lit, RayBlock* sun, RayBlock* sky) {
+  static const bool avx = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx") != 0;
+  }();
+  (avx ? shadows_avx : shadows_sse)(env, lit, sun, sky);
+}
+
 void shadow_rays4(const Environment& env, const Lane* const* lane,
                   const PixelSampler* const* sampler, const std::uint32_t* s, const float* time,
                   int n, RayBlock& sun, RayBlock& sky, int lane0) {
-  constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
-  F4 px, py, pz, nx, ny, nz, u1x, u1y, u2x, u2y, t;
+  F4 p[3], nrm[3], u1[2], u2[2], t;
   for (int l = 0; l < 4; ++l) {
     const int k = std::min(l, n - 1);  // lanes past the end repeat the last one
     const Lane& a = *lane[k];
-    px[l] = a.position.x, py[l] = a.position.y, pz[l] = a.position.z;
-    nx[l] = a.surface.normal.x, ny[l] = a.surface.normal.y, nz[l] = a.surface.normal.z;
-    const glm::vec2 u1 = sampler[k]->get2(s[k], dim2::kSun),
-                    u2 = sampler[k]->get2(s[k], dim2::kSky);
-    u1x[l] = u1.x, u1y[l] = u1.y, u2x[l] = u2.x, u2y[l] = u2.y;
+    for (int c = 0; c < 3; ++c) p[c][l] = a.position[c], nrm[c][l] = a.surface.normal[c];
+    const glm::vec2 v1 = sampler[k]->get2(s[k], dim2::kSun),
+                    v2 = sampler[k]->get2(s[k], dim2::kSky);
+    u1[0][l] = v1.x, u1[1][l] = v1.y, u2[0][l] = v2.x, u2[1][l] = v2.y;
     t[l] = time[k];
   }
-  const F4 zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
-  // offset_scale and the origin.
-  const auto fabs4 = [](F4 v) { return F4(_mm_andnot_ps(F4{-0.0f, -0.0f, -0.0f, -0.0f}, v)); };
-  const F4 m = max_of(max_of(fabs4(px), fabs4(py)), fabs4(pz));
-  const F4 off = 1e-4f * max_of(one, m * 0.1f);
-  const F4 ox = px + nx * off, oy = py + ny * off, oz = pz + nz * off;
-  // Environment::sample_sun.
-  const F4 cos_t = 1.0f - u1x * (1.0f - env.sun_cos_radius);
-  const F4 sin_t = sqrt_ps(max_of(zero, 1.0f - cos_t * cos_t));
-  const F4 phi1 = kTwoPi * u1y, phi2 = kTwoPi * u2y;
-  const F4 c1 = cos4(phi1), s1 = sin4(phi1), c2 = cos4(phi2), s2 = sin4(phi2);
-  const glm::vec3 &sd = env.sun_direction, &st = env.sun_tangent, &sb = env.sun_bitangent;
-  F4 sx = sd.x * cos_t + (st.x * c1 + sb.x * s1) * sin_t;
-  F4 sy = sd.y * cos_t + (st.y * c1 + sb.y * s1) * sin_t;
-  F4 sz = sd.z * cos_t + (st.z * c1 + sb.z * s1) * sin_t;
-  normalize4f(sx, sy, sz);
-  // sample_cosine_hemisphere, with basis().
-  const F4 r = sqrt_ps(u2x);
-  const F4 sign = F4(_mm_or_ps(_mm_and_ps(F4{-0.0f, -0.0f, -0.0f, -0.0f}, nz), one));
-  const F4 a = -1.0f / (sign + nz);
-  const F4 c = nx * ny * a;
-  const F4 tx = 1.0f + sign * nx * nx * a, ty = sign * c, tz = -sign * nx;
-  const F4 bx = c, by = sign + ny * ny * a, bz = -ny;
-  const F4 z = sqrt_ps(max_of(zero, 1.0f - u2x));
-  const F4 rc = r * c2, rs = r * s2;
-  F4 hx = (tx * rc + bx * rs) + nx * z;
-  F4 hy = (ty * rc + by * rs) + ny * z;
-  F4 hz = (tz * rc + bz * rs) + nz * z;
-  normalize4f(hx, hy, hz);
-  store_rays4(ox, oy, oz, sx, sy, sz, t, lane0, sun);
-  store_rays4(ox, oy, oz, hx, hy, hz, t, lane0, sky);
+  F4 o[3], sd[3], h[3];
+  shadow_math<false>(env, p, nrm, u1, u2, o, sd, h);
+  store_rays_v(o, sd, t, lane0, sun);
+  store_rays_v(o, h, t, lane0, sky);
 }
 
 void shadow_rays4(const Environment& env, const Lane* const* lane,

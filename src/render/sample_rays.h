@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "render/environment.h"
 #include "render/ground_texture.h"
@@ -125,6 +126,31 @@ inline void shadow_rays(const Environment& env, const Lane& l, const PixelSample
   sky = {org, sample_cosine_hemisphere(l.surface.normal, sampler.get2(s, dim2::kSky)), 0, kInf,
          time};
 }
+
+// A row's lit samples as structures of arrays, index r: what their shadow
+// rays and their shading read, eight lanes per load instead of gathered
+// from Lane structs. Arrays hold a multiple of kWidth; pad() makes the lanes
+// past `count` copies of the last, so that full-width operations stay finite.
+struct LitSamples {
+  static constexpr size_t kWidth = 8;
+  size_t count = 0;
+  std::vector<float> px, py, pz;                       // the surface point
+  std::vector<float> nx, ny, nz;                       // its shading normal
+  std::vector<float> u1x, u1y, u2x, u2y;               // the sampler's sun and sky pairs
+  std::vector<float> time, t;                          // the primary ray's time and distance
+  std::vector<float> ax, ay, az, specular, roughness;  // the surface's material
+  std::vector<float> wx, wy, wz;                       // towards the eye: −dir
+  std::vector<unsigned char> ground;                   // 1 on the ground plane
+  std::vector<std::uint32_t> item;                     // the row's item
+  void resize(size_t n);                               // room for n samples (count is not changed)
+  void pad();
+};
+
+// shadow_rays of every sample of `lit` (padded), eight lanes per AVX
+// instruction (or pairs of SSE ones) and the same float operations in the
+// same order as shadow_rays4, so the same bits: sample r's rays go to lane
+// r % 16 of sun[r / 16] and sky[r / 16].
+void shadow_rays(const Environment& env, const LitSamples& lit, RayBlock* sun, RayBlock* sky);
 
 // shadow_rays of n ≤ 4 lit lanes, to the bit: the same float operations
 // in the same order, four lanes per SSE instruction (the sines and cosines
