@@ -273,6 +273,50 @@ TEST(Render, BatchedGroundAlbedoMatchesOneLaneAtATime) {
   EXPECT_GT(mixed, 20);  // footprints across squares, not only single squares
 }
 
+// The checker filtered from the lit samples' arrays (the integrator's
+// path) gives each ground lane what filtered_ground_albedo gives it alone,
+// and leaves the other lanes as they were.
+TEST(Render, GroundAlbedoFromArraysMatchesOneLaneAtATime) {
+  scene::SceneDesc sc = side_view();
+  sc.ground.kind = scene::GroundDesc::Kind::Checker;
+  sc.ground.checker_size = 0.7;
+  const render::Environment env = render::Environment::from(sc);
+  const render::Camera cam =
+      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
+  const render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+  constexpr size_t kCount = 64;
+  std::vector<float> ox(kCount), oy(kCount), oz(kCount), wx(kCount), wy(kCount), wz(kCount),
+      x(kCount), z(kCount), r(kCount, -1), g(kCount, -1), b(kCount, -1);
+  std::vector<unsigned char> ground(kCount);
+  std::vector<glm::vec3> want(kCount);
+  int mixed = 0;
+  for (size_t i = 0; i < kCount; ++i) {
+    const float a = 0.05f * float(i) - 1.5f, d = -0.02f - 0.013f * float(i % 17);
+    render::Ray ray;
+    ray.org = glm::vec3(cam.position) + glm::vec3(0.01f * float(i), 0, 0);
+    ray.dir = glm::normalize(glm::vec3(std::sin(a), d, -std::cos(a)));
+    const glm::vec3 p = ray.org + ray.dir * ((env.ground_height - ray.org.y) / ray.dir.y);
+    ox[i] = ray.org.x, oy[i] = ray.org.y, oz[i] = ray.org.z;
+    wx[i] = -ray.dir.x, wy[i] = -ray.dir.y, wz[i] = -ray.dir.z, x[i] = p.x, z[i] = p.z;
+    ground[i] = i % 5 != 3;  // some lanes are a bird's: not written
+    want[i] = render::filtered_ground_albedo(env, fp, ray, p);
+    mixed += ground[i] && want[i] != env.ground_color && want[i] != env.ground_color2;
+  }
+  render::GroundLanes lanes{kCount,    ox.data(), oy.data(), oz.data(), wx.data(),
+                            wy.data(), wz.data(), x.data(),  z.data(),  ground.data(),
+                            r.data(),  g.data(),  b.data()};
+  render::filtered_ground_albedos(env, fp, lanes);
+  for (size_t i = 0; i < kCount; ++i) {
+    const glm::vec3 got(r[i], g[i], b[i]);
+    if (!ground[i]) {
+      ASSERT_EQ(got, glm::vec3(-1)) << i;
+      continue;
+    }
+    ASSERT_EQ(std::memcmp(&want[i], &got, sizeof got), 0) << i;
+  }
+  EXPECT_GT(mixed, 10);  // footprints across squares, not only single squares
+}
+
 TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {
   scene::SceneDesc sc = side_view();
   sc.sun.angular_diameter_rad = 0.05;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/geometric.hpp>
 
 namespace wingbeat::render {
@@ -130,6 +131,40 @@ template <bool kAvx>
   }
 }
 
+// ground4 over arrays: contiguous loads instead of gathers, groups of four
+// without a ground lane skipped.
+template <bool kAvx>
+[[gnu::always_inline]] inline void ground_lanes(const Environment& env, const PixelFootprint& fp,
+                                                const GroundLanes& g) {
+  for (size_t i = 0; i < g.count; i += 4) {
+    if (!(g.ground[i] | g.ground[i + 1] | g.ground[i + 2] | g.ground[i + 3])) continue;
+    const auto load = [i](const float* from, F4& v) { std::memcpy(&v, from + i, sizeof v); };
+    F4 o[3], w[3], x, z;
+    load(g.ox, o[0]), load(g.oy, o[1]), load(g.oz, o[2]);
+    load(g.wx, w[0]), load(g.wy, w[1]), load(g.wz, w[2]);
+    load(g.x, x), load(g.z, z);
+    const F4 d[3] = {-w[0], -w[1], -w[2]};  // exact: the ray's own direction
+    double odd[4];
+    odd_share4<kAvx>(env, fp, o, d, x, z, odd);
+    for (int l = 0; l < 4; ++l) {
+      if (!g.ground[i + l]) continue;
+      const glm::vec3 mix =
+          env.ground_color + (env.ground_color2 - env.ground_color) * static_cast<float>(odd[l]);
+      const glm::vec3 a = odd[l] == 0 ? env.ground_color : odd[l] == 1 ? env.ground_color2 : mix;
+      g.r[i + l] = a.x, g.g[i + l] = a.y, g.b[i + l] = a.z;
+    }
+  }
+}
+
+[[gnu::target("avx")]] void ground_lanes_avx(const Environment& env, const PixelFootprint& fp,
+                                             const GroundLanes& g) {
+  ground_lanes<true>(env, fp, g);
+}
+
+void ground_lanes_sse(const Environment& env, const PixelFootprint& fp, const GroundLanes& g) {
+  ground_lanes<false>(env, fp, g);
+}
+
 // AVX, not FMA: a fused multiply-add would round differently from the SSE
 // path's separate multiply and add, and machines would disagree.
 [[gnu::target("avx")]] void ground4_avx(const Environment& env, const PixelFootprint& fp,
@@ -169,6 +204,23 @@ void filtered_ground_albedo4(const Environment& env, const PixelFootprint& fp,
     return __builtin_cpu_supports("avx") != 0;
   }();
   (avx ? ground4_avx : ground4_sse)(env, fp, prim, p, n, out);
+}
+
+void filtered_ground_albedos(const Environment& env, const PixelFootprint& fp,
+                             const GroundLanes& lanes) {
+  if (!env.checker || !fp.enabled) {
+    for (size_t i = 0; i < lanes.count; ++i) {
+      if (!lanes.ground[i]) continue;
+      const glm::vec3 a = env.ground_albedo({lanes.x[i], 0, lanes.z[i]});
+      lanes.r[i] = a.x, lanes.g[i] = a.y, lanes.b[i] = a.z;
+    }
+    return;
+  }
+  static const bool avx = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx") != 0;
+  }();
+  (avx ? ground_lanes_avx : ground_lanes_sse)(env, fp, lanes);
 }
 
 glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& fp, const Ray& prim,

@@ -12,6 +12,7 @@
 // ramp-and-step function).
 #pragma once
 
+#include <cstddef>
 #include <glm/vec3.hpp>
 
 #include "render/camera.h"
@@ -46,5 +47,19 @@ glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& f
 void filtered_ground_albedo4(const Environment& env, const PixelFootprint& fp,
                              const Ray* const* prim, const glm::vec3* const* p, int n,
                              glm::vec3* const* out);
+
+// The ground's albedo of many lanes read from arrays, four per step: lane
+// i's primary ray left (ox, oy, oz)[i] along −(wx, wy, wz)[i] (w points to
+// the eye) and met the ground at x[i], z[i]; where ground[i], (r, g, b)[i]
+// become filtered_ground_albedo's value for it, to the bit, and elsewhere
+// they are not written. The arrays hold count rounded up to four lanes.
+struct GroundLanes {
+  size_t count = 0;
+  const float *ox, *oy, *oz, *wx, *wy, *wz, *x, *z;
+  const unsigned char* ground;
+  float *r, *g, *b;
+};
+void filtered_ground_albedos(const Environment& env, const PixelFootprint& fp,
+                             const GroundLanes& lanes);
 
 }  // namespace wingbeat::render

@@ -233,28 +233,17 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
   }
 }
 
-// The filtered checker of every lit item on the ground, four at a time
-// (filtered_ground_albedo4); shading reads it, the shadow rays do not.
-void ground_albedos(const Environment& env, const PixelFootprint& fp, RowWork& w) {
-  LitSamples& lit = w.lit;
-  const Ray* prim[4];
-  glm::vec3 p[4], albedo[4];
-  const glm::vec3* pp[4] = {&p[0], &p[1], &p[2], &p[3]};
-  glm::vec3* out[4] = {&albedo[0], &albedo[1], &albedo[2], &albedo[3]};
-  size_t slot[4];
-  int n = 0;
-  const auto flush = [&] {
-    filtered_ground_albedo4(env, fp, prim, pp, n, out);
-    for (int i = 0; i < n; ++i)
-      lit.ax[slot[i]] = albedo[i].x, lit.ay[slot[i]] = albedo[i].y, lit.az[slot[i]] = albedo[i].z;
-    n = 0;
-  };
-  for (size_t r = 0; r < lit.count; ++r) {
-    if (!lit.ground[r]) continue;
-    prim[n] = &w.prim[lit.item[r]], p[n] = {lit.px[r], lit.py[r], lit.pz[r]}, slot[n] = r;
-    if (++n == 4) flush();
-  }
-  if (n > 0) flush();
+// The filtered checker of every lit sample on the ground, read from the
+// lit samples' arrays four lanes at a time; shading reads it, the shadow
+// rays do not.
+void ground_albedos(const Environment& env, const PixelFootprint& fp, LitSamples& lit) {
+  GroundLanes g;
+  g.count = lit.count;
+  g.ox = lit.ox.data(), g.oy = lit.oy.data(), g.oz = lit.oz.data();
+  g.wx = lit.wx.data(), g.wy = lit.wy.data(), g.wz = lit.wz.data();
+  g.x = lit.px.data(), g.z = lit.pz.data(), g.ground = lit.ground.data();
+  g.r = lit.ax.data(), g.g = lit.ay.data(), g.b = lit.az.data();
+  filtered_ground_albedos(env, fp, g);
 }
 
 // Item k as lit sample r, if its primary ray meets a surface (find_surface:
@@ -283,6 +272,7 @@ bool add_lit_sample(const Environment& env, const Ray& prim, const SurfaceHit& h
   const glm::vec3 p = prim.org + t * prim.dir;
   lit.px[r] = p.x, lit.py[r] = p.y, lit.pz[r] = p.z, lit.t[r] = t;
   lit.wx[r] = -prim.dir.x, lit.wy[r] = -prim.dir.y, lit.wz[r] = -prim.dir.z;
+  lit.ox[r] = prim.org.x, lit.oy[r] = prim.org.y, lit.oz[r] = prim.org.z;
   lit.time[r] = prim.time;
   const glm::vec2 u1 = sampler.get2(s, dim2::kSun), u2 = sampler.get2(s, dim2::kSky);
   lit.u1x[r] = u1.x, lit.u1y[r] = u1.y, lit.u2x[r] = u2.x, lit.u2y[r] = u2.y;
@@ -308,8 +298,9 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
                           : -1;
       }
   }
-  ground_albedos(env, fp, w);
-  w.lit.pad();
+  w.lit.pad();  // ground_albedos reads whole groups of four
+  ground_albedos(env, fp, w.lit);
+  w.lit.pad();  // and the padding takes the last sample's albedo
   shadow_rays(env, w.lit, w.sun.data(), w.sky.data());
   return w.lit.count;
 }

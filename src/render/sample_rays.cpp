@@ -331,8 +331,9 @@ void shadows_sse(const Environment& env, const LitSamples& lit, RayBlock* sun, R
 
 void LitSamples::resize(size_t n) {
   const size_t room = (n + kWidth - 1) / kWidth * kWidth;
-  for (std::vector<float>* f : {&px,   &py, &pz, &nx, &ny, &nz,       &u1x,       &u1y, &u2x, &u2y,
-                                &time, &t,  &ax, &ay, &az, &specular, &roughness, &wx,  &wy,  &wz})
+  for (std::vector<float>* f :
+       {&px, &py, &pz, &nx,       &ny,        &nz, &u1x, &u1y, &u2x, &u2y, &time, &t,
+        &ax, &ay, &az, &specular, &roughness, &wx, &wy,  &wz,  &ox,  &oy,  &oz})
     f->resize(room);
   ground.resize(room);
   item.resize(room);
@@ -341,8 +342,9 @@ void LitSamples::resize(size_t n) {
 void LitSamples::pad() {
   if (count == 0) return;
   const size_t last = count - 1, end = (count + kWidth - 1) / kWidth * kWidth;
-  for (std::vector<float>* f : {&px,   &py, &pz, &nx, &ny, &nz,       &u1x,       &u1y, &u2x, &u2y,
-                                &time, &t,  &ax, &ay, &az, &specular, &roughness, &wx,  &wy,  &wz})
+  for (std::vector<float>* f :
+       {&px, &py, &pz, &nx,       &ny,        &nz, &u1x, &u1y, &u2x, &u2y, &time, &t,
+        &ax, &ay, &az, &specular, &roughness, &wx, &wy,  &wz,  &ox,  &oy,  &oz})
     std::fill(f->begin() + static_cast<std::ptrdiff_t>(count),
               f->begin() + static_cast<std::ptrdiff_t>(end), (*f)[last]);
 }

@@ -140,6 +140,7 @@ struct LitSamples {
   std::vector<float> time, t;                          // the primary ray's time and distance
   std::vector<float> ax, ay, az, specular, roughness;  // the surface's material
   std::vector<float> wx, wy, wz;                       // towards the eye: −dir
+  std::vector<float> ox, oy, oz;                       // the primary ray's origin
   std::vector<unsigned char> ground;                   // 1 on the ground plane
   std::vector<std::uint32_t> item;                     // the row's item
   void resize(size_t n);                               // room for n samples (count is not changed)
