@@ -221,10 +221,20 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
             for (std::uint32_t s = 0; s < 5; ++s) {
               render::Ray batch[16];
               render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
+              // The integrator's form: only the arrays (room for 16), no Ray structs.
+              float f[7][16];
+              const render::PrimaryArrays arrays{f[0], f[1], f[2], f[3], f[4], f[5], f[6]};
+              render::RayBlock block;
+              render::primary_rays(cams, st, samplers.data(), x, y, s, count, nullptr, nullptr,
+                                   &block, &arrays);
               for (int i = 0; i < count; ++i) {
                 const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);
                 ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(render::Ray)), 0)
                     << x + i << ", " << y << ", " << s;
+                const float want[7] = {one.org.x, one.org.y, one.org.z, one.dir.x,
+                                       one.dir.y, one.dir.z, one.time};
+                for (int c = 0; c < 7; ++c) ASSERT_EQ(want[c], f[c][i]) << c << " " << x + i;
+                ASSERT_EQ(one.dir.y, block.dir_y[i]);
               }
             }
           }

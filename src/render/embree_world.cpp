@@ -452,6 +452,15 @@ void World::intersect_block(HitBlock& block, const Ray* rays, int count, Surface
   }
 }
 
+void World::intersect_block(HitBlock& block, int count, SurfaceHit* hits) const {
+  Ray rays[RayBlock::kLanes];  // only what resolve reads: direction and time
+  for (int i = 0; i < count; ++i) {
+    rays[i].dir = {block.ray.dir_x[i], block.ray.dir_y[i], block.ray.dir_z[i]};
+    rays[i].time = block.ray.time[i];
+  }
+  intersect_block(block, rays, count, hits);
+}
+
 void World::occluded_blocks(RayBlock* blocks, size_t count, unsigned char* blocked) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

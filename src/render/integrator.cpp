@@ -171,7 +171,18 @@ struct Pixel {
 struct RowWork {
   std::vector<PixelSampler> samplers;  // per pixel of the row
   // Per item, a sample of a pixel: run by run, sample by sample, pixel by pixel.
-  std::vector<Ray> prim;
+  // Their camera rays' origins, directions and times, item by item; the
+  // rays themselves are traced from `packet`.
+  struct Primaries {
+    std::vector<float> ox, oy, oz, dx, dy, dz, time;
+    Ray ray(size_t k) const {
+      return {{ox[k], oy[k], oz[k]}, {dx[k], dy[k], dz[k]}, 0, 1e30f, time[k]};
+    }
+    glm::vec3 dir(size_t k) const { return {dx[k], dy[k], dz[k]}; }
+    PrimaryArrays at(size_t k) {
+      return {&ox[k], &oy[k], &oz[k], &dx[k], &dy[k], &dz[k], &time[k]};
+    }
+  } prim;
   HitBlock packet{};  // the run being traced, as Embree takes it (kLanes ≤ 16)
   std::vector<SurfaceHit> hits;
   std::vector<int> shadow;  // item → its lit sample (and shadow rays' index), −1: it sees the sky
@@ -207,7 +218,10 @@ void prepare_row(const IntegratorSettings& st, const RowSpan& row, RowWork& w) {
   for (int x = row.x0; x < row.x_end; ++x)
     w.samplers.emplace_back(st.seed, st.frame, static_cast<std::uint32_t>(row.x_of(x)),
                             static_cast<std::uint32_t>(row.y));
-  w.prim.resize(items);
+  // primary_rays writes up to seven elements past a run's last ray.
+  for (std::vector<float>* f :
+       {&w.prim.ox, &w.prim.oy, &w.prim.oz, &w.prim.dx, &w.prim.dy, &w.prim.dz, &w.prim.time})
+    f->resize(items + 8);
   w.hits.resize(items);
   w.shadow.resize(items);
   // At most one of each per item; `shadows` are in use.
@@ -225,10 +239,11 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
     const int count = std::min(kLanes, row.x_end - x);
     for (int s = 0; s < row.spp; ++s) {
       const size_t first = row.item(x, count, s, 0);
+      const PrimaryArrays arrays = w.prim.at(first);
       primary_rays(cams, st, &w.samplers[x - row.x0], x, row.y,
-                   row.first_sample + static_cast<std::uint32_t>(s), count, &w.prim[first],
-                   row.xs ? row.xs + x : nullptr, &w.packet.ray);
-      world.intersect_block(w.packet, &w.prim[first], count, &w.hits[first]);
+                   row.first_sample + static_cast<std::uint32_t>(s), count, nullptr,
+                   row.xs ? row.xs + x : nullptr, &w.packet.ray, &arrays);
+      world.intersect_block(w.packet, count, &w.hits[first]);
     }
   }
 }
@@ -292,7 +307,7 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
       for (int i = 0; i < count; ++i) {
         const size_t k = row.item(x, count, s, i);
         const size_t r = w.lit.count;
-        w.shadow[k] = add_lit_sample(env, w.prim[k], w.hits[k], w.samplers[x - row.x0 + i],
+        w.shadow[k] = add_lit_sample(env, w.prim.ray(k), w.hits[k], w.samplers[x - row.x0 + i],
                                      row.first_sample + static_cast<std::uint32_t>(s), k, w.lit)
                           ? static_cast<int>(r)
                           : -1;
@@ -335,9 +350,8 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
       Pixel& px = out[x - row.x0 + i];
       for (int s = 0; s < row.spp; ++s) {
         const size_t k = row.item(x, count, s, i);
-        const Ray& prim = w.prim[k];
         if (w.shadow[k] < 0) {
-          const glm::vec3 sky = env.sky_radiance(prim.dir);
+          const glm::vec3 sky = env.sky_radiance(w.prim.dir(k));
           if (moments) px.moments.add(luminance(sky));
           px.rgb += sky * inv_spp;
           px.alpha += (env.sky ? 1.0f : 0.0f) * inv_spp;
@@ -378,7 +392,7 @@ void collect_compositing(const RowSpan& row, int tile_x0, RowWork& w) {
       for (int s = 0; s < row.spp; ++s) {
         const size_t k = row.item(x, count, s, i);
         CompositingSample c;
-        c.time = w.prim[k].time;
+        c.time = w.prim.time[k];
         if (w.shadow[k] >= 0) {  // else the sky
           const size_t r = static_cast<size_t>(w.shadow[k]);
           const LitSamples& lit = w.lit;

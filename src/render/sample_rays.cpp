@@ -102,7 +102,8 @@ template <bool kAvx>
 template <bool kAvx>
 [[gnu::always_inline]] inline void rays8(const ShutterCameras& cams, const IntegratorSettings& st,
                                          const PixelSampler* samplers, int x, const int* xs, int y,
-                                         std::uint32_t s, int count, Ray* out, RayBlock* block) {
+                                         std::uint32_t s, int count, Ray* out, RayBlock* block,
+                                         const PrimaryArrays* arrays) {
   const FloatCamera c(cams, st);
   const InverseFilter* filter = inverse_filter(st.filter);
   // PixelSampler::get2 and get1 at sample s: the step is the same for every pixel.
@@ -150,7 +151,12 @@ template <bool kAvx>
     F8 dx = (fx + sx * rx) + sy * ux, dy = (fy + sx * ry) + sy * uy, dz = (fz + sx * rz) + sy * uz;
     normalize8<kAvx>(dx, dy, dz);
     if (block) store_rays8(ox, oy, oz, dx, dy, dz, t, i, *block);
-    for (int l = 0; l < 8 && i + l < count; ++l) {
+    if (arrays) {
+      const auto put = [i](float* field, const F8& v) { std::memcpy(field + i, &v, sizeof v); };
+      put(arrays->ox, ox), put(arrays->oy, oy), put(arrays->oz, oz), put(arrays->dx, dx);
+      put(arrays->dy, dy), put(arrays->dz, dz), put(arrays->time, t);
+    }
+    for (int l = 0; l < 8 && out && i + l < count; ++l) {
       Ray& r = out[i + l];
       r = Ray{};
       r.org = glm::vec3(ox[l], oy[l], oz[l]);
@@ -164,26 +170,27 @@ template <bool kAvx>
 // path's separate multiply and add, and machines would disagree.
 [[gnu::target("avx")]] void rays_avx(const ShutterCameras& cams, const IntegratorSettings& st,
                                      const PixelSampler* samplers, int x, const int* xs, int y,
-                                     std::uint32_t s, int count, Ray* out, RayBlock* block) {
-  rays8<true>(cams, st, samplers, x, xs, y, s, count, out, block);
+                                     std::uint32_t s, int count, Ray* out, RayBlock* block,
+                                     const PrimaryArrays* arrays) {
+  rays8<true>(cams, st, samplers, x, xs, y, s, count, out, block, arrays);
 }
 
 void rays_sse(const ShutterCameras& cams, const IntegratorSettings& st,
               const PixelSampler* samplers, int x, const int* xs, int y, std::uint32_t s, int count,
-              Ray* out, RayBlock* block) {
-  rays8<false>(cams, st, samplers, x, xs, y, s, count, out, block);
+              Ray* out, RayBlock* block, const PrimaryArrays* arrays) {
+  rays8<false>(cams, st, samplers, x, xs, y, s, count, out, block, arrays);
 }
 
 }  // namespace
 
 void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
                   const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out,
-                  const int* xs, RayBlock* block) {
+                  const int* xs, RayBlock* block, const PrimaryArrays* arrays) {
   static const bool avx = [] {
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx") != 0;
   }();
-  (avx ? rays_avx : rays_sse)(cams, st, samplers, x, xs, y, s, count, out, block);
+  (avx ? rays_avx : rays_sse)(cams, st, samplers, x, xs, y, s, count, out, block, arrays);
 }
 
 namespace {

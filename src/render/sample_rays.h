@@ -76,9 +76,17 @@ inline Ray primary_ray(const ShutterCameras& cams, const IntegratorSettings& st,
 // With `xs`, pixel i is (xs[i], y) instead (adaptive sampling's active
 // pixels) and x is not read. With `block`, ray i also goes to its lane i,
 // eight lanes per store (World::intersect_block).
+// With `arrays`, ray i's origin, direction and time also go to element i
+// of its arrays, eight lanes per store: count rounded up to eight elements
+// are written (the arrays need room for up to seven past the last ray).
+// `out` may then be nullptr.
+struct PrimaryArrays {
+  float *ox, *oy, *oz, *dx, *dy, *dz, *time;
+};
 void primary_rays(const ShutterCameras& cams, const IntegratorSettings& st,
                   const PixelSampler* samplers, int x, int y, std::uint32_t s, int count, Ray* out,
-                  const int* xs = nullptr, RayBlock* block = nullptr);
+                  const int* xs = nullptr, RayBlock* block = nullptr,
+                  const PrimaryArrays* arrays = nullptr);
 
 // The surface `prim` sees: the scene's hit or the analytic ground plane,
 // whichever is nearer. False where it sees the sky. The ground's albedo is

@@ -112,6 +112,9 @@ class World {
   // is rays[i], which shading reads back): hits[i] for lane i. The block's
   // hit half and tfar are overwritten.
   void intersect_block(HitBlock& block, const Ray* rays, int count, SurfaceHit* hits) const;
+  // The same, each hit resolved with its ray read back from the block's own
+  // lanes (origin, direction, time), so the caller keeps no Ray structs.
+  void intersect_block(HitBlock& block, int count, SurfaceHit* hits) const;
   // The packet width the renderer traces in: 16 where Embree runs its
   // AVX-512 kernels (its fastest packets there), else 8.
   int packet_width() const;
