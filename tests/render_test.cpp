@@ -241,19 +241,29 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
       }
 }
 
+// A 0.7 m checker seen from a camera 3 m up, at 320×180: the ground tests' view.
+struct CheckerView {
+  render::Environment env = [] {
+    scene::SceneDesc sc = side_view();
+    sc.ground.kind = scene::GroundDesc::Kind::Checker;
+    sc.ground.checker_size = 0.7;
+    return render::Environment::from(sc);
+  }();
+  render::Camera cam =
+      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
+  render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+};
+
 // The checker filtered four lanes at once gives each lane what it gives
 // that lane alone: rays from a camera 3 m up to points from under the
 // camera to past the horizon, so footprints inside one square, across
 // several, and reaching the horizon (a lane's data must not leak into
 // another's).
 TEST(Render, BatchedGroundAlbedoMatchesOneLaneAtATime) {
-  scene::SceneDesc sc = side_view();
-  sc.ground.kind = scene::GroundDesc::Kind::Checker;
-  sc.ground.checker_size = 0.7;
-  const render::Environment env = render::Environment::from(sc);
-  const render::Camera cam =
-      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
-  const render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+  const CheckerView view;
+  const render::Environment& env = view.env;
+  const render::Camera& cam = view.cam;
+  const render::PixelFootprint& fp = view.fp;
   std::vector<render::Ray> rays;
   std::vector<glm::vec3> points;
   for (int i = 0; i < 61; ++i) {
@@ -287,13 +297,10 @@ TEST(Render, BatchedGroundAlbedoMatchesOneLaneAtATime) {
 // path) gives each ground lane what filtered_ground_albedo gives it alone,
 // and leaves the other lanes as they were.
 TEST(Render, GroundAlbedoFromArraysMatchesOneLaneAtATime) {
-  scene::SceneDesc sc = side_view();
-  sc.ground.kind = scene::GroundDesc::Kind::Checker;
-  sc.ground.checker_size = 0.7;
-  const render::Environment env = render::Environment::from(sc);
-  const render::Camera cam =
-      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
-  const render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+  const CheckerView view;
+  const render::Environment& env = view.env;
+  const render::Camera& cam = view.cam;
+  const render::PixelFootprint& fp = view.fp;
   constexpr size_t kCount = 64;
   std::vector<float> ox(kCount), oy(kCount), oz(kCount), wx(kCount), wy(kCount), wz(kCount),
       x(kCount), z(kCount), r(kCount, -1), g(kCount, -1), b(kCount, -1);

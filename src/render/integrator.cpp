@@ -22,6 +22,7 @@
 #include "render/part_ids.h"
 #include "render/sample_rays.h"
 #include "render/sampler.h"
+#include "render/simd8.h"
 #include "render/vector_libm.h"
 
 // F8 (eight floats, one AVX register) goes in and out of helpers that are
@@ -39,20 +40,10 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 using F4 = float __attribute__((vector_size(16)));  // __m128, with + − × ÷
-using F8 = float __attribute__((vector_size(32)));
+using simd8::F8;                                    // render/simd8.h
+using simd8::sqrt8;
 using I8 = int __attribute__((vector_size(32)));
 
-template <bool kAvx>
-[[gnu::always_inline]] inline void sqrt8(const F8& v, F8& root) {
-  if constexpr (kAvx) {
-    // _mm256_sqrt_ps will not inline into a template: the instruction itself.
-    asm("vsqrtps %1, %0" : "=x"(root) : "x"(v));
-  } else {
-    const F4 lo = _mm_sqrt_ps(F4{v[0], v[1], v[2], v[3]}),
-             hi = _mm_sqrt_ps(F4{v[4], v[5], v[6], v[7]});
-    root = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
-  }
-}
 // libmvec's four-lane pow (vector_libm.h) on each half.
 [[gnu::always_inline]] inline void pow8(const F8& x, const F8& y, F8& out) {
   const F4 lo = pow4(F4{x[0], x[1], x[2], x[3]}, F4{y[0], y[1], y[2], y[3]});

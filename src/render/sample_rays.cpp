@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "render/simd8.h"
 #include "render/vector_libm.h"
 
 // F8 (eight floats, one AVX register) goes in and out of helpers that are
@@ -18,23 +19,11 @@
 namespace wingbeat::render {
 namespace {
 
-// Eight lanes of floats; GCC's vector extensions give + − × ÷ lane by lane,
-// as two SSE instructions each or one AVX one. Everything here is inlined
+// Eight lanes of floats (render/simd8.h). Everything here is inlined
 // into rays_avx or rays_sse, so that F8 never crosses a call (its ABI
 // differs with and without AVX).
-using F8 = float __attribute__((vector_size(32)));
-
-template <bool kAvx>
-[[gnu::always_inline]] inline void sqrt8(const F8& v, F8& root) {
-  if constexpr (kAvx) {
-    // _mm256_sqrt_ps will not inline into a template: the instruction itself.
-    asm("vsqrtps %1, %0" : "=x"(root) : "x"(v));
-  } else {
-    const __m128 lo = _mm_sqrt_ps(__m128{v[0], v[1], v[2], v[3]}),
-                 hi = _mm_sqrt_ps(__m128{v[4], v[5], v[6], v[7]});
-    root = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
-  }
-}
+using simd8::F8;
+using simd8::sqrt8;
 
 // v / |v| per lane, as glm::normalize: v · (1 / sqrt(v · v)).
 template <bool kAvx>
