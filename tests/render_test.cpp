@@ -221,15 +221,38 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
             for (std::uint32_t s = 0; s < 5; ++s) {
               render::Ray batch[16];
               render::primary_rays(cams, st, samplers.data(), x, y, s, count, batch);
+              // The integrator's form: only the arrays (room for 16), no Ray structs.
+              float f[7][16];
+              const render::PrimaryArrays arrays{f[0], f[1], f[2], f[3], f[4], f[5], f[6]};
+              render::RayBlock block;
+              render::primary_rays(cams, st, samplers.data(), x, y, s, count, nullptr, nullptr,
+                                   &block, &arrays);
               for (int i = 0; i < count; ++i) {
                 const render::Ray one = render::primary_ray(cams, st, samplers[i], x + i, y, s);
                 ASSERT_EQ(std::memcmp(&one, &batch[i], sizeof(render::Ray)), 0)
                     << x + i << ", " << y << ", " << s;
+                const float want[7] = {one.org.x, one.org.y, one.org.z, one.dir.x,
+                                       one.dir.y, one.dir.z, one.time};
+                for (int c = 0; c < 7; ++c) ASSERT_EQ(want[c], f[c][i]) << c << " " << x + i;
+                ASSERT_EQ(one.dir.y, block.dir_y[i]);
               }
             }
           }
       }
 }
+
+// A 0.7 m checker seen from a camera 3 m up, at 320×180: the ground tests' view.
+struct CheckerView {
+  render::Environment env = [] {
+    scene::SceneDesc sc = side_view();
+    sc.ground.kind = scene::GroundDesc::Kind::Checker;
+    sc.ground.checker_size = 0.7;
+    return render::Environment::from(sc);
+  }();
+  render::Camera cam =
+      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
+  render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+};
 
 // The checker filtered four lanes at once gives each lane what it gives
 // that lane alone: rays from a camera 3 m up to points from under the
@@ -237,13 +260,10 @@ TEST(Render, BatchedPrimaryRaysMatchTheScalarOnesToTheBit) {
 // several, and reaching the horizon (a lane's data must not leak into
 // another's).
 TEST(Render, BatchedGroundAlbedoMatchesOneLaneAtATime) {
-  scene::SceneDesc sc = side_view();
-  sc.ground.kind = scene::GroundDesc::Kind::Checker;
-  sc.ground.checker_size = 0.7;
-  const render::Environment env = render::Environment::from(sc);
-  const render::Camera cam =
-      render::Camera::look_at({0.3, 3, 0.2}, {0, 1, -20}, {0, 1, 0}, 0.8, 16.0 / 9.0);
-  const render::PixelFootprint fp = render::pixel_footprint(cam, 320, 180);
+  const CheckerView view;
+  const render::Environment& env = view.env;
+  const render::Camera& cam = view.cam;
+  const render::PixelFootprint& fp = view.fp;
   std::vector<render::Ray> rays;
   std::vector<glm::vec3> points;
   for (int i = 0; i < 61; ++i) {
@@ -271,6 +291,47 @@ TEST(Render, BatchedGroundAlbedoMatchesOneLaneAtATime) {
       }
     }
   EXPECT_GT(mixed, 20);  // footprints across squares, not only single squares
+}
+
+// The checker filtered from the lit samples' arrays (the integrator's
+// path) gives each ground lane what filtered_ground_albedo gives it alone,
+// and leaves the other lanes as they were.
+TEST(Render, GroundAlbedoFromArraysMatchesOneLaneAtATime) {
+  const CheckerView view;
+  const render::Environment& env = view.env;
+  const render::Camera& cam = view.cam;
+  const render::PixelFootprint& fp = view.fp;
+  constexpr size_t kCount = 64;
+  std::vector<float> ox(kCount), oy(kCount), oz(kCount), wx(kCount), wy(kCount), wz(kCount),
+      x(kCount), z(kCount), r(kCount, -1), g(kCount, -1), b(kCount, -1);
+  std::vector<unsigned char> ground(kCount);
+  std::vector<glm::vec3> want(kCount);
+  int mixed = 0;
+  for (size_t i = 0; i < kCount; ++i) {
+    const float a = 0.05f * float(i) - 1.5f, d = -0.02f - 0.013f * float(i % 17);
+    render::Ray ray;
+    ray.org = glm::vec3(cam.position) + glm::vec3(0.01f * float(i), 0, 0);
+    ray.dir = glm::normalize(glm::vec3(std::sin(a), d, -std::cos(a)));
+    const glm::vec3 p = ray.org + ray.dir * ((env.ground_height - ray.org.y) / ray.dir.y);
+    ox[i] = ray.org.x, oy[i] = ray.org.y, oz[i] = ray.org.z;
+    wx[i] = -ray.dir.x, wy[i] = -ray.dir.y, wz[i] = -ray.dir.z, x[i] = p.x, z[i] = p.z;
+    ground[i] = i % 5 != 3;  // some lanes are a bird's: not written
+    want[i] = render::filtered_ground_albedo(env, fp, ray, p);
+    mixed += ground[i] && want[i] != env.ground_color && want[i] != env.ground_color2;
+  }
+  render::GroundLanes lanes{kCount,    ox.data(), oy.data(), oz.data(), wx.data(),
+                            wy.data(), wz.data(), x.data(),  z.data(),  ground.data(),
+                            r.data(),  g.data(),  b.data()};
+  render::filtered_ground_albedos(env, fp, lanes);
+  for (size_t i = 0; i < kCount; ++i) {
+    const glm::vec3 got(r[i], g[i], b[i]);
+    if (!ground[i]) {
+      ASSERT_EQ(got, glm::vec3(-1)) << i;
+      continue;
+    }
+    ASSERT_EQ(std::memcmp(&want[i], &got, sizeof got), 0) << i;
+  }
+  EXPECT_GT(mixed, 10);  // footprints across squares, not only single squares
 }
 
 TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {
@@ -319,6 +380,57 @@ TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {
           }
         }
       }
+}
+
+// The row's lit samples set up eight lanes at a time from their arrays
+// (the integrator's path) give the same bits as the four-lane set-up from
+// Lane structs (the bench's path): origins, directions, times, extents.
+TEST(Render, LitSampleShadowRaysMatchTheFourLaneOnesToTheBit) {
+  scene::SceneDesc sc = side_view();
+  sc.sun.angular_diameter_rad = 0.05;
+  const render::Environment env = render::Environment::from(sc);
+  constexpr size_t kCount = 45;  // not a multiple of 8 or 16: padded lanes too
+  render::LitSamples lit;
+  lit.resize(kCount);
+  std::vector<render::Lane> lanes(kCount);
+  std::vector<render::PixelSampler> samplers;
+  for (size_t i = 0; i < kCount; ++i) {
+    samplers.emplace_back(3u, 4u, std::uint32_t(i), 9u);
+    const float a = 0.41f * float(i), b = 0.07f * float(i) - 1.0f;
+    render::Lane& l = lanes[i];
+    l.position = {30.0f * std::sin(a), 0.3f * float(i), -2.0f * b};
+    l.surface.normal = i % 4 == 0 ? glm::vec3(0, 1, 0)
+                                  : glm::normalize(glm::vec3(std::cos(a), std::sin(b), -0.4f));
+    const std::uint32_t s = std::uint32_t(i % 5);
+    const glm::vec2 u1 = samplers[i].get2(s, render::dim2::kSun),
+                    u2 = samplers[i].get2(s, render::dim2::kSky);
+    lit.px[i] = l.position.x, lit.py[i] = l.position.y, lit.pz[i] = l.position.z;
+    lit.nx[i] = l.surface.normal.x, lit.ny[i] = l.surface.normal.y;
+    lit.nz[i] = l.surface.normal.z;
+    lit.u1x[i] = u1.x, lit.u1y[i] = u1.y, lit.u2x[i] = u2.x, lit.u2y[i] = u2.y;
+    lit.time[i] = 0.02f * float(i);
+  }
+  lit.count = kCount;
+  lit.pad();
+  std::vector<render::RayBlock> sun((kCount + 15) / 16), sky(sun.size());
+  render::shadow_rays(env, lit, sun.data(), sky.data());
+  for (size_t i = 0; i < kCount; ++i) {
+    const render::Lane* lp[1] = {&lanes[i]};
+    const render::PixelSampler* sp[1] = {&samplers[i]};
+    const std::uint32_t s = std::uint32_t(i % 5);
+    render::Ray one_sun, one_sky;
+    render::shadow_rays4(env, lp, sp, &s, &lit.time[i], 1, &one_sun, &one_sky);
+    for (const auto& [one, block] :
+         {std::pair(one_sun, &sun[i / 16]), std::pair(one_sky, &sky[i / 16])}) {
+      const size_t l = i % 16;
+      const float got[9] = {block->org_x[l], block->org_y[l], block->org_z[l],
+                            block->dir_x[l], block->dir_y[l], block->dir_z[l],
+                            block->tnear[l], block->tfar[l],  block->time[l]};
+      const float want[9] = {one.org.x, one.org.y, one.org.z, one.dir.x, one.dir.y,
+                             one.dir.z, one.tnear, one.tfar,  one.time};
+      ASSERT_EQ(std::memcmp(got, want, sizeof got), 0) << i;
+    }
+  }
 }
 
 TEST(Render, SamplerPairsMatchTheirScalarFormula) {
