@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,13 @@ void expect_only_amplitude_differs(const RecordTable& now, const RecordTable& th
     if (free) continue;
     if (is_flap_column(c)) {
       EXPECT_NEAR(now.num(i, c), then.num(i, c) * amplitude, 1e-6) << where;
+    } else if (char* end = nullptr; std::strtod(then.text(i, c).c_str(), &end),
+                                    *end == '\0' && !then.text(i, c).empty()) {
+      // Numbers within 1e-8 (or 1e-9 of themselves): the route's arc-length
+      // inverse is searched exactly since session 7, which moves the tenth
+      // digit; a change of motion moves far more.
+      const double v = then.num(i, c);
+      EXPECT_NEAR(now.num(i, c), v, std::max(1e-8, 1e-9 * std::abs(v))) << where;
     } else {
       EXPECT_EQ(now.text(i, c), then.text(i, c)) << where;
     }
