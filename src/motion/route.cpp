@@ -190,6 +190,9 @@ void Route::build_inverse(int cells_per_segment) {
                                              : fit(node[k], node[k + 1], k * h, h, kHalvings);
     inverse_[k] = c;
   }
+  // Halved pieces grow the table past its reservation; a flock keeps
+  // 100 000 of them, so no doubled capacity is kept.
+  if (inverse_.capacity() > inverse_.size()) inverse_.shrink_to_fit();
 }
 
 bool Route::on_fast_path(double s) const {
