@@ -196,18 +196,8 @@ void Route::build_inverse(int cells_per_segment) {
 }
 
 bool Route::on_fast_path(double s) const {
-  if (s <= 0 || s >= length()) return true;
-  const double x = s * inverse_scale_;
-  const size_t k = std::min(static_cast<size_t>(x), cells_ - 1);
-  const InverseCell* c = &inverse_[k];
-  double f = x - static_cast<double>(k);
-  while (std::isnan(c->c[5])) {
-    if (!(c->c[kPieceIndex] >= 0)) return false;
-    const bool right = f >= c->c[kJoinF];
-    f = right ? (f - c->c[kJoinF]) * c->c[kRightScale] : f * c->c[kLeftScale];
-    c = &inverse_[static_cast<size_t>(c->c[kPieceIndex]) + (right ? 1 : 0)];
-  }
-  return true;
+  double f = 0;
+  return s <= 0 || s >= length() || cell_at(s, f) != nullptr;
 }
 
 Route Route::from_control_points(std::vector<glm::dvec3> points, const RouteTables& tables) {

@@ -82,21 +82,10 @@ class Route {
   double u_at_distance(double s) const {
     if (s <= 0) return 0;
     if (s >= length()) return 1;
-    const double x = s * inverse_scale_;
-    const size_t k = std::min(static_cast<size_t>(x), cells_ - 1);
-    const InverseCell* c = &inverse_[k];
-    // The cell-local f ∈ [0, 1].
-    double f = x - static_cast<double>(k);
-    // A NaN coefficient flags a cell that is not one polynomial: one split
-    // at a segment join (where the curvature jumps) into two pieces, each
-    // in its own local f, or (near a cusp or a vanishing tangent) one where
-    // no interpolant holds: search there.
-    while (std::isnan(c->c[5])) [[unlikely]] {
-        if (!(c->c[kPieceIndex] >= 0)) return u_at_distance_searched(s);
-        const bool right = f >= c->c[kJoinF];
-        f = right ? (f - c->c[kJoinF]) * c->c[kRightScale] : f * c->c[kLeftScale];
-        c = &inverse_[static_cast<size_t>(c->c[kPieceIndex]) + (right ? 1 : 0)];
-      }
+    double f = 0;
+    const InverseCell* c = cell_at(s, f);
+    if (!c) [[unlikely]]
+      return u_at_distance_searched(s);
     // The cell's quintic Hermite interpolant of u(s), in powers of f.
     const double u =
         c->c[0] + f * (c->c[1] + f * (c->c[2] + f * (c->c[3] + f * (c->c[4] + f * c->c[5]))));
@@ -153,6 +142,25 @@ class Route {
   static constexpr InverseCell kSearchCell{{__builtin_nan(""), -1.0, __builtin_nan(""),
                                             __builtin_nan(""), __builtin_nan(""),
                                             __builtin_nan("")}};
+  // The polynomial cell (or split piece) holding distance s, in 0 < s <
+  // length(), with f its cell-local f ∈ [0, 1]; nullptr where the inverse
+  // searches. A NaN coefficient flags a cell that is not one polynomial: one
+  // split at a segment join (where the curvature jumps) into two pieces, each
+  // in its own local f, or (near a cusp or a vanishing tangent) one where no
+  // interpolant holds.
+  const InverseCell* cell_at(double s, double& f) const {
+    const double x = s * inverse_scale_;
+    const size_t k = std::min(static_cast<size_t>(x), cells_ - 1);
+    const InverseCell* c = &inverse_[k];
+    f = x - static_cast<double>(k);
+    while (std::isnan(c->c[5])) [[unlikely]] {
+        if (!(c->c[kPieceIndex] >= 0)) return nullptr;
+        const bool right = f >= c->c[kJoinF];
+        f = right ? (f - c->c[kJoinF]) * c->c[kRightScale] : f * c->c[kLeftScale];
+        c = &inverse_[static_cast<size_t>(c->c[kPieceIndex]) + (right ? 1 : 0)];
+      }
+    return c;
+  }
   std::vector<InverseCell> inverse_;
   size_t cells_ = 1;          // whole cells; the split cells' pieces follow
   double inverse_scale_ = 1;  // cells per metre
