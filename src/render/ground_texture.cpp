@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <glm/geometric.hpp>
+
+#include "render/simd8.h"
+
+// F8 goes in and out of helpers inlined into the AVX and the SSE kernels,
+// never across a real call (see simd8.h).
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace wingbeat::render {
 PixelFootprint pixel_footprint(const Camera& camera, int width, int height) {
@@ -25,137 +32,141 @@ PixelFootprint pixel_footprint(const Camera& camera, int width, int height) {
 
 namespace {
 
-// Four lanes of floats and of doubles (GCC's vector extensions: + − × ÷
-// lane by lane; a D4 is one AVX register or two SSE2 ones). Everything on
-// them is inlined into ground4_avx or ground4_sse, so that a D4 never
-// crosses a call (its ABI differs with and without AVX).
-using F4 = float __attribute__((vector_size(16)));
-using D4 = double __attribute__((vector_size(32)));
-using M4 = long long __attribute__((vector_size(32)));  // a D4 comparison's lanes
+// Eight lanes of floats (render/simd8.h: one AVX register or two SSE ones).
+// Everything on them is inlined into ground_lanes_avx or ground_lanes_sse,
+// so that an F8 never crosses a call (its ABI differs with and without AVX).
+using simd8::F8;
+using I8 = int __attribute__((vector_size(32)));  // an F8 comparison's lanes
 
-// Helpers take and give D4 by reference: by value it would change the ABI
-// between the AVX and SSE builds (-Wpsabi), as sample_rays.cpp's F8.
+// floor, exactly, on either path: AVX's vroundps, or (SSE2 has no rounding
+// instruction) truncation through an integer and one down where that went
+// up; floats of 2^23 and more are whole already.
 template <bool kAvx>
-[[gnu::always_inline]] inline void floor4(const D4& v, D4& out) {
+[[gnu::always_inline]] inline void floor8(const F8& v, F8& out) {
   if constexpr (kAvx) {
-    // _mm256_floor_pd will not inline into a template: the instruction itself.
-    asm("vroundpd $1, %1, %0" : "=x"(out) : "x"(v));
+    // _mm256_floor_ps will not inline into a template: the instruction itself.
+    asm("vroundps $1, %1, %0" : "=x"(out) : "x"(v));
   } else {
-    for (int i = 0; i < 4; ++i) out[i] = std::floor(v[i]);  // exact either way
+    const F8 t = __builtin_convertvector(__builtin_convertvector(v, I8), F8);
+    const F8 down = t > v ? t - 1.0f : t;
+    const F8 magnitude = F8(I8(v) & (I8{} + 0x7fffffff));
+    out = magnitude < 8388608.0f ? down : v;
   }
-}
-
-// |a − b| lane by lane: the sign bit cleared, as fabs.
-[[gnu::always_inline]] inline void abs_diff4(const D4& a, const D4& b, D4& out) {
-  out = D4(M4(a - b) & (M4{} + 0x7fffffffffffffffll));
 }
 
 // ∫₀ˣ odd(t) dt, odd(t) = floor(t) mod 2: pbrt's BUMPINT, one unit per two
 // cells plus the part of an odd cell already crossed; lane by lane, with
 // std::max(e, 0) as (e < 0) ? 0 : e.
 template <bool kAvx>
-[[gnu::always_inline]] inline void odd_integral4(const D4& x, D4& out) {
-  const D4 half = x * 0.5;
-  D4 h;
-  floor4<kAvx>(half, h);
-  const D4 e = half - h - 0.5;
-  out = h + 2 * (e < 0.0 ? D4{} : e);
+[[gnu::always_inline]] inline void odd_integral8(const F8& x, F8& out) {
+  const F8 half = x * 0.5f;
+  F8 h;
+  floor8<kAvx>(half, h);
+  const F8 e = (half - h) - 0.5f;
+  out = h + 2 * (e < 0.0f ? F8{} : e);
 }
 
 // odd_fraction (ground_texture.h) lane by lane, without branches: both
-// cases computed, one kept. Inside one cell floor(x) is floor(x − r)
-// (x − r ≤ x ≤ x + r survive rounding), and lo − 2·floor(lo / 2) is its
-// parity, (long long)lo & 1, exactly.
+// cases computed, one kept. x is first moved by an even number of cells
+// (parity and the integral's differences unchanged, the shift exact) into
+// [0, 2], so that float keeps its precision for the footprint's ends
+// however far the point lies. Inside one cell floor(x) is floor(x − r), and
+// lo − 2·floor(lo / 2) is its parity exactly.
 template <bool kAvx>
-[[gnu::always_inline]] inline void odd_fraction4(const D4& x, const D4& r, D4& out) {
-  D4 lo, hi, half_lo, above, below;
-  floor4<kAvx>(x - r, lo);
-  floor4<kAvx>(x + r, hi);
-  floor4<kAvx>(lo * 0.5, half_lo);
-  const D4 parity = lo - 2 * half_lo;
-  odd_integral4<kAvx>(x + r, above);
-  odd_integral4<kAvx>(x - r, below);
-  const D4 mixed = (above - below) / (2 * r);
-  const D4 f = lo == hi ? parity : mixed;
-  out = r < 1e6 ? f : D4{} + 0.5;
+[[gnu::always_inline]] inline void odd_fraction8(const F8& cells, const F8& r, F8& out) {
+  F8 even, lo, hi, half_lo, above, below;
+  floor8<kAvx>(cells * 0.5f, even);
+  const F8 x = cells - 2 * even;
+  floor8<kAvx>(x - r, lo);
+  floor8<kAvx>(x + r, hi);
+  floor8<kAvx>(lo * 0.5f, half_lo);
+  const F8 parity = lo - 2 * half_lo;
+  odd_integral8<kAvx>(x + r, above);
+  odd_integral8<kAvx>(x - r, below);
+  const F8 mixed = (above - below) / (2 * r);
+  const F8 f = lo == hi ? parity : mixed;
+  out = r < 1e6f ? f : F8{} + 0.5f;
+}
+
+// |a − b| lane by lane: the sign bit cleared, as fabs.
+[[gnu::always_inline]] inline F8 abs_diff8(const F8& a, const F8& b) {
+  return F8(I8(a - b) & (I8{} + 0x7fffffff));
 }
 
 // The fraction of odd squares in each lane's footprint (0.5 where it
 // reaches the horizon). Lane i: the ray from (ox, oy, oz) along (dx, dy,
-// dz) meeting the ground at x, z.
+// dz) meeting the ground at x, z. In float: the checker in doubles was 5 %
+// of a frame (issue 15); float moves a footprint's ends in their last bits
+// (a sample at a square's edge may see the neighbour's share change by
+// ~1e-6), far below the footprint itself.
 template <bool kAvx>
-[[gnu::always_inline]] inline void odd_share4(const Environment& env, const PixelFootprint& fp,
-                                              const F4 (&o)[3], const F4 (&d)[3], F4 x, F4 z,
-                                              double* odd) {
+[[gnu::always_inline]] inline void odd_share8(const Environment& env, const PixelFootprint& fp,
+                                              const F8 (&o)[3], const F8 (&d)[3], const F8& x,
+                                              const F8& z, F8& share) {
   const glm::vec3 &f = fp.forward, &sx = fp.step_x, &sy = fp.step_y;
-  const F4 along = (d[0] * f.x + d[1] * f.y) + d[2] * f.z;
-  const F4 inv = 1.0f / along;
-  const F4 fx = d[0] * inv, fy = d[1] * inv, fz = d[2] * inv;  // the film ray, forward 1
-  const F4 ay = fy + sx.y, by = fy + sy.y;
-  const M4 valid = __builtin_convertvector(along > 0 && ay < 0 && by < 0, M4);
-#define WIDE(v) __builtin_convertvector(v, D4)
+  const F8 along = (d[0] * f.x + d[1] * f.y) + d[2] * f.z;
+  const F8 inv = 1.0f / along;
+  const F8 fx = d[0] * inv, fy = d[1] * inv, fz = d[2] * inv;  // the film ray, forward 1
+  const F8 ay = fy + sx.y, by = fy + sy.y;
+  const I8 valid = (along > 0) & (ay < 0) & (by < 0);
   // Where the two neighbouring film rays meet the plane y = h.
-  const D4 ox = WIDE(o[0]), oz = WIDE(o[2]), rise = double(env.ground_height) - WIDE(o[1]);
-  const D4 ta = rise / WIDE(ay), tb = rise / WIDE(by);
-  const D4 xa = ox + ta * WIDE(fx + sx.x), za = oz + ta * WIDE(fz + sx.z);
-  const D4 xb = ox + tb * WIDE(fx + sy.x), zb = oz + tb * WIDE(fz + sy.z);
-  const D4 px = WIDE(x), pz = WIDE(z), inv_size = D4{} + 1.0 / env.checker_size;
-#undef WIDE
-  D4 ea, eb, ga, gb, fu, fv;
-  abs_diff4(xa, px, ea), abs_diff4(xb, px, eb), abs_diff4(za, pz, ga), abs_diff4(zb, pz, gb);
+  const F8 rise = env.ground_height - o[1];
+  const F8 ta = rise / ay, tb = rise / by;
+  const F8 xa = o[0] + ta * (fx + sx.x), za = o[2] + ta * (fz + sx.z);
+  const F8 xb = o[0] + tb * (fx + sy.x), zb = o[2] + tb * (fz + sy.z);
+  const float inv_size = 1.0f / env.checker_size;
+  const F8 ea = abs_diff8(xa, x), eb = abs_diff8(xb, x), ga = abs_diff8(za, z),
+           gb = abs_diff8(zb, z);
   // std::max(a, b) is (a < b) ? b : a.
-  const D4 ru = (ea < eb ? eb : ea) * inv_size, rv = (ga < gb ? gb : ga) * inv_size;
+  const F8 ru = (ea < eb ? eb : ea) * inv_size, rv = (ga < gb ? gb : ga) * inv_size;
+  F8 fu, fv;
+  odd_fraction8<kAvx>(x * inv_size, ru, fu);
+  odd_fraction8<kAvx>(z * inv_size, rv, fv);
   // A square is odd when exactly one of its two cell indices is odd.
-  odd_fraction4<kAvx>(px * inv_size, ru, fu);
-  odd_fraction4<kAvx>(pz * inv_size, rv, fv);
-  const D4 share = valid ? fu + fv - 2 * fu * fv : D4{} + 0.5;
-  for (int i = 0; i < 4; ++i) odd[i] = share[i];
+  share = valid ? (fu + fv) - 2 * fu * fv : F8{} + 0.5f;
 }
 
+// The ground's albedo of eight lanes at index i of the arrays, written
+// where ground[i + l]: its two colours where the share is 0 or 1 exactly,
+// else their mix.
 template <bool kAvx>
-[[gnu::always_inline]] inline void ground4(const Environment& env, const PixelFootprint& fp,
-                                           const Ray* const* prim, const glm::vec3* const* p, int n,
-                                           glm::vec3* const* out) {
-  F4 o[3], d[3], x, z;
-  for (int i = 0; i < 4; ++i) {
-    const int k = std::min(i, n - 1);  // lanes past the end repeat the last one
-    for (int c = 0; c < 3; ++c) o[c][i] = prim[k]->org[c], d[c][i] = prim[k]->dir[c];
-    x[i] = p[k]->x, z[i] = p[k]->z;
-  }
-  double odd[4];
-  odd_share4<kAvx>(env, fp, o, d, x, z, odd);
-  for (int i = 0; i < n; ++i) {
-    const glm::vec3 mix =
-        env.ground_color + (env.ground_color2 - env.ground_color) * static_cast<float>(odd[i]);
-    *out[i] = odd[i] == 0 ? env.ground_color : odd[i] == 1 ? env.ground_color2 : mix;
-  }
+[[gnu::always_inline]] inline void ground8(const Environment& env, const PixelFootprint& fp,
+                                           const GroundLanes& g, size_t i) {
+  const auto load = [i](const float* from, F8& v) { std::memcpy(&v, from + i, sizeof v); };
+  F8 o[3], w[3], x, z, share;
+  load(g.ox, o[0]), load(g.oy, o[1]), load(g.oz, o[2]);
+  load(g.wx, w[0]), load(g.wy, w[1]), load(g.wz, w[2]);
+  load(g.x, x), load(g.z, z);
+  const F8 d[3] = {-w[0], -w[1], -w[2]};  // exact: the ray's own direction
+  odd_share8<kAvx>(env, fp, o, d, x, z, share);
+  I8 ground;
+  for (int l = 0; l < 8; ++l) ground[l] = g.ground[i + l] ? -1 : 0;
+  const I8 even = share == 0.0f, odd = share == 1.0f;
+  const glm::vec3 &c1 = env.ground_color, &c2 = env.ground_color2;
+  const auto put = [&](float* to, float a, float b) {
+    F8 old;
+    std::memcpy(&old, to + i, sizeof old);
+    const F8 mix = a + (b - a) * share;
+    const F8 v = even ? F8{} + a : odd ? F8{} + b : mix;
+    const F8 out = ground ? v : old;
+    std::memcpy(to + i, &out, sizeof out);
+  };
+  put(g.r, c1.x, c2.x), put(g.g, c1.y, c2.y), put(g.b, c1.z, c2.z);
 }
 
-// ground4 over arrays: contiguous loads instead of gathers, groups of four
-// without a ground lane skipped.
+// Over the arrays, eight lanes a step; groups without a ground lane skipped.
 template <bool kAvx>
 [[gnu::always_inline]] inline void ground_lanes(const Environment& env, const PixelFootprint& fp,
                                                 const GroundLanes& g) {
-  for (size_t i = 0; i < g.count; i += 4) {
-    if (!(g.ground[i] | g.ground[i + 1] | g.ground[i + 2] | g.ground[i + 3])) continue;
-    const auto load = [i](const float* from, F4& v) { std::memcpy(&v, from + i, sizeof v); };
-    F4 o[3], w[3], x, z;
-    load(g.ox, o[0]), load(g.oy, o[1]), load(g.oz, o[2]);
-    load(g.wx, w[0]), load(g.wy, w[1]), load(g.wz, w[2]);
-    load(g.x, x), load(g.z, z);
-    const F4 d[3] = {-w[0], -w[1], -w[2]};  // exact: the ray's own direction
-    double odd[4];
-    odd_share4<kAvx>(env, fp, o, d, x, z, odd);
-    for (int l = 0; l < 4; ++l) {
-      if (!g.ground[i + l]) continue;
-      const glm::vec3 mix =
-          env.ground_color + (env.ground_color2 - env.ground_color) * static_cast<float>(odd[l]);
-      const glm::vec3 a = odd[l] == 0 ? env.ground_color : odd[l] == 1 ? env.ground_color2 : mix;
-      g.r[i + l] = a.x, g.g[i + l] = a.y, g.b[i + l] = a.z;
-    }
+  for (size_t i = 0; i < g.count; i += 8) {
+    std::uint64_t any;
+    std::memcpy(&any, g.ground + i, sizeof any);
+    if (any) ground8<kAvx>(env, fp, g, i);
   }
 }
 
+// AVX, not FMA: a fused multiply-add would round differently from the SSE
+// path's separate multiply and add, and machines would disagree.
 [[gnu::target("avx")]] void ground_lanes_avx(const Environment& env, const PixelFootprint& fp,
                                              const GroundLanes& g) {
   ground_lanes<true>(env, fp, g);
@@ -165,45 +176,19 @@ void ground_lanes_sse(const Environment& env, const PixelFootprint& fp, const Gr
   ground_lanes<false>(env, fp, g);
 }
 
-// AVX, not FMA: a fused multiply-add would round differently from the SSE
-// path's separate multiply and add, and machines would disagree.
-[[gnu::target("avx")]] void ground4_avx(const Environment& env, const PixelFootprint& fp,
-                                        const Ray* const* prim, const glm::vec3* const* p, int n,
-                                        glm::vec3* const* out) {
-  ground4<true>(env, fp, prim, p, n, out);
-}
-
-void ground4_sse(const Environment& env, const PixelFootprint& fp, const Ray* const* prim,
-                 const glm::vec3* const* p, int n, glm::vec3* const* out) {
-  ground4<false>(env, fp, prim, p, n, out);
+template <bool kAvx>
+[[gnu::always_inline]] inline void odd_fraction_one(float x, float r, float& out) {
+  F8 f;
+  odd_fraction8<kAvx>(F8{} + x, F8{} + r, f);
+  out = f[0];
 }
 
 }  // namespace
 
 double odd_fraction(double x, double r) {
-  D4 f;
-  odd_fraction4<false>(D4{} + x, D4{} + r, f);
-  return f[0];
-}
-
-// The footprint and checker of four points at once in packed doubles,
-// without branches: both of odd_fraction's cases and both ray-plane
-// meetings computed in every lane and one kept (the one-lane version, with
-// its unpredictable "inside one square" branch, was 8 % of a frame).
-// Divisions by the checker size and by `along` are multiplications by a
-// reciprocal: positions move in their last bits, far below a footprint.
-void filtered_ground_albedo4(const Environment& env, const PixelFootprint& fp,
-                             const Ray* const* prim, const glm::vec3* const* p, int n,
-                             glm::vec3* const* out) {
-  if (!env.checker || !fp.enabled) {
-    for (int i = 0; i < n; ++i) *out[i] = env.ground_albedo(*p[i]);
-    return;
-  }
-  static const bool avx = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx") != 0;
-  }();
-  (avx ? ground4_avx : ground4_sse)(env, fp, prim, p, n, out);
+  float f;
+  odd_fraction_one<false>(static_cast<float>(x), static_cast<float>(r), f);
+  return f;
 }
 
 void filtered_ground_albedos(const Environment& env, const PixelFootprint& fp,
@@ -221,6 +206,26 @@ void filtered_ground_albedos(const Environment& env, const PixelFootprint& fp,
     return __builtin_cpu_supports("avx") != 0;
   }();
   (avx ? ground_lanes_avx : ground_lanes_sse)(env, fp, lanes);
+}
+
+// n ≤ 4 lanes gathered into arrays of eight (the rest copies of the last)
+// and filtered by filtered_ground_albedos.
+void filtered_ground_albedo4(const Environment& env, const PixelFootprint& fp,
+                             const Ray* const* prim, const glm::vec3* const* p, int n,
+                             glm::vec3* const* out) {
+  float f[11][8];
+  unsigned char ground[8];
+  for (int l = 0; l < 8; ++l) {
+    const int k = std::min(l, n - 1);
+    const float v[8] = {prim[k]->org.x,  prim[k]->org.y,  prim[k]->org.z, -prim[k]->dir.x,
+                        -prim[k]->dir.y, -prim[k]->dir.z, p[k]->x,        p[k]->z};
+    for (int c = 0; c < 8; ++c) f[c][l] = v[c];
+    ground[l] = 1;
+  }
+  const GroundLanes lanes{8,    f[0], f[1],   f[2], f[3], f[4], f[5],
+                          f[6], f[7], ground, f[8], f[9], f[10]};
+  filtered_ground_albedos(env, fp, lanes);
+  for (int i = 0; i < n; ++i) *out[i] = {f[8][i], f[9][i], f[10][i]};
 }
 
 glm::vec3 filtered_ground_albedo(const Environment& env, const PixelFootprint& fp, const Ray& prim,

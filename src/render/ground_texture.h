@@ -48,11 +48,12 @@ void filtered_ground_albedo4(const Environment& env, const PixelFootprint& fp,
                              const Ray* const* prim, const glm::vec3* const* p, int n,
                              glm::vec3* const* out);
 
-// The ground's albedo of many lanes read from arrays, four per step: lane
+// The ground's albedo of many lanes read from arrays, eight per step: lane
 // i's primary ray left (ox, oy, oz)[i] along −(wx, wy, wz)[i] (w points to
 // the eye) and met the ground at x[i], z[i]; where ground[i], (r, g, b)[i]
 // become filtered_ground_albedo's value for it, to the bit, and elsewhere
-// they are not written. The arrays hold count rounded up to four lanes.
+// they are not written. The arrays hold count rounded up to eight lanes.
+// In float (the footprint's ends within a few ulps of the double ones).
 struct GroundLanes {
   size_t count = 0;
   const float *ox, *oy, *oz, *wx, *wy, *wz, *x, *z;

@@ -240,7 +240,7 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
 }
 
 // The filtered checker of every lit sample on the ground, read from the
-// lit samples' arrays four lanes at a time; shading reads it, the shadow
+// lit samples' arrays eight lanes at a time; shading reads it, the shadow
 // rays do not.
 void ground_albedos(const Environment& env, const PixelFootprint& fp, LitSamples& lit) {
   GroundLanes g;
@@ -304,7 +304,7 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
                           : -1;
       }
   }
-  w.lit.pad();  // ground_albedos reads whole groups of four
+  w.lit.pad();  // ground_albedos reads whole groups of eight
   ground_albedos(env, fp, w.lit);
   w.lit.pad();  // and the padding takes the last sample's albedo
   shadow_rays(env, w.lit, w.sun.data(), w.sky.data());
