@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <numbers>
 
 #include "frames/frame_reader.h"
 #include "frames/frame_writer.h"
@@ -14,6 +15,7 @@
 #include "render/part_ids.h"
 #include "render/renderer.h"
 #include "render/sample_rays.h"
+#include "render/vector_libm.h"
 #include "render_support.h"
 
 using namespace wingbeat;
@@ -369,8 +371,8 @@ TEST(Render, BatchedShadowRaysMatchTheScalarOnes) {
           render::shadow_rays(env, lanes[first + i], samplers[first + i], ss[i], times[i], one_sun,
                               one_sky);
           // Origins, times and extents to the bit; directions within a few
-          // float ulps, libmvec's sin and cos (render/vector_libm.h) being
-          // within 4 ulp where scalar libm is within 1.
+          // float ulps, the lanes' sin and cos (render/vector_libm.h) being
+          // polynomials where scalar libm is within 1 ulp.
           for (const auto& [one, four] : {std::pair(one_sun, sun[i]), std::pair(one_sky, sky[i])}) {
             ASSERT_EQ(std::memcmp(&one.org, &four.org, sizeof one.org), 0) << first + i;
             ASSERT_EQ(one.time, four.time);
@@ -431,6 +433,44 @@ TEST(Render, LitSampleShadowRaysMatchTheFourLaneOnesToTheBit) {
       ASSERT_EQ(std::memcmp(got, want, sizeof got), 0) << i;
     }
   }
+}
+
+// The shadow rays' sin and cos of a turn and the shading's pow, four lanes
+// at a time (the eight-lane kernels run the same operations), against libm
+// in double over the ranges the renderer uses them on.
+TEST(Render, LaneSinCosAndPowAreWithinAFewFloatUlps) {
+  using F4 = float __attribute__((vector_size(16)));
+  double worst_trig = 0, worst_pow = 0;
+  for (int i = 0; i <= 100000; i += 4) {
+    F4 u, s, c;
+    for (int l = 0; l < 4; ++l) u[l] = std::min(1.0f, float(i + l) / 100000.0f);
+    render::vmath::sincos_turn(u, s, c);
+    for (int l = 0; l < 4; ++l) {
+      const double a = 2 * std::numbers::pi * double(u[l]);
+      worst_trig =
+          std::max({worst_trig, std::abs(s[l] - std::sin(a)), std::abs(c[l] - std::cos(a))});
+    }
+  }
+  EXPECT_LT(worst_trig, 3e-7);  // two and a half ulps of 1
+  for (float y : {0.0f, 0.125f, 1.0f, 1.125f, 8.0f, 100.0f, 1998.0f})
+    for (int i = 0; i <= 4000; i += 4) {
+      F4 x;
+      for (int l = 0; l < 4; ++l)  // in [0, 1], dense near 0
+        x[l] = std::pow(float(std::min(i + l, 4000)) / 4000.0f, 3.0f);
+      const F4 p = render::vmath::pow_nonneg(x, F4{} + y);
+      for (int l = 0; l < 4; ++l) {
+        const double want = std::pow(double(x[l]), double(y));
+        if (y == 0 || x[l] == 0) {
+          ASSERT_EQ(p[l], y == 0 ? 1.0f : 0.0f) << x[l] << "^" << y;
+        } else if (want > 1e-30) {
+          worst_pow = std::max(worst_pow, std::abs(p[l] - want) / want);
+        } else {
+          ASSERT_LT(p[l], 1e-29f) << x[l] << "^" << y;
+        }
+      }
+    }
+  EXPECT_LT(worst_pow, 1e-5);  // a 1998 exponent multiplies log2's error by 1998
+  std::printf("sin/cos within %.2g, pow within %.2g relative\n", worst_trig, worst_pow);
 }
 
 TEST(Render, SamplerPairsMatchTheirScalarFormula) {

@@ -44,13 +44,6 @@ using simd8::F8;                                    // render/simd8.h
 using simd8::sqrt8;
 using I8 = int __attribute__((vector_size(32)));
 
-// libmvec's four-lane pow (vector_libm.h) on each half.
-[[gnu::always_inline]] inline void pow8(const F8& x, const F8& y, F8& out) {
-  const F4 lo = pow4(F4{x[0], x[1], x[2], x[3]}, F4{y[0], y[1], y[2], y[3]});
-  const F4 hi = pow4(F4{x[4], x[5], x[6], x[7]}, F4{y[4], y[5], y[6], y[7]});
-  out = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
-}
-
 // The row's shaded colours, per lit sample r.
 struct Colors {
   std::vector<float> r, g, b;
@@ -95,8 +88,8 @@ template <bool kAvx>
   const F8 lobe = spec * (shininess + 8) / (8 * kPi);
   const F8 dot_h = (nx * hx + ny * hy) + nz * hz;
   const F8 cos_h = zero < dot_h ? dot_h : zero;
-  // cos_h >= 0 and shininess > -2 keep every lane finite.
-  pow8(cos_h, shininess, power);
+  // cos_h >= 0 and shininess >= 0 (roughness at most 1) keep every lane finite.
+  power = vmath::pow_nonneg(cos_h, shininess);
   const I8 lit_sun = sun_open & I8(cos_sun > 0);
   const F8 sp = lobe * power;
   const glm::vec3& e = env.sun_irradiance;

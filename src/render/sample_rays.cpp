@@ -199,16 +199,6 @@ template <bool kAvx>
 [[gnu::always_inline]] inline void sqrt_v(const F8& v, F8& root) {
   sqrt8<kAvx>(v, root);
 }
-// libmvec's four-lane sin and cos (vector_libm.h), once or twice.
-[[gnu::always_inline]] inline void sincos_v(const F4& x, F4& s, F4& c) {
-  s = sin4(x), c = cos4(x);
-}
-[[gnu::always_inline]] inline void sincos_v(const F8& x, F8& s, F8& c) {
-  const F4 lo{x[0], x[1], x[2], x[3]}, hi{x[4], x[5], x[6], x[7]};
-  const F4 sl = sin4(lo), sh = sin4(hi), cl = cos4(lo), ch = cos4(hi);
-  s = F8{sl[0], sl[1], sl[2], sl[3], sh[0], sh[1], sh[2], sh[3]};
-  c = F8{cl[0], cl[1], cl[2], cl[3], ch[0], ch[1], ch[2], ch[3]};
-}
 // std::max(a, b), lane by lane: (a < b) ? b : a.
 template <class V>
 [[gnu::always_inline]] inline V max_v(const V& a, const V& b) {
@@ -241,7 +231,6 @@ template <bool kAvx, class V>
 [[gnu::always_inline]] inline void shadow_math(const Environment& env, const V (&p)[3],
                                                const V (&n)[3], const V (&u1)[2], const V (&u2)[2],
                                                V (&o)[3], V (&sd)[3], V (&h)[3]) {
-  constexpr float kTwoPi = 2 * std::numbers::pi_v<float>;
   const V zero{}, one = V{} + 1.0f;
   const V &nx = n[0], &ny = n[1], &nz = n[2];
   // offset_scale and the origin.
@@ -253,8 +242,8 @@ template <bool kAvx, class V>
   V sin_t;
   sqrt_v<kAvx>(max_v(zero, 1.0f - cos_t * cos_t), sin_t);
   V c1, s1, c2, s2;
-  sincos_v(kTwoPi * u1[1], s1, c1);
-  sincos_v(kTwoPi * u2[1], s2, c2);
+  vmath::sincos_turn(u1[1], s1, c1);  // of 2π·u (vector_libm.h)
+  vmath::sincos_turn(u2[1], s2, c2);
   const glm::vec3 &sun = env.sun_direction, &st = env.sun_tangent, &sb = env.sun_bitangent;
   sd[0] = sun.x * cos_t + (st.x * c1 + sb.x * s1) * sin_t;
   sd[1] = sun.y * cos_t + (st.y * c1 + sb.y * s1) * sin_t;
