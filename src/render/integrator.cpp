@@ -63,7 +63,10 @@ template <bool kAvx>
                                           const unsigned char* sky_blocked, Colors& out) {
   const auto load = [](const float* from, F8& v) { std::memcpy(&v, from, sizeof v); };
   const auto open = [](const unsigned char* b, I8& m) {
-    for (int l = 0; l < 8; ++l) m[l] = b[l] ? 0 : -1;  // −1 where nothing blocked the ray
+    using U8 = unsigned char __attribute__((vector_size(8)));
+    U8 bytes;
+    std::memcpy(&bytes, b, sizeof bytes);
+    m = __builtin_convertvector(bytes, F8) == 0.0f;  // −1 where nothing blocked the ray
   };
   const size_t l0 = first % RayBlock::kLanes;
   F8 nx, ny, nz, sx, sy, sz, wx, wy, wz, rough, spec, ax, ay, az, ky, lift, root, power;

@@ -106,8 +106,11 @@ template <bool kAvx>
       jx[l] = samplers[k].rotation2(dim2::kPixel, 0);
       jy[l] = samplers[k].rotation2(dim2::kPixel, 1);
       t[l] = samplers[k].shutter_rotation();
-      px[l] = float(2 * (xs ? xs[k] : x + k) - st.width);
+      if (xs) px[l] = float(2 * xs[k] - st.width);
     }
+    // 2x − w of pixels x + i … x + i + 7: whole numbers, exact in float (lanes
+    // past the end are other pixels, never read).
+    if (!xs) px = float(2 * (x + i) - st.width) + F8{0, 2, 4, 6, 8, 10, 12, 14};
     fract8<kAvx>(jx, step_x, jx);
     fract8<kAvx>(jy, step_y, jy);
     if (st.motion_blur)
