@@ -57,9 +57,9 @@ struct Colors {
 // (pairs of SSE ones without AVX), the float operations and the powf calls
 // in the order of the one-sample version they replaced.
 template <bool kAvx>
-[[gnu::always_inline]] inline void shade8(const Environment& env, const LitSamples& lit,
-                                          size_t first, const RayBlock& sun, const RayBlock& sky,
-                                          const unsigned char* sun_blocked,
+[[gnu::always_inline]] inline void shade8(const Environment& env, const glm::vec3& below,
+                                          const LitSamples& lit, size_t first, const RayBlock& sun,
+                                          const RayBlock& sky, const unsigned char* sun_blocked,
                                           const unsigned char* sky_blocked, Colors& out) {
   const auto load = [](const float* from, F8& v) { std::memcpy(&v, from, sizeof v); };
   const auto open = [](const unsigned char* b, I8& m) {
@@ -99,7 +99,7 @@ template <bool kAvx>
   const F8 tx = ((ax / kPi + sp) * e.x) * cos_sun, ty = ((ay / kPi + sp) * e.y) * cos_sun,
            tz = ((az / kPi + sp) * e.z) * cos_sun;
   // Environment::sky_radiance: above the horizon per lane, below a constant.
-  const glm::vec3 dz = env.zenith - env.horizon, below = env.sky_radiance({0, -1, 0});
+  const glm::vec3 dz = env.zenith - env.horizon;
   sqrt8<kAvx>(zero < ky ? ky : zero, lift);  // only kept where ky ≥ 0
   const I8 up = I8(ky >= 0);
   const I8 sky_on = I8{} + (env.sky ? -1 : 0);
@@ -124,17 +124,19 @@ template <bool kAvx>
                                       const RayBlock* sun, const RayBlock* sky,
                                       const unsigned char* sun_blocked,
                                       const unsigned char* sky_blocked, Colors& out) {
+  const glm::vec3 below = env.sky_radiance({0, -1, 0});  // the sky under the horizon, once
   for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
-    shade8<true>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes], sun_blocked,
-                 sky_blocked, out);
+    shade8<true>(env, below, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes],
+                 sun_blocked, sky_blocked, out);
 }
 
 void shade_sse(const Environment& env, const LitSamples& lit, const RayBlock* sun,
                const RayBlock* sky, const unsigned char* sun_blocked,
                const unsigned char* sky_blocked, Colors& out) {
+  const glm::vec3 below = env.sky_radiance({0, -1, 0});
   for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
-    shade8<false>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes], sun_blocked,
-                  sky_blocked, out);
+    shade8<false>(env, below, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes],
+                  sun_blocked, sky_blocked, out);
 }
 
 inline float luminance(const glm::vec3& c) {
@@ -165,7 +167,6 @@ struct RowWork {
     Ray ray(size_t k) const {
       return {{ox[k], oy[k], oz[k]}, {dx[k], dy[k], dz[k]}, 0, 1e30f, time[k]};
     }
-    glm::vec3 dir(size_t k) const { return {dx[k], dy[k], dz[k]}; }
     PrimaryArrays at(size_t k) {
       return {&ox[k], &oy[k], &oz[k], &dx[k], &dy[k], &dz[k], &time[k]};
     }
@@ -331,6 +332,13 @@ void shade(const Environment& env, RowWork& w) {
 void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pixel* out,
                 bool moments) {
   const float inv_spp = row.weight;
+  // Environment::sky_radiance inline, its constants found once per row (the
+  // same operations: the call was 0.5 % of a frame).
+  const glm::vec3 below = env.sky_radiance({0, -1, 0}), rise = env.zenith - env.horizon;
+  const auto sky_radiance = [&](float dy) {
+    if (!env.sky) return glm::vec3(0);
+    return dy >= 0 ? env.horizon + rise * std::sqrt(dy) : below;
+  };
   for (int x = row.x0; x < row.x_end; x += kLanes) {
     const int count = std::min(kLanes, row.x_end - x);
     for (int i = 0; i < count; ++i) {
@@ -338,7 +346,7 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
       for (int s = 0; s < row.spp; ++s) {
         const size_t k = row.item(x, count, s, i);
         if (w.shadow[k] < 0) {
-          const glm::vec3 sky = env.sky_radiance(w.prim.dir(k));
+          const glm::vec3 sky = sky_radiance(w.prim.dy[k]);
           if (moments) px.moments.add(luminance(sky));
           px.rgb += sky * inv_spp;
           px.alpha += (env.sky ? 1.0f : 0.0f) * inv_spp;
