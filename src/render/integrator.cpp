@@ -44,13 +44,6 @@ using simd8::F8;                                    // render/simd8.h
 using simd8::sqrt8;
 using I8 = int __attribute__((vector_size(32)));
 
-// libmvec's four-lane pow (vector_libm.h) on each half.
-[[gnu::always_inline]] inline void pow8(const F8& x, const F8& y, F8& out) {
-  const F4 lo = pow4(F4{x[0], x[1], x[2], x[3]}, F4{y[0], y[1], y[2], y[3]});
-  const F4 hi = pow4(F4{x[4], x[5], x[6], x[7]}, F4{y[4], y[5], y[6], y[7]});
-  out = F8{lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]};
-}
-
 // The row's shaded colours, per lit sample r.
 struct Colors {
   std::vector<float> r, g, b;
@@ -64,13 +57,16 @@ struct Colors {
 // (pairs of SSE ones without AVX), the float operations and the powf calls
 // in the order of the one-sample version they replaced.
 template <bool kAvx>
-[[gnu::always_inline]] inline void shade8(const Environment& env, const LitSamples& lit,
-                                          size_t first, const RayBlock& sun, const RayBlock& sky,
-                                          const unsigned char* sun_blocked,
+[[gnu::always_inline]] inline void shade8(const Environment& env, const glm::vec3& below,
+                                          const LitSamples& lit, size_t first, const RayBlock& sun,
+                                          const RayBlock& sky, const unsigned char* sun_blocked,
                                           const unsigned char* sky_blocked, Colors& out) {
   const auto load = [](const float* from, F8& v) { std::memcpy(&v, from, sizeof v); };
   const auto open = [](const unsigned char* b, I8& m) {
-    for (int l = 0; l < 8; ++l) m[l] = b[l] ? 0 : -1;  // −1 where nothing blocked the ray
+    using U8 = unsigned char __attribute__((vector_size(8)));
+    U8 bytes;
+    std::memcpy(&bytes, b, sizeof bytes);
+    m = __builtin_convertvector(bytes, F8) == 0.0f;  // −1 where nothing blocked the ray
   };
   const size_t l0 = first % RayBlock::kLanes;
   F8 nx, ny, nz, sx, sy, sz, wx, wy, wz, rough, spec, ax, ay, az, ky, lift, root, power;
@@ -95,15 +91,15 @@ template <bool kAvx>
   const F8 lobe = spec * (shininess + 8) / (8 * kPi);
   const F8 dot_h = (nx * hx + ny * hy) + nz * hz;
   const F8 cos_h = zero < dot_h ? dot_h : zero;
-  // cos_h >= 0 and shininess > -2 keep every lane finite.
-  pow8(cos_h, shininess, power);
+  // cos_h >= 0 and shininess >= 0 (roughness at most 1) keep every lane finite.
+  power = vmath::pow_nonneg(cos_h, shininess);
   const I8 lit_sun = sun_open & I8(cos_sun > 0);
   const F8 sp = lobe * power;
   const glm::vec3& e = env.sun_irradiance;
   const F8 tx = ((ax / kPi + sp) * e.x) * cos_sun, ty = ((ay / kPi + sp) * e.y) * cos_sun,
            tz = ((az / kPi + sp) * e.z) * cos_sun;
   // Environment::sky_radiance: above the horizon per lane, below a constant.
-  const glm::vec3 dz = env.zenith - env.horizon, below = env.sky_radiance({0, -1, 0});
+  const glm::vec3 dz = env.zenith - env.horizon;
   sqrt8<kAvx>(zero < ky ? ky : zero, lift);  // only kept where ky ≥ 0
   const I8 up = I8(ky >= 0);
   const I8 sky_on = I8{} + (env.sky ? -1 : 0);
@@ -128,17 +124,19 @@ template <bool kAvx>
                                       const RayBlock* sun, const RayBlock* sky,
                                       const unsigned char* sun_blocked,
                                       const unsigned char* sky_blocked, Colors& out) {
+  const glm::vec3 below = env.sky_radiance({0, -1, 0});  // the sky under the horizon, once
   for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
-    shade8<true>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes], sun_blocked,
-                 sky_blocked, out);
+    shade8<true>(env, below, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes],
+                 sun_blocked, sky_blocked, out);
 }
 
 void shade_sse(const Environment& env, const LitSamples& lit, const RayBlock* sun,
                const RayBlock* sky, const unsigned char* sun_blocked,
                const unsigned char* sky_blocked, Colors& out) {
+  const glm::vec3 below = env.sky_radiance({0, -1, 0});
   for (size_t r = 0; r < lit.count; r += LitSamples::kWidth)
-    shade8<false>(env, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes], sun_blocked,
-                  sky_blocked, out);
+    shade8<false>(env, below, lit, r, sun[r / RayBlock::kLanes], sky[r / RayBlock::kLanes],
+                  sun_blocked, sky_blocked, out);
 }
 
 inline float luminance(const glm::vec3& c) {
@@ -169,7 +167,6 @@ struct RowWork {
     Ray ray(size_t k) const {
       return {{ox[k], oy[k], oz[k]}, {dx[k], dy[k], dz[k]}, 0, 1e30f, time[k]};
     }
-    glm::vec3 dir(size_t k) const { return {dx[k], dy[k], dz[k]}; }
     PrimaryArrays at(size_t k) {
       return {&ox[k], &oy[k], &oz[k], &dx[k], &dy[k], &dz[k], &time[k]};
     }
@@ -240,7 +237,7 @@ void trace_primaries(const World& world, const ShutterCameras& cams, const Integ
 }
 
 // The filtered checker of every lit sample on the ground, read from the
-// lit samples' arrays four lanes at a time; shading reads it, the shadow
+// lit samples' arrays eight lanes at a time; shading reads it, the shadow
 // rays do not.
 void ground_albedos(const Environment& env, const PixelFootprint& fp, LitSamples& lit) {
   GroundLanes g;
@@ -304,7 +301,7 @@ size_t batch_lit_samples(const Environment& env, const PixelFootprint& fp, const
                           : -1;
       }
   }
-  w.lit.pad();  // ground_albedos reads whole groups of four
+  w.lit.pad();  // ground_albedos reads whole groups of eight
   ground_albedos(env, fp, w.lit);
   w.lit.pad();  // and the padding takes the last sample's albedo
   shadow_rays(env, w.lit, w.sun.data(), w.sky.data());
@@ -335,6 +332,13 @@ void shade(const Environment& env, RowWork& w) {
 void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pixel* out,
                 bool moments) {
   const float inv_spp = row.weight;
+  // Environment::sky_radiance inline, its constants found once per row (the
+  // same operations: the call was 0.5 % of a frame).
+  const glm::vec3 below = env.sky_radiance({0, -1, 0}), rise = env.zenith - env.horizon;
+  const auto sky_radiance = [&](float dy) {
+    if (!env.sky) return glm::vec3(0);
+    return dy >= 0 ? env.horizon + rise * std::sqrt(dy) : below;
+  };
   for (int x = row.x0; x < row.x_end; x += kLanes) {
     const int count = std::min(kLanes, row.x_end - x);
     for (int i = 0; i < count; ++i) {
@@ -342,7 +346,7 @@ void accumulate(const Environment& env, const RowSpan& row, const RowWork& w, Pi
       for (int s = 0; s < row.spp; ++s) {
         const size_t k = row.item(x, count, s, i);
         if (w.shadow[k] < 0) {
-          const glm::vec3 sky = env.sky_radiance(w.prim.dir(k));
+          const glm::vec3 sky = sky_radiance(w.prim.dy[k]);
           if (moments) px.moments.add(luminance(sky));
           px.rgb += sky * inv_spp;
           px.alpha += (env.sky ? 1.0f : 0.0f) * inv_spp;
