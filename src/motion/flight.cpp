@@ -170,16 +170,15 @@ FlightStyle effective_flight_style(const FlightDesc& desc) {
 }
 
 Flight plan(const FlightDesc& desc, const Clip& clip) {
-  Flight f;
-  f.desc = static_cast<const FlightSetup&>(desc);  // model and in_place go to f.hot
-  f.clip = clip;
   // In place: a 1 m straight stand-in route along the heading keeps every
   // route query defined (straight, so no turn and no bank).
-  f.route = desc.in_place ? Route::from_control_points(
-                                {desc.position, desc.position + heading_step(desc.heading_rad, 1),
-                                 desc.position + heading_step(desc.heading_rad, 2),
-                                 desc.position + heading_step(desc.heading_rad, 3)})
-                          : Route::make(desc.route_kind, desc.route_points, desc.route_tables);
+  Flight f(desc.in_place ? Route::from_control_points(
+                               {desc.position, desc.position + heading_step(desc.heading_rad, 1),
+                                desc.position + heading_step(desc.heading_rad, 2),
+                                desc.position + heading_step(desc.heading_rad, 3)})
+                         : Route::make(desc.route_kind, desc.route_points, desc.route_tables));
+  f.desc = static_cast<const FlightSetup&>(desc);  // model and in_place go to f.hot
+  f.clip = clip;
   const double frequency_hz = desc.frequency_hz.value_or(desc.species.wingbeat_hz);
   // The arm1 joint's fixed dihedral offset (natural: the species' stroke
   // offset, else none), the same at every instant.

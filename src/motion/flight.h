@@ -129,6 +129,10 @@ struct PoseConstants {
 };
 
 struct Flight {
+  Flight() = default;
+  // A flight on `route` (plan(); Route::Unset for one about to be planned).
+  explicit Flight(Route r) : route(std::move(r)) {}
+
   PoseConstants hot;              // first: with the members below, pose()'s lines
   std::vector<ModeEvent> events;  // events[0] is the initial mode at start 0
   // natural: smoothed coordinated-turn bank sampled every bank_step seconds
@@ -161,10 +165,9 @@ struct Flight {
   std::vector<ArcPiece> arcs;
   // natural take-off and landing: the varying speed (inactive otherwise).
   Ends ends;
-  // A straight stand-in until plan() sets the route: one arc sample and one
-  // inverse cell hold a straight line exactly, and a 100 000-bird flock
-  // default-constructs a Flight per bird twice (issue 15: the default
-  // tables, 256 and 128, cost more than planning the bird's own route).
+  // A straight stand-in for a default Flight: one arc sample and one
+  // inverse cell hold a straight line exactly (plan() and plan_flights
+  // build none).
   Route route =
       Route::from_control_points({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, RouteTables{1, 1});
   FlightSetup desc;  // the model and in-place flag are stored once, in hot

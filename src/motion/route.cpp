@@ -23,22 +23,11 @@ bool finite(const glm::dvec3& p) {
 // (~h⁶) stays near the searched inverse's own (1e-12 of the route).
 Route::Route(std::vector<glm::dvec3> points, const RouteTables& tables)
     : points_(std::move(points)), split_cells_(tables.split_cells) {
-  // Arc length by 3-point Gauss–Legendre on each table interval: exact to
-  // well below the 0.5 % frame-distance tolerance of natural timing.
+  // The arc length of each table interval (arc_over).
   const int n = segment_count() * std::max(1, tables.arc_samples);
   arc_.assign(n + 1, 0.0);
   const double h = 1.0 / n;
-  const double g = std::sqrt(0.6) / 2;
-  for (int i = 0; i < n; ++i) {
-    const double a = i * h;
-    const double mid = a + h / 2;
-    const double len =
-        h *
-        (5 * glm::length(derivative(mid - g * h)) + 8 * glm::length(derivative(mid)) +
-         5 * glm::length(derivative(mid + g * h))) /
-        18;
-    arc_[i + 1] = arc_[i] + len;
-  }
+  for (int i = 0; i < n; ++i) arc_[i + 1] = arc_[i] + arc_over(i * h, h);
   length_ = arc_.back();
   build_inverse(std::max(1, tables.inverse_cells));
 }
@@ -87,13 +76,25 @@ Route::InverseCell Route::inverse_cell(const InverseNode& a, const InverseNode& 
   c.c[4] = -15 * ea + 7 * eb - ec;
   c.c[5] = 6 * ea - 3 * eb + 0.5 * ec;
   // A NaN end propagates into c[5] by itself.
+  if (split_cells_) {
+    // Checked forwards: the arc length at the interpolant's u misses s by
+    // ds, so u misses the searched inverse (the root of distance_at(u) = s)
+    // by ds·du/ds, du/ds within 0.1 % of the larger end's on a cell. One
+    // arc length a check (3 points) against the search's two Newton steps (8).
+    const double du = std::max(a.du, b.du);
+    for (int j = 1; j < kInverseChecks && !std::isnan(c.c[5]); ++j) {
+      const double f = double(j) / kInverseChecks;
+      if (!(std::abs(distance_at(horner(c.c, f)) - (offset + f) * h) * du <= kInverseTolerance))
+        c.c[5] = kNaN;
+    }
+    return std::isnan(c.c[5]) ? kSearchCell : c;
+  }
   int interval = 1;
-  const int checks = split_cells_ ? kInverseChecks : kOldInverseChecks;
-  const double tolerance = split_cells_ ? kInverseTolerance : kOldInverseTolerance;
-  for (int j = 1; j < checks && !std::isnan(c.c[5]); ++j) {
-    const double f = double(j) / checks, s = (offset + f) * h;
+  for (int j = 1; j < kOldInverseChecks && !std::isnan(c.c[5]); ++j) {
+    const double f = double(j) / kOldInverseChecks, s = (offset + f) * h;
     while (interval < static_cast<int>(arc_.size()) - 1 && arc_[interval] < s) ++interval;
-    if (!(std::abs(horner(c.c, f) - u_searched_in(interval, s)) <= tolerance)) c.c[5] = kNaN;
+    if (!(std::abs(horner(c.c, f) - u_searched_in(interval, s)) <= kOldInverseTolerance))
+      c.c[5] = kNaN;
   }
   return std::isnan(c.c[5]) ? kSearchCell : c;
 }
@@ -171,8 +172,12 @@ void Route::build_inverse(int cells_per_segment) {
     node[k] = inverse_node(u, derivative(u), second_derivative(u));
   }
   cells_ = static_cast<size_t>(n);
-  inverse_.reserve(cells_ + 2 * static_cast<size_t>(segments - 1));
-  inverse_.assign(cells_, InverseCell{});
+  // Built in scratch kept per thread, where split cells append their pieces,
+  // then stored at its exact size: one allocation a route and no copies as
+  // it grows (a flock builds 100 000 routes).
+  thread_local std::vector<InverseCell> work;
+  work.assign(cells_, InverseCell{});
+  inverse_.swap(work);
   // The segment joins' arc lengths, in order: a cell holding exactly one is
   // split there; one holding more (segments shorter than a cell) searches.
   const size_t per_segment = (arc_.size() - 1) / static_cast<size_t>(segments);
@@ -190,9 +195,8 @@ void Route::build_inverse(int cells_per_segment) {
                                              : fit(node[k], node[k + 1], k * h, h, kHalvings);
     inverse_[k] = c;
   }
-  // Halved pieces grow the table past its reservation; a flock keeps
-  // 100 000 of them, so no doubled capacity is kept.
-  if (inverse_.capacity() > inverse_.size()) inverse_.shrink_to_fit();
+  work.assign(inverse_.begin(), inverse_.end());
+  inverse_.swap(work);
 }
 
 bool Route::on_fast_path(double s) const {
@@ -234,36 +238,15 @@ Route Route::make(RouteKind kind, std::vector<glm::dvec3> points, const RouteTab
                                    : through_waypoints(points, tables);
 }
 
-glm::dvec3 Route::position(double u) const {
-  double t;
-  const glm::dvec3* b = segment_at(u, t);
-  const double m = 1 - t;
-  // eq. 4.6
-  return m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
-}
-
-glm::dvec3 Route::velocity(double u) const {
-  double t;
-  const glm::dvec3* b = segment_at(u, t);
-  const double m = 1 - t;
-  // eq. 4.7 = P'(t)/3
-  return m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]);
-}
-
-glm::dvec3 Route::acceleration(double u) const {
-  double t;
-  const glm::dvec3* b = segment_at(u, t);
-  // eq. 4.8 = P''(t)/6
-  return (1 - t) * (b[2] - 2.0 * b[1] + b[0]) + t * (b[3] - 2.0 * b[2] + b[1]);
-}
-
-glm::dvec3 Route::derivative(double u) const {
-  return 3.0 * segment_count() * velocity(u);
-}
-
-glm::dvec3 Route::second_derivative(double u) const {
-  const double n = segment_count();
-  return 6.0 * n * n * acceleration(u);
+// ∫|P′(u)| du over [a, a + du], inside one table interval: 3-point
+// Gauss–Legendre, exact to well below the 0.5 % frame-distance tolerance of
+// natural timing.
+double Route::arc_over(double a, double du) const {
+  const double mid = a + du / 2, g = std::sqrt(0.6) / 2;
+  return du *
+         (5 * glm::length(derivative(mid - g * du)) + 8 * glm::length(derivative(mid)) +
+          5 * glm::length(derivative(mid + g * du))) /
+         18;
 }
 
 double Route::distance_at(double u) const {
@@ -271,14 +254,7 @@ double Route::distance_at(double u) const {
   const double x = std::clamp(u, 0.0, 1.0) * n;
   const int i = std::min(static_cast<int>(x), n - 1);
   const double h = 1.0 / n;
-  const double a = i * h, du = (x - i) * h;
-  // Gauss–Legendre over the partial interval [a, u].
-  const double mid = a + du / 2, g = std::sqrt(0.6) / 2;
-  return arc_[i] +
-         du *
-             (5 * glm::length(derivative(mid - g * du)) + 8 * glm::length(derivative(mid)) +
-              5 * glm::length(derivative(mid + g * du))) /
-             18;
+  return arc_[i] + arc_over(i * h, (x - i) * h);
 }
 
 double Route::u_at_distance_searched(double s) const {

@@ -41,6 +41,12 @@ struct RouteTables {
 
 class Route {
  public:
+  // No route yet, holding nothing and answering no query until one is
+  // assigned: a Flight about to be planned (a flock's 100 000 would each
+  // build a stand-in only to free it).
+  struct Unset {};
+  explicit Route(Unset) {}
+
   // 4 control points (the paper's one cubic) or a chain of 3n+1 sharing ends.
   static Route from_control_points(std::vector<glm::dvec3> points, const RouteTables& tables = {});
   // A smooth curve through >= 2 waypoints (Catmull–Rom, as Bézier segments).
@@ -53,11 +59,33 @@ class Route {
 
   // u in [0, 1] over the whole chain, each segment an equal share (the
   // paper's uniform t). Values outside are clamped.
-  glm::dvec3 position(double u) const;           // eq. 4.6
-  glm::dvec3 velocity(double u) const;           // eq. 4.7: P'(t)/3 of the segment
-  glm::dvec3 acceleration(double u) const;       // eq. 4.8: P''(t)/6 of the segment
-  glm::dvec3 derivative(double u) const;         // dP/du
-  glm::dvec3 second_derivative(double u) const;  // d²P/du²
+  // Inline: building the arc-length tables evaluates P′ a few thousand
+  // times a route (a flock builds 100 000 routes).
+  glm::dvec3 position(double u) const {
+    double t;
+    const glm::dvec3* b = segment_at(u, t);
+    const double m = 1 - t;
+    // eq. 4.6
+    return m * m * m * b[0] + 3 * t * m * m * b[1] + 3 * t * t * m * b[2] + t * t * t * b[3];
+  }
+  glm::dvec3 velocity(double u) const {  // eq. 4.7: P'(t)/3 of the segment
+    double t;
+    const glm::dvec3* b = segment_at(u, t);
+    const double m = 1 - t;
+    return m * m * (b[1] - b[0]) + 2 * t * m * (b[2] - b[1]) + t * t * (b[3] - b[2]);
+  }
+  glm::dvec3 acceleration(double u) const {  // eq. 4.8: P''(t)/6 of the segment
+    double t;
+    const glm::dvec3* b = segment_at(u, t);
+    return (1 - t) * (b[2] - 2.0 * b[1] + b[0]) + t * (b[3] - 2.0 * b[2] + b[1]);
+  }
+  glm::dvec3 derivative(double u) const {  // dP/du
+    return 3.0 * segment_count() * velocity(u);
+  }
+  glm::dvec3 second_derivative(double u) const {  // d²P/du²
+    const double n = segment_count();
+    return 6.0 * n * n * acceleration(u);
+  }
   // position(u) and derivative(u) to the bit, locating the segment once.
   void position_and_derivative(double u, glm::dvec3& position, glm::dvec3& derivative) const {
     double t;
@@ -108,6 +136,7 @@ class Route {
   // u_at_distance_searched with the arc interval given (what
   // std::lower_bound finds for s, at least 1).
   double u_searched_in(int interval, double s) const;
+  double arc_over(double a, double du) const;
   struct InverseNode;
   struct InverseCell;
   InverseCell inverse_cell(const InverseNode& a, const InverseNode& b, double offset,

@@ -1,10 +1,12 @@
 #include "render/renderer.h"
 
+#include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <cstdint>
 #include <mutex>
 
 #include "motion/pose_batch.h"
@@ -13,10 +15,37 @@
 
 namespace wingbeat::render {
 
+namespace {
+
+// The pages of [data, data + bytes) mapped in parallel, as a hint (ignored
+// where the kernel has no MADV_POPULATE_WRITE): a 100 000-bird flock's
+// flights are 109 MB, and a first touch costs a page fault per 4 KB (10 µs
+// each on a virtual machine), which one thread constructing them would take
+// in turn.
+void map_in_parallel(void* data, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+  const std::size_t page = 4096, chunk = 64 * page;
+  const auto first = reinterpret_cast<std::uintptr_t>(data) / page * page;
+  const auto end = reinterpret_cast<std::uintptr_t>(data) + bytes;
+  tbb::parallel_for(tbb::blocked_range<std::uintptr_t>(first, end, chunk), [&](const auto& r) {
+    madvise(reinterpret_cast<void*>(r.begin()), r.end() - r.begin(), MADV_POPULATE_WRITE);
+  });
+#else
+  (void)data, (void)bytes;
+#endif
+}
+
+}  // namespace
+
 std::vector<motion::Flight> plan_flights(
     const scene::SceneDesc& scene, const std::function<void(std::size_t, std::size_t)>& progress) {
-  // Each bird's plan on its own (a flock's 100 000 in parallel), in order.
-  std::vector<motion::Flight> flights(scene.birds.size());
+  // Each bird's plan on its own (a flock's 100 000 in parallel), in order,
+  // into flights with no stand-in route (Route::Unset) on pages mapped in
+  // parallel.
+  std::vector<motion::Flight> flights;
+  flights.reserve(scene.birds.size());
+  map_in_parallel(flights.data(), flights.capacity() * sizeof(motion::Flight));
+  flights.assign(scene.birds.size(), motion::Flight(motion::Route(motion::Route::Unset{})));
   std::mutex told;
   std::size_t done = 0;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, flights.size(), 256), [&](const auto& r) {
