@@ -170,5 +170,10 @@ if(WINGBEAT_FUZZ)
   target_link_libraries(fuzz_gltf PRIVATE wingbeat_gltf)
 endif()
 
+# A driver for profiling the batched poses (tools/motion_probe): built only
+# when asked for (`cmake --build build --target pose_probe`), not a test.
+add_executable(pose_probe EXCLUDE_FROM_ALL tools/motion_probe/pose_probe.cpp)
+target_link_libraries(pose_probe PRIVATE wingbeat_scene)
+
 enable_testing()
 add_subdirectory(tests)

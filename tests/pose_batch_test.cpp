@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "motion/mode_choice.h"
 #include "scene/scene.h"
 #include "test_support.h"
 
@@ -78,11 +79,12 @@ struct Tally {
   // (glide, bound, soar), a bound's arcs; and lanes of take-off or landing
   // flights (pose()'s).
   long phase_table = 0, power_table = 0, holds = 0, arcs = 0, ends = 0;
+  long nested = 0;  // SIMD lanes blending from a blend (blended_joints' recursion)
   void add(const Tally& t) {
     worst = std::max(worst, t.worst);
     poses += t.poses, simd += t.simd, exact += t.exact;
     phase_table += t.phase_table, power_table += t.power_table, holds += t.holds;
-    arcs += t.arcs, ends += t.ends;
+    arcs += t.arcs, ends += t.ends, nested += t.nested;
   }
 };
 
@@ -97,6 +99,9 @@ void count(Tally& tally, const motion::Pose& expected, const motion::Pose& got,
   ++tally.simd;
   tally.phase_table += !f.phase_table.empty(), tally.power_table += !f.power_table.empty();
   tally.holds += !f.glides.empty(), tally.arcs += !f.arcs.empty();
+  double alpha = 1;
+  const int e = motion::event_at(f, expected.state.time * f.hot.timeline_scale, alpha);
+  tally.nested += e > 1 && alpha < 1 && f.events[e].source_alpha < 1;
 }
 
 // One scene's flights: per frame, every bird at the frame's time and at its
@@ -193,6 +198,9 @@ void compare_on_target(std::int64_t target, bool all_scenes) {
   // the scenes' poses (the flocks' natural flapping, blends and holds) run
   // in its lanes.
   EXPECT_GT(double(all.simd) / double(all.poses), 0.8);
+  // Blends from blends too (a fifth of flock_1000's blending lanes).
+  std::printf("%s: %ld SIMD lanes blend from a blend\n", hwy::TargetName(target), all.nested);
+  EXPECT_GT(all.nested, 0);
 }
 
 }  // namespace

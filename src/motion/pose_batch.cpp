@@ -335,6 +335,11 @@ struct PoseInputs {
   Mode target = Mode::Level, source = Mode::Level;  // source: the blend's from-mode
   bool blending = false;
   double alpha = 1;
+  // A blend from a blend: the source itself blends from `source2` at
+  // `source_alpha` (blended_joints' first level of recursion).
+  bool nested = false;
+  Mode source2 = Mode::Level;
+  double source_alpha = 1;
   double amplitude = 1;
   double hold = 0;  // the held pose's weight (glide_weight)
   Style style = Style::Flap;
@@ -349,15 +354,22 @@ bool in_spans(std::span<const std::pair<double, double>> spans, double time) {
 }
 
 // The blend timeline's event and α (mode_choice.h); false where the lane is
-// pose()'s: a blend from a blend still running (blended_joints' recursion),
-// the keyframe baseline's keys.
+// pose()'s: a blend from a blend from a blend (blended_joints' recursion past
+// its first level), the keyframe baseline's keys.
 HWY_INLINE bool lane_events(const BatchFlight& b, double time, PoseInputs& in) {
   if (b.scalar) return false;
   const int e = event_in(b.events, b.timeline_lead, time * b.timeline_scale, in.alpha);
   in.blending = e > 0 && in.alpha < 1;
   in.target = b.events[e].target;
   in.source = in.blending ? b.events[e - 1].target : in.target;
-  if (in.blending && e - 1 != 0 && b.events[e].source_alpha < 1) return false;
+  // blended_joints' condition for blending the source too.
+  in.nested = in.blending && e - 1 != 0 && b.events[e].source_alpha < 1;
+  if (in.nested) {
+    if (e - 2 != 0 && b.events[e - 1].source_alpha < 1) return false;
+    in.source2 = b.events[e - 2].target;
+    in.source_alpha = b.events[e].source_alpha;
+    if (in.source2 == Mode::Keyframe) return false;
+  }
   return in.target != Mode::Keyframe && in.source != Mode::Keyframe;
 }
 
@@ -421,7 +433,7 @@ HWY_INLINE void prefetch_lane(const BatchFlight& b, double time) {
 struct InputColumns {
   Column segment[4][3], t, distance, length, derivative_scale, arc, has_arc;
   Column bank, running, alpha, amplitude, hold, glide_flap;
-  Column max_climb, slowness, target, source, blending, bound;
+  Column max_climb, slowness, target, source, blending, bound, nested, source2, source_alpha;
   Column head[3], tail[3], left_shoulder[3], right_shoulder[3];
   Column left_wrist, right_wrist, arm2, stroke_w, stroke_z;
 };
@@ -448,6 +460,8 @@ void fill_lane(InputColumns& c, size_t i, const PoseInputs& in, const BatchFligh
   c.max_climb.v[i] = b.max_climb, c.slowness.v[i] = b.slowness;
   c.target.v[i] = mode_code(in.target), c.source.v[i] = mode_code(in.source);
   c.blending.v[i] = in.blending ? 1.0 : 0.0, c.bound.v[i] = b.bound ? 1.0 : 0.0;
+  c.nested.v[i] = in.nested ? 1.0 : 0.0, c.source2.v[i] = mode_code(in.source2);
+  c.source_alpha.v[i] = in.source_alpha;
   set3(c.head, i, b.head), set3(c.tail, i, b.tail);
   set3(c.left_shoulder, i, b.left_shoulder), set3(c.right_shoulder, i, b.right_shoulder);
   c.left_wrist.v[i] = b.left_wrist_x, c.right_wrist.v[i] = b.right_wrist_x;
@@ -479,7 +493,13 @@ HWY_INLINE void wing_pose(const InputColumns& c, const V& phi, const V& sin_phi,
   const M holding = hold > hn::Zero(D());
   if (hn::AllFalse(D(), hn::Or(blending, holding))) return;
   if (!hn::AllFalse(D(), blending)) {
-    const Arms source = joints_of(pick_mode(m, load(c.source), amplitude));
+    Arms source = joints_of(pick_mode(m, load(c.source), amplitude));
+    // blended_joints' recursion, one level: the source blended from its own.
+    const M nested = flag(c.nested);
+    if (!hn::AllFalse(D(), nested)) {
+      const Arms source2 = joints_of(pick_mode(m, load(c.source2), amplitude));
+      source = pick(nested, nlerp(source2, source, load(c.source_alpha)), source);
+    }
     joints = pick(blending, nlerp(source, joints, load(c.alpha)), joints);
   }
   const M held_fully = hn::And(holding, hold >= K(1.0));
@@ -698,6 +718,7 @@ void pose_lanes(const BatchFlight* flights, const std::uint32_t* which, const do
       // What lane_route and lane_tables set only on some paths (a whole
       // PoseInputs{} here would be stored in pieces and read back whole).
       in[i].segment = nullptr, in[i].arc = 0, in[i].hold = 0, in[i].style = Style::Flap;
+      in[i].source2 = Mode::Level, in[i].source_alpha = 1;
       simd[i] = lane_events(flight_of(start + i), time_of(start + i), in[i]);
       if (simd[i]) lane_route(flight_of(start + i), time_of(start + i), in[i]);
       any = any || simd[i];

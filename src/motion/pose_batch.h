@@ -5,7 +5,8 @@
 // soar) on a route — are posed in SIMD lanes (Highway, dispatched to the
 // CPU's widest of AVX-512, AVX2 and SSE4 at run time, one lane on plain
 // x86-64); the rest (paper, keyframe, in place, take-off and landing, a
-// climb past the species' limit, a vertical stretch, a blend from a blend)
+// climb past the species' limit, a vertical stretch, a blend from a blend
+// from a blend)
 // by pose() itself. Every lane equals pose() of its flight at its time
 // (tests/pose_batch_test.cpp).
 #pragma once
