@@ -428,6 +428,14 @@ HWY_INLINE void prefetch_lane(const BatchFlight& b, double time) {
   if (!b.arcs.empty()) __builtin_prefetch(b.arcs.data());
 }
 
+// The line of the route's inverse cell that u_at_distance reads first (the
+// cell's last coefficient, its split flag), asked for ahead.
+HWY_INLINE void prefetch_inverse(const BatchFlight& b, double time) {
+  if (b.scalar) return;
+  const char* cell = static_cast<const char*>(b.flight->route.inverse_cell_address(b.speed * time));
+  __builtin_prefetch(cell + 40);
+}
+
 // One chunk's inputs (the lanes' PoseInputs and their flights' constants),
 // a column per value.
 struct InputColumns {
@@ -711,6 +719,10 @@ void pose_lanes(const BatchFlight* flights, const std::uint32_t* which, const do
     const size_t count = std::min(lanes, n - start);
     for (size_t k = start + kAhead; k < std::min(n, start + kAhead + count); ++k)
       prefetch_lane(flight_of(k), time_of(k));
+    // The route's inverse cell, from the route whose line was asked for
+    // kAhead lanes ago.
+    for (size_t k = start + kAhead / 2; k < std::min(n, start + kAhead / 2 + count); ++k)
+      prefetch_inverse(flight_of(k), time_of(k));
     // The route first, lane after lane, so that their inverse cells are
     // fetched side by side; then the tables, while the segments arrive.
     bool any = false;

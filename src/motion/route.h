@@ -91,6 +91,12 @@ class Route {
         c->c[0] + f * (c->c[1] + f * (c->c[2] + f * (c->c[3] + f * (c->c[4] + f * c->c[5]))));
     return std::clamp(u, 0.0, 1.0);
   }
+  // The inverse cell u_at_distance(s) reads first, for the batched poses to
+  // ask for its line ahead (pose_batch.cpp); no effect on any result.
+  const void* inverse_cell_address(double s) const {
+    const double x = std::clamp(s * inverse_scale_, 0.0, static_cast<double>(cells_ - 1));
+    return &inverse_[static_cast<size_t>(x)];
+  }
   // u_at_distance by search and Newton steps on the arc table: what the
   // inverse table is built from, checked against and falls back on.
   double u_at_distance_searched(double s) const;
