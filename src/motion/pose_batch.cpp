@@ -112,8 +112,13 @@ HWY_INLINE void sincos(const V& x, V& s, V& c) {
 // The sine and cosine of `angle`, or exactly (0, 1) where it is 0, as
 // axis_rotation and joint_rotation skip the call.
 HWY_INLINE void sincos_or_identity(const V& angle, V& s, V& c) {
-  sincos(angle, s, c);
   const M zero = angle == hn::Zero(D());
+  // Every lane 0 (a level or climbing wing's sweeps): no sincos at all.
+  if (hn::AllTrue(D(), zero)) {
+    s = hn::Zero(D()), c = K(1.0);
+    return;
+  }
+  sincos(angle, s, c);
   s = hn::IfThenZeroElse(zero, s);
   c = hn::IfThenElse(zero, K(1.0), c);
 }
@@ -206,8 +211,9 @@ HWY_INLINE Quat mirror(const Quat& q) {
 HWY_INLINE Quat axis_rotation(const V& angle, double ax, double ay, double az) {
   V s, c;
   const V half = angle * K(0.5);
-  sincos(half, s, c);
   const M zero = angle == hn::Zero(D());
+  if (hn::AllTrue(D(), zero)) return {K(1.0), K(ax) * half, K(ay) * half, K(az) * half};
+  sincos(half, s, c);
   s = hn::IfThenElse(zero, half, s);
   c = hn::IfThenElse(zero, K(1.0), c);
   return {c, K(ax) * s, K(ay) * s, K(az) * s};
