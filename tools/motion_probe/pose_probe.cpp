@@ -71,8 +71,14 @@ int main(int argc, char** argv) {
       "lanes %ld: to pose() %ld (%ld blends from blends, %ld of them deeper), steep %ld; "
       "blending %ld, holding %ld\n",
       lanes, scalar, nested, deeper, steep, blending, holding);
-  for (const motion::Flight& f : flights)
+  long events = 0, glides = 0, arcs = 0;
+  for (const motion::Flight& f : flights) {
     table_bytes += long(8 * (f.bank_table.size() + f.power_table.size() + f.phase_table.size()));
+    events += long(f.events.size()), glides += long(f.glides.size()), arcs += long(f.arcs.size());
+  }
+  std::printf("a flight's mode events %.1f, glide events %.1f, arcs %.1f on average\n",
+              double(events) / double(flights.size()), double(glides) / double(flights.size()),
+              double(arcs) / double(flights.size()));
   std::printf("%zu birds, %d frames, target %s: %.2f %% of lanes to pose(), tables %.1f MB\n",
               flights.size(), sc.clip.frame_count, motion::pose_batch_target(),
               100.0 * double(scalar) / double(lanes), double(table_bytes) * 1e-6);
