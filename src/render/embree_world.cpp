@@ -224,15 +224,17 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   const size_t steps = static_cast<size_t>(w.time_steps);
   w.rotation.assign(n * steps, glm::quat(1, 0, 0, 0));
   w.translation.assign(n * steps, glm::vec3(0));
-  w.slerp.assign(n * (steps - 1), glm::vec2(0));
-  w.bounds.assign(n, RTCBounds{0, 0, 0, 0, 0, 0, 0, 0});
+  const size_t birds = desc.birds.size();
+  w.part_boxes.assign(birds, Impl::PartBoxes{});
+  w.live.assign(birds, 0);
+  w.bounds.assign(birds, RTCBounds{0, 0, 0, 0, 0, 0, 0, 0});
   if (n > 0) {
     w.parts = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(n));
+    rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(birds));
     rtcSetGeometryUserData(w.parts, &w);
-    rtcSetGeometryBoundsFunction(w.parts, &Impl::part_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(w.parts, &Impl::part_intersect);
-    rtcSetGeometryOccludedFunction(w.parts, &Impl::part_occluded);
+    rtcSetGeometryBoundsFunction(w.parts, &Impl::bird_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(w.parts, &Impl::bird_intersect);
+    rtcSetGeometryOccludedFunction(w.parts, &Impl::bird_occluded);
     rtcSetGeometryBuildQuality(w.parts, RTC_BUILD_QUALITY_LOW);
     w.parts_id = rtcAttachGeometry(w.top, w.parts);
   }

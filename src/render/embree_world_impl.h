@@ -93,16 +93,20 @@ struct Packet<8> : WidePacket<RTCRayHit8, RTCRay8, &rtcIntersect8, &rtcOccluded8
 template <>
 struct Packet<16> : WidePacket<RTCRayHit16, RTCRay16, &rtcIntersect16, &rtcOccluded16> {};
 
-// Each bird part is one primitive of a single user geometry, not an Embree
+// Each bird is one primitive of a single user geometry, not an Embree
 // instance: Embree bounds a quaternion-interpolated instance by root-finding
 // on every corner of every time segment (about 0.7 ms per part at 5 time
 // steps, 5 s a frame for 1000 birds), and its motion-blur builder splits in
 // time. Here a part's bound is its box over the whole shutter (the step boxes
-// and the sag of the rotation arcs between them), the top level is a static
-// BVH rebuilt in about a millisecond, and the part's intersector interpolates
-// its transform at the ray's time exactly as Embree's instances do: rotation
-// by slerp (on the sphere, so a fast wing does not shrink), translation
-// linearly. The ray then goes into the part's prototype scene, built once.
+// and the sag of the rotation arcs between them), a bird's is the box of its
+// parts' boxes, and the top level is a static BVH over the birds, rebuilt
+// every frame: 100 000 birds are 100 000 primitives, not 700 000 parts
+// (issue 15: the build and the bounds were a third of the update). The
+// bird's intersector is the BVH's leaf over its parts: the ray meets each
+// part's box, and for each box it crosses, the part's transform at the ray's
+// time is interpolated exactly as Embree's instances do (rotation by slerp,
+// on the sphere, so a fast wing does not shrink; translation linearly) and
+// the ray goes into the part's prototype scene, built once.
 struct World::Impl {
   RTCDevice device = nullptr;
   RTCScene top = nullptr;
@@ -132,17 +136,27 @@ struct World::Impl {
     int closed = 0, first_fan = 0;
   };
   std::vector<TailFans> tail_fans;
-  RTCGeometry parts = nullptr;  // the user geometry of all instances
+  RTCGeometry parts = nullptr;  // the user geometry of all birds
   unsigned parts_id = 0;
 
   // Per instance and time step, the part's transform in float, each
-  // quaternion on the same hemisphere as the step before it.
+  // quaternion on the same hemisphere as the step before it. The slerp
+  // angle between two steps is found where a ray needs it (transform_at):
+  // a frame's 2.8 million acos and sin for 100 000 birds cost more than
+  // the few rays that meet each part.
   std::vector<glm::quat> rotation;
   std::vector<glm::vec3> translation;
-  // Per instance and time segment: the slerp angle θ and 1/sin θ (θ = 0:
-  // no rotation in the segment).
-  std::vector<glm::vec2> slerp;
-  std::vector<RTCBounds> bounds;  // per instance, over the whole shutter
+  // Per bird, its parts' boxes over the whole shutter, lane = part (lane 7
+  // and the parts of a skinned bird unused: `live` says which hold one).
+  struct alignas(32) PartBoxes {
+    static constexpr int kLanes = 8;
+    float lo_x[kLanes], lo_y[kLanes], lo_z[kLanes];
+    float hi_x[kLanes], hi_y[kLanes], hi_z[kLanes];
+  };
+  static_assert(motion::kPartCount <= PartBoxes::kLanes);
+  std::vector<PartBoxes> part_boxes;
+  std::vector<unsigned char> live;  // per bird, bit p: part p has a box
+  std::vector<RTCBounds> bounds;    // per bird, the box of its parts' boxes
 
   struct Curve {
     glm::vec3 color;
@@ -205,9 +219,11 @@ struct World::Impl {
     const float f = x - static_cast<float>(s);
     const glm::quat& q0 = rotation[base + s];
     const glm::quat& q1 = rotation[base + s + 1];
-    const glm::vec2 k = slerp[static_cast<size_t>(inst) * segments + s];
-    if (k.x > 0) {
-      const float a = std::sin((1 - f) * k.x) * k.y, b = std::sin(f * k.x) * k.y;
+    // The slerp angle θ between the steps (θ = 0: no rotation in the segment).
+    const float theta = std::acos(std::min(1.0f, glm::dot(q0, q1)));
+    if (theta > 1e-6f) {
+      const float k = 1.0f / std::sin(theta);
+      const float a = std::sin((1 - f) * theta) * k, b = std::sin(f * theta) * k;
       q = glm::quat(a * q0.w + b * q1.w, a * q0.x + b * q1.x, a * q0.y + b * q1.y,
                     a * q0.z + b * q1.z);
     } else {
@@ -217,20 +233,27 @@ struct World::Impl {
     t = t0 + (translation[base + s + 1] - t0) * f;
   }
 
-  static void part_bounds(const RTCBoundsFunctionArguments* args);
+  static void bird_bounds(const RTCBoundsFunctionArguments* args);
+
+  // Bit p set: lane i of `rays` crosses part p's box of bird `bird` between
+  // its tnear and tfar.
+  unsigned parts_crossed(unsigned bird, RTCRayN* rays, unsigned n, unsigned i) const;
 
   // The part's prototype scene and the ray in the part's frame.
   const Prototype& local_ray(unsigned inst, RTCRayN* rays, unsigned n, unsigned i,
                              RTCRay& out) const;
 
-  static void part_intersect(const RTCIntersectFunctionNArguments* args);
+  static void bird_intersect(const RTCIntersectFunctionNArguments* args);
 
-  static void part_occluded(const RTCOccludedFunctionNArguments* args);
+  static void bird_occluded(const RTCOccludedFunctionNArguments* args);
 
-  // Steps, slerp angles and shutter box of instance `inst`: step(s) is its
-  // part's transform at time step s (embree_parts.cpp).
+  // Steps and shutter box of instance `inst`: step(s) is its part's
+  // transform at time step s (embree_parts.cpp). False for a part without
+  // a box (a skinned bird's).
   template <class StepAt>
-  void set_motion(unsigned inst, const StepAt& step);
+  bool set_motion(unsigned inst, const StepAt& step);
+  // Bird `bird`'s box from its parts' (bit p of `boxed`: part p has one).
+  void set_bird_box(int bird, unsigned boxed);
   // Bird `bird`'s parts: at(part, s) is part's transform at step s, `spread`
   // (when not NaN) its tail's fan. Skinned birds keep their steps for
   // pose_skins.
