@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -46,12 +47,15 @@ float nearest_triangle(const geometry::Mesh& m, const glm::vec3& o, const glm::v
 
 }  // namespace
 
-TEST(WorldMotion, FastTurningPartsAreHitAtEveryTimeInsideTheShutter) {
+// Rays at random times against a fast-turning bird; bird_primitives_from
+// picks how its parts go into the BVH (embree_world_impl.h).
+static void expect_fast_turning_parts_hit(std::size_t bird_primitives_from) {
   const geometry::BirdModel model = geometry::build_bird(*motion::find_species("gull"));
   render::WorldDesc desc;
   desc.birds = {&model};
   desc.time_steps = kSteps;
   desc.threads = 1;
+  desc.bird_primitives_from = bird_primitives_from;
   render::World world(desc);
 
   // Every part turns 150° about a tilted axis per time segment (far beyond
@@ -90,7 +94,8 @@ TEST(WorldMotion, FastTurningPartsAreHitAtEveryTimeInsideTheShutter) {
     // A sliver (the hand's tip closes to a point: 4e-8 m² there) is all
     // edge: its middle is no interior either tracer must find.
     const float area = glm::length(glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
-                                              mesh.positions[tri.z] - mesh.positions[tri.x])) / 2;
+                                              mesh.positions[tri.z] - mesh.positions[tri.x])) /
+                       2;
     if (area < 1e-6f) continue;
     const glm::vec3 centre =
         (mesh.positions[tri.x] + mesh.positions[tri.y] + mesh.positions[tri.z]) / 3.0f;
@@ -116,4 +121,75 @@ TEST(WorldMotion, FastTurningPartsAreHitAtEveryTimeInsideTheShutter) {
   }
   EXPECT_GT(expected_hits, 1000);
   EXPECT_EQ(missed, 0) << found << " of " << expected_hits << " rays found the part";
+}
+
+TEST(WorldMotion, FastTurningPartsAreHitAtEveryTimeInsideTheShutter) {
+  expect_fast_turning_parts_hit(1000000);  // each part a primitive
+}
+
+// The same with the bird as one primitive (a large flock's way): its
+// intersector tests the parts' boxes itself.
+TEST(WorldMotion, FastTurningPartsOfABirdPrimitiveAreHitAtEveryTimeInsideTheShutter) {
+  expect_fast_turning_parts_hit(1);
+}
+
+// A flock whose birds are one primitive each finds, for every ray, the hit
+// the same flock with its parts in the BVH finds: the same bird, part,
+// triangle and distance, and the same shadow-ray answers. The birds are
+// packed closely (parts of neighbours overlap) and their parts spin
+// between steps, so boxes overlap and a nearer part often lies behind a
+// farther one's box.
+TEST(WorldMotion, BirdPrimitivesHitWhatPartPrimitivesHit) {
+  const geometry::BirdModel model = geometry::build_bird(*motion::find_species("pigeon"));
+  constexpr int kBirds = 60;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<std::array<render::PartSteps, motion::kPartCount>> poses(kBirds);
+  for (auto& bird : poses) {
+    const glm::dvec3 at(unit(rng) * 1.5, unit(rng) * 1.5, unit(rng) * 1.5);
+    for (render::PartSteps& steps : bird) {
+      const glm::dvec3 axis = glm::normalize(glm::dvec3(unit(rng), unit(rng), unit(rng)) - 0.5);
+      for (int s = 0; s < kSteps; ++s)
+        steps.push_back({glm::angleAxis(0.8 * s + 6 * unit(rng), axis),
+                         at + glm::dvec3(0.05 * s, 0.02 * unit(rng), 0)});
+    }
+  }
+  auto world_with = [&](std::size_t from) {
+    render::WorldDesc desc;
+    desc.birds.assign(kBirds, &model);
+    desc.time_steps = kSteps;
+    desc.threads = 1;
+    desc.bird_primitives_from = from;
+    auto w = std::make_unique<render::World>(desc);
+    w->update(poses);
+    return w;
+  };
+  const auto parts = world_with(1000000), birds = world_with(kBirds);
+  std::vector<render::Ray> rays(20000);
+  for (render::Ray& r : rays) {
+    r.org = glm::vec3(unit(rng) * 8 - 3, unit(rng) * 8 - 3, -4);
+    const glm::vec3 target(unit(rng) * 1.8, unit(rng) * 1.8, unit(rng) * 1.8);
+    r.dir = glm::normalize(target - r.org);
+    r.time = static_cast<float>(unit(rng));
+  }
+  std::vector<render::SurfaceHit> a(rays.size()), b(rays.size());
+  parts->intersect_many(rays.data(), static_cast<int>(rays.size()), a.data());
+  birds->intersect_many(rays.data(), static_cast<int>(rays.size()), b.data());
+  int hits = 0, differ = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    hits += a[i].kind == render::SurfaceHit::Kind::Bird;
+    differ += a[i].kind != b[i].kind || a[i].bird != b[i].bird || a[i].part != b[i].part ||
+              a[i].t != b[i].t || a[i].normal != b[i].normal;
+  }
+  std::vector<render::Ray> shadows = rays;
+  for (size_t i = 0; i < rays.size(); ++i) shadows[i].tfar = a[i].t * 0.999f + 0.5f;
+  std::vector<unsigned char> sa(rays.size()), sb(rays.size());
+  parts->occluded_many(shadows.data(), shadows.size(), sa.data());
+  birds->occluded_many(shadows.data(), shadows.size(), sb.data());
+  int blocked = 0, shadow_differ = 0;
+  for (size_t i = 0; i < rays.size(); ++i) blocked += sa[i], shadow_differ += sa[i] != sb[i];
+  EXPECT_GT(hits, 5000);
+  EXPECT_EQ(differ, 0) << "of " << hits << " hits";
+  EXPECT_GT(blocked, 5000);
+  EXPECT_EQ(shadow_differ, 0) << "of " << blocked << " blocked shadow rays";
 }

@@ -230,11 +230,15 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   w.bounds.assign(birds, RTCBounds{0, 0, 0, 0, 0, 0, 0, 0});
   if (n > 0) {
     w.parts = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(birds));
+    w.bird_primitives = birds >= desc.bird_primitives_from;
+    const bool by_bird = w.bird_primitives;
+    rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(by_bird ? birds : n));
     rtcSetGeometryUserData(w.parts, &w);
-    rtcSetGeometryBoundsFunction(w.parts, &Impl::bird_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(w.parts, &Impl::bird_intersect);
-    rtcSetGeometryOccludedFunction(w.parts, &Impl::bird_occluded);
+    rtcSetGeometryBoundsFunction(w.parts, by_bird ? &Impl::bird_bounds : &Impl::part_bounds,
+                                 nullptr);
+    rtcSetGeometryIntersectFunction(w.parts,
+                                    by_bird ? &Impl::bird_intersect : &Impl::part_intersect);
+    rtcSetGeometryOccludedFunction(w.parts, by_bird ? &Impl::bird_occluded : &Impl::part_occluded);
     rtcSetGeometryBuildQuality(w.parts, RTC_BUILD_QUALITY_LOW);
     w.parts_id = rtcAttachGeometry(w.top, w.parts);
   }

@@ -93,20 +93,27 @@ struct Packet<8> : WidePacket<RTCRayHit8, RTCRay8, &rtcIntersect8, &rtcOccluded8
 template <>
 struct Packet<16> : WidePacket<RTCRayHit16, RTCRay16, &rtcIntersect16, &rtcOccluded16> {};
 
-// Each bird is one primitive of a single user geometry, not an Embree
-// instance: Embree bounds a quaternion-interpolated instance by root-finding
+// The bird parts are primitives of a single user geometry, not Embree
+// instances: Embree bounds a quaternion-interpolated instance by root-finding
 // on every corner of every time segment (about 0.7 ms per part at 5 time
 // steps, 5 s a frame for 1000 birds), and its motion-blur builder splits in
 // time. Here a part's bound is its box over the whole shutter (the step boxes
-// and the sag of the rotation arcs between them), a bird's is the box of its
-// parts' boxes, and the top level is a static BVH over the birds, rebuilt
-// every frame: 100 000 birds are 100 000 primitives, not 700 000 parts
-// (issue 15: the build and the bounds were a third of the update). The
-// bird's intersector is the BVH's leaf over its parts: the ray meets each
-// part's box, and for each box it crosses, the part's transform at the ray's
-// time is interpolated exactly as Embree's instances do (rotation by slerp,
-// on the sphere, so a fast wing does not shrink; translation linearly) and
-// the ray goes into the part's prototype scene, built once.
+// and the sag of the rotation arcs between them), the top level is a static
+// BVH rebuilt every frame, and a part's intersector interpolates its
+// transform at the ray's time exactly as Embree's instances do: rotation by
+// slerp (on the sphere, so a fast wing does not shrink), translation
+// linearly. The ray then goes into the part's prototype scene, built once.
+//
+// A flock of WorldDesc::bird_primitives_from birds or more puts each bird in the top level
+// as one primitive instead of its 7 parts, bounded by the box of its parts'
+// boxes: 100 000 birds are 100 000 primitives, not 700 000 (issue 15: the
+// build and the bounds were a third of the update). The bird's intersector
+// is then the BVH's leaf over its parts, one ray at a time, which costs more
+// per ray than Embree's packet traversal of the parts: a large bird on
+// screen (fig5_2: 35 % slower at 16 spp) keeps its parts in the BVH, and a
+// large flock's birds are small. The choice is made once, from the number
+// of birds, so no frame depends on another; both give the same hits but
+// where two parts are hit at exactly one distance.
 struct World::Impl {
   RTCDevice device = nullptr;
   RTCScene top = nullptr;
@@ -233,11 +240,17 @@ struct World::Impl {
     t = t0 + (translation[base + s + 1] - t0) * f;
   }
 
+  // The two ways the parts go into the top level (see above).
+  bool bird_primitives = false;
   static void bird_bounds(const RTCBoundsFunctionArguments* args);
+  static void part_bounds(const RTCBoundsFunctionArguments* args);
+  static void part_intersect(const RTCIntersectFunctionNArguments* args);
+  static void part_occluded(const RTCOccludedFunctionNArguments* args);
 
   // Bit p set: lane i of `rays` crosses part p's box of bird `bird` between
-  // its tnear and tfar.
-  unsigned parts_crossed(unsigned bird, RTCRayN* rays, unsigned n, unsigned i) const;
+  // its tnear and tfar, entering it at enter[p].
+  unsigned parts_crossed(unsigned bird, RTCRayN* rays, unsigned n, unsigned i,
+                         float (&enter)[PartBoxes::kLanes]) const;
 
   // The part's prototype scene and the ray in the part's frame.
   const Prototype& local_ray(unsigned inst, RTCRayN* rays, unsigned n, unsigned i,
@@ -247,11 +260,10 @@ struct World::Impl {
 
   static void bird_occluded(const RTCOccludedFunctionNArguments* args);
 
-  // Steps and shutter box of instance `inst`: step(s) is its part's
-  // transform at time step s (embree_parts.cpp). False for a part without
-  // a box (a skinned bird's).
-  template <class StepAt>
-  bool set_motion(unsigned inst, const StepAt& step);
+  // Bird `bird`'s parts' steps and shutter boxes, eight parts at a time:
+  // at(part, s) is part's transform at time step s (embree_parts.cpp).
+  template <class TransformAt>
+  void set_parts(int bird, const TransformAt& at);
   // Bird `bird`'s box from its parts' (bit p of `boxed`: part p has one).
   void set_bird_box(int bird, unsigned boxed);
   // Bird `bird`'s parts: at(part, s) is part's transform at step s, `spread`

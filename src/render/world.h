@@ -86,6 +86,9 @@ struct WorldDesc {
   int time_steps = 1;  // instance transforms per shutter (1 = no motion blur)
   std::string isa;     // Embree ISA pin, "" = Embree's choice
   int threads = 0;     // Embree's own build threads, 0 = all
+  // From this many birds on, each bird is one primitive of the BVH instead
+  // of its 7 parts (embree_world_impl.h: a faster build, slower rays).
+  std::size_t bird_primitives_from = 10000;
 };
 
 class World {
