@@ -87,6 +87,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderVariant variant,
   wd.isa = scene_.render.isa;
   wd.threads = scene_.render.threads;
   world_ = std::make_unique<World>(wd);
+  if (!strobe) batch_ = motion::PoseBatch(std::span<const motion::Flight>(flights_));
   env_ = Environment::from(scene_);
   // Only an auto-framed camera reads the bounds; they pose every bird at up
   // to 400 times (40 µs a bird, issue 15's 100 000-bird set-up otherwise).
@@ -139,15 +140,16 @@ void Renderer::update(int frame) {
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, flights_.size(), 16), [&](const auto& range) {
       // The range's birds at every step in one batch (motion/pose_batch.h).
-      thread_local std::vector<const motion::Flight*> lane_flights;
+      thread_local std::vector<std::uint32_t> lane_flights;
       thread_local std::vector<double> lane_times;
       thread_local std::vector<motion::Pose> lanes;
       lane_flights.clear();
       lane_times.clear();
       for (size_t b = range.begin(); b != range.end(); ++b)
-        for (double t : times) lane_flights.push_back(&flights_[b]), lane_times.push_back(t);
+        for (double t : times)
+          lane_flights.push_back(static_cast<std::uint32_t>(b)), lane_times.push_back(t);
       lanes.resize(lane_flights.size());
-      motion::pose_batch(lane_flights, lane_times, lanes);
+      batch_.pose(lane_flights, lane_times, lanes);
       const std::span<const motion::Pose> all(lanes);
       for (size_t b = range.begin(), i = 0; b != range.end(); ++b, i += times.size()) {
         world_->set_bird(static_cast<int>(b), all.subspan(i, times.size()));

@@ -11,6 +11,7 @@
 #include "frames/frame_image.h"
 #include "geometry/bird_mesh.h"
 #include "motion/flight.h"
+#include "motion/pose_batch.h"
 #include "render/camera.h"
 #include "render/environment.h"
 #include "render/integrator.h"
@@ -93,6 +94,9 @@ class Renderer {
   // The frame's part transforms per bird and step, kept for the vector pass
   // only (empty without it).
   std::vector<std::array<PartSteps, motion::kPartCount>> poses_;
+  // Every flight's batch record (motion/pose_batch.h), copied once: a
+  // frame's batches then read no Flight but its route and tables.
+  motion::PoseBatch batch_;
 };
 
 }  // namespace wingbeat::render
