@@ -98,53 +98,59 @@ const World::Impl::Prototype& World::Impl::local_ray(unsigned inst, RTCRayN* ray
   return prototypes[instances[inst].prototype];
 }
 
-// The part of `crossed` whose box the ray enters first (the lower part of
-// two entered at one distance), taken out of `crossed`.
-void World::Impl::part_intersect(const RTCIntersectFunctionNArguments* args) {
-  const Impl& w = *static_cast<const Impl*>(args->geometryUserPtr);
-  const unsigned n = args->N, inst = args->primID;
+bool World::Impl::hit_part(unsigned inst, const RTCIntersectFunctionNArguments* args,
+                           unsigned i) const {
+  const unsigned n = args->N;
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, n);
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
-  RTCIntersectContext* ctx = args->context;
-  const unsigned outer = ctx->instID[0];
-  ctx->instID[0] = inst;  // as an instance would push its ID
-  for (unsigned i = 0; i < n && w.instances[inst].prototype >= 0; ++i) {
-    if (args->valid[i] != -1) continue;
-    RTCRayHit local;
-    const Prototype& p = w.local_ray(inst, rays, n, i, local.ray);
-    clear_hit(local.hit, 0);
-    rtcIntersect1(p.scene, ctx, &local);
-    if (local.hit.geomID == kInvalid) continue;
-    RTCRayN_tfar(rays, n, i) = local.ray.tfar;
-    RTCHitN_Ng_x(hits, n, i) = local.hit.Ng_x;  // in the part's frame, as an instance's
-    RTCHitN_Ng_y(hits, n, i) = local.hit.Ng_y;
-    RTCHitN_Ng_z(hits, n, i) = local.hit.Ng_z;
-    RTCHitN_u(hits, n, i) = local.hit.u;
-    RTCHitN_v(hits, n, i) = local.hit.v;
-    RTCHitN_primID(hits, n, i) = local.hit.primID;
-    RTCHitN_geomID(hits, n, i) = args->geomID;
-    RTCHitN_instID(hits, n, i, 0) = inst;
-  }
-  ctx->instID[0] = outer;
+  args->context->instID[0] = inst;  // as an instance would push its ID
+  RTCRayHit local;
+  const Prototype& p = local_ray(inst, rays, n, i, local.ray);
+  clear_hit(local.hit, 0);
+  rtcIntersect1(p.scene, args->context, &local);
+  if (local.hit.geomID == kInvalid) return false;
+  RTCRayN_tfar(rays, n, i) = local.ray.tfar;
+  RTCHitN_Ng_x(hits, n, i) = local.hit.Ng_x;  // in the part's frame, as an instance's
+  RTCHitN_Ng_y(hits, n, i) = local.hit.Ng_y;
+  RTCHitN_Ng_z(hits, n, i) = local.hit.Ng_z;
+  RTCHitN_u(hits, n, i) = local.hit.u;
+  RTCHitN_v(hits, n, i) = local.hit.v;
+  RTCHitN_primID(hits, n, i) = local.hit.primID;
+  RTCHitN_geomID(hits, n, i) = args->geomID;
+  RTCHitN_instID(hits, n, i, 0) = inst;
+  return true;
+}
+
+bool World::Impl::part_blocks(unsigned inst, const RTCOccludedFunctionNArguments* args,
+                              unsigned i) const {
+  args->context->instID[0] = inst;
+  RTCRay local;
+  const Prototype& p = local_ray(inst, args->ray, args->N, i, local);
+  rtcOccluded1(p.scene, args->context, &local);
+  if (local.tfar >= 0) return false;
+  RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
+  return true;
+}
+
+void World::Impl::part_intersect(const RTCIntersectFunctionNArguments* args) {
+  const Impl& w = *static_cast<const Impl*>(args->geometryUserPtr);
+  const unsigned outer = args->context->instID[0];
+  for (unsigned i = 0; i < args->N && w.instances[args->primID].prototype >= 0; ++i)
+    if (args->valid[i] == -1) w.hit_part(args->primID, args, i);
+  args->context->instID[0] = outer;
 }
 
 void World::Impl::part_occluded(const RTCOccludedFunctionNArguments* args) {
   const Impl& w = *static_cast<const Impl*>(args->geometryUserPtr);
-  const unsigned n = args->N, inst = args->primID;
-  RTCIntersectContext* ctx = args->context;
-  const unsigned outer = ctx->instID[0];
-  ctx->instID[0] = inst;
-  for (unsigned i = 0; i < n && w.instances[inst].prototype >= 0; ++i) {
-    if (args->valid[i] != -1) continue;
-    RTCRay local;
-    const Prototype& p = w.local_ray(inst, args->ray, n, i, local);
-    rtcOccluded1(p.scene, ctx, &local);
-    if (local.tfar < 0) RTCRayN_tfar(args->ray, n, i) = -std::numeric_limits<float>::infinity();
-  }
-  ctx->instID[0] = outer;
+  const unsigned outer = args->context->instID[0];
+  for (unsigned i = 0; i < args->N && w.instances[args->primID].prototype >= 0; ++i)
+    if (args->valid[i] == -1) w.part_blocks(args->primID, args, i);
+  args->context->instID[0] = outer;
 }
 
 namespace {
+// The part of `crossed` whose box the ray enters first (the lower part of
+// two entered at one distance), taken out of `crossed`.
 unsigned nearest_part(unsigned& crossed, const float* enter) {
   unsigned best = static_cast<unsigned>(std::countr_zero(crossed));
   for (unsigned rest = crossed & (crossed - 1); rest; rest &= rest - 1) {
@@ -164,57 +170,32 @@ void World::Impl::bird_intersect(const RTCIntersectFunctionNArguments* args) {
   const Impl& w = *static_cast<const Impl*>(args->geometryUserPtr);
   const unsigned n = args->N, bird = args->primID;
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, n);
-  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
-  RTCIntersectContext* ctx = args->context;
-  const unsigned outer = ctx->instID[0];
+  const unsigned outer = args->context->instID[0];
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     float enter[PartBoxes::kLanes];
     for (unsigned crossed = w.parts_crossed(bird, rays, n, i, enter); crossed;) {
       const unsigned part = nearest_part(crossed, enter);
       if (enter[part] > RTCRayN_tfar(rays, n, i)) break;  // the rest lie farther still
-      const unsigned inst = part_primitive(static_cast<int>(bird), static_cast<int>(part));
-      ctx->instID[0] = inst;  // as an instance would push its ID
-      RTCRayHit local;
-      const Prototype& p = w.local_ray(inst, rays, n, i, local.ray);
-      clear_hit(local.hit, 0);
-      rtcIntersect1(p.scene, ctx, &local);
-      if (local.hit.geomID == kInvalid) continue;
-      RTCRayN_tfar(rays, n, i) = local.ray.tfar;
-      RTCHitN_Ng_x(hits, n, i) = local.hit.Ng_x;  // in the part's frame, as an instance's
-      RTCHitN_Ng_y(hits, n, i) = local.hit.Ng_y;
-      RTCHitN_Ng_z(hits, n, i) = local.hit.Ng_z;
-      RTCHitN_u(hits, n, i) = local.hit.u;
-      RTCHitN_v(hits, n, i) = local.hit.v;
-      RTCHitN_primID(hits, n, i) = local.hit.primID;
-      RTCHitN_geomID(hits, n, i) = args->geomID;
-      RTCHitN_instID(hits, n, i, 0) = inst;
+      w.hit_part(part_primitive(static_cast<int>(bird), static_cast<int>(part)), args, i);
     }
   }
-  ctx->instID[0] = outer;
+  args->context->instID[0] = outer;
 }
 
 void World::Impl::bird_occluded(const RTCOccludedFunctionNArguments* args) {
   const Impl& w = *static_cast<const Impl*>(args->geometryUserPtr);
-  const unsigned n = args->N, bird = args->primID;
-  RTCIntersectContext* ctx = args->context;
-  const unsigned outer = ctx->instID[0];
-  for (unsigned i = 0; i < n; ++i) {
+  const unsigned bird = args->primID;
+  const unsigned outer = args->context->instID[0];
+  for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     float enter[PartBoxes::kLanes];
-    for (unsigned crossed = w.parts_crossed(bird, args->ray, n, i, enter); crossed;
-         crossed &= crossed - 1) {
-      const unsigned inst = part_primitive(static_cast<int>(bird), std::countr_zero(crossed));
-      ctx->instID[0] = inst;
-      RTCRay local;
-      const Prototype& p = w.local_ray(inst, args->ray, n, i, local);
-      rtcOccluded1(p.scene, ctx, &local);
-      if (local.tfar >= 0) continue;
-      RTCRayN_tfar(args->ray, n, i) = -std::numeric_limits<float>::infinity();
-      break;
-    }
+    for (unsigned crossed = w.parts_crossed(bird, args->ray, args->N, i, enter); crossed;
+         crossed &= crossed - 1)
+      if (w.part_blocks(part_primitive(static_cast<int>(bird), std::countr_zero(crossed)), args, i))
+        break;
   }
-  ctx->instID[0] = outer;
+  args->context->instID[0] = outer;
 }
 
 namespace {

@@ -256,6 +256,11 @@ struct World::Impl {
   const Prototype& local_ray(unsigned inst, RTCRayN* rays, unsigned n, unsigned i,
                              RTCRay& out) const;
 
+  // Lane i of the callback's rays traced into part `inst`: true where it
+  // hit (the hit then written, tfar shortened) or is blocked (tfar −∞).
+  bool hit_part(unsigned inst, const RTCIntersectFunctionNArguments* args, unsigned i) const;
+  bool part_blocks(unsigned inst, const RTCOccludedFunctionNArguments* args, unsigned i) const;
+
   static void bird_intersect(const RTCIntersectFunctionNArguments* args);
 
   static void bird_occluded(const RTCOccludedFunctionNArguments* args);
