@@ -48,30 +48,24 @@ unsigned World::Impl::parts_crossed(unsigned bird, RTCRayN* rays, unsigned n, un
   const auto inverse = [](float d) {
     return 1.0f / (std::abs(d) < 1e-18f ? std::copysign(1e-18f, d) : d);
   };
-  const float ox = RTCRayN_org_x(rays, n, i), oy = RTCRayN_org_y(rays, n, i),
-              oz = RTCRayN_org_z(rays, n, i);
-  const float ix = inverse(RTCRayN_dir_x(rays, n, i)), iy = inverse(RTCRayN_dir_y(rays, n, i)),
-              iz = inverse(RTCRayN_dir_z(rays, n, i));
-  const float tnear = RTCRayN_tnear(rays, n, i), tfar = RTCRayN_tfar(rays, n, i) * 1.0000004f;
+  const float org[3] = {RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i),
+                        RTCRayN_org_z(rays, n, i)};
+  const float inv[3] = {inverse(RTCRayN_dir_x(rays, n, i)), inverse(RTCRayN_dir_y(rays, n, i)),
+                        inverse(RTCRayN_dir_z(rays, n, i))};
+  const float* lo[3] = {b.lo_x, b.lo_y, b.lo_z};
+  const float* hi[3] = {b.hi_x, b.hi_y, b.hi_z};
+  const float tfar = RTCRayN_tfar(rays, n, i) * 1.0000004f;
   // Four parts' slabs per SSE instruction, in two halves.
   unsigned crossed = 0;
   for (int h = 0; h < PartBoxes::kLanes; h += 4) {
-    const __m128 x0 =
-        _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b.lo_x + h), _mm_set1_ps(ox)), _mm_set1_ps(ix));
-    const __m128 x1 =
-        _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b.hi_x + h), _mm_set1_ps(ox)), _mm_set1_ps(ix));
-    const __m128 y0 =
-        _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b.lo_y + h), _mm_set1_ps(oy)), _mm_set1_ps(iy));
-    const __m128 y1 =
-        _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b.hi_y + h), _mm_set1_ps(oy)), _mm_set1_ps(iy));
-    const __m128 z0 =
-        _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b.lo_z + h), _mm_set1_ps(oz)), _mm_set1_ps(iz));
-    const __m128 z1 =
-        _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b.hi_z + h), _mm_set1_ps(oz)), _mm_set1_ps(iz));
-    const __m128 in = _mm_max_ps(_mm_max_ps(_mm_min_ps(x0, x1), _mm_min_ps(y0, y1)),
-                                 _mm_max_ps(_mm_min_ps(z0, z1), _mm_set1_ps(tnear)));
-    const __m128 out = _mm_min_ps(_mm_min_ps(_mm_max_ps(x0, x1), _mm_max_ps(y0, y1)),
-                                  _mm_min_ps(_mm_max_ps(z0, z1), _mm_set1_ps(tfar)));
+    __m128 in = _mm_set1_ps(RTCRayN_tnear(rays, n, i)), out = _mm_set1_ps(tfar);
+    for (int a = 0; a < 3; ++a) {
+      const __m128 o = _mm_set1_ps(org[a]), k = _mm_set1_ps(inv[a]);
+      const __m128 t0 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(lo[a] + h), o), k);
+      const __m128 t1 = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(hi[a] + h), o), k);
+      in = _mm_max_ps(in, _mm_min_ps(t0, t1));
+      out = _mm_min_ps(out, _mm_max_ps(t0, t1));
+    }
     _mm_storeu_ps(enter + h, in);
     crossed |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(in, out))) << h;
   }
