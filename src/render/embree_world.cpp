@@ -224,15 +224,21 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
   const size_t steps = static_cast<size_t>(w.time_steps);
   w.rotation.assign(n * steps, glm::quat(1, 0, 0, 0));
   w.translation.assign(n * steps, glm::vec3(0));
-  w.slerp.assign(n * (steps - 1), glm::vec2(0));
-  w.bounds.assign(n, RTCBounds{0, 0, 0, 0, 0, 0, 0, 0});
+  const size_t birds = desc.birds.size();
+  w.part_boxes.assign(birds, Impl::PartBoxes{});
+  w.live.assign(birds, 0);
+  w.bounds.assign(birds, RTCBounds{0, 0, 0, 0, 0, 0, 0, 0});
   if (n > 0) {
     w.parts = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(n));
+    w.bird_primitives = birds >= desc.bird_primitives_from;
+    const bool by_bird = w.bird_primitives;
+    rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(by_bird ? birds : n));
     rtcSetGeometryUserData(w.parts, &w);
-    rtcSetGeometryBoundsFunction(w.parts, &Impl::part_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(w.parts, &Impl::part_intersect);
-    rtcSetGeometryOccludedFunction(w.parts, &Impl::part_occluded);
+    rtcSetGeometryBoundsFunction(w.parts, by_bird ? &Impl::bird_bounds : &Impl::part_bounds,
+                                 nullptr);
+    rtcSetGeometryIntersectFunction(w.parts,
+                                    by_bird ? &Impl::bird_intersect : &Impl::part_intersect);
+    rtcSetGeometryOccludedFunction(w.parts, by_bird ? &Impl::bird_occluded : &Impl::part_occluded);
     rtcSetGeometryBuildQuality(w.parts, RTC_BUILD_QUALITY_LOW);
     w.parts_id = rtcAttachGeometry(w.top, w.parts);
   }

@@ -93,16 +93,27 @@ struct Packet<8> : WidePacket<RTCRayHit8, RTCRay8, &rtcIntersect8, &rtcOccluded8
 template <>
 struct Packet<16> : WidePacket<RTCRayHit16, RTCRay16, &rtcIntersect16, &rtcOccluded16> {};
 
-// Each bird part is one primitive of a single user geometry, not an Embree
-// instance: Embree bounds a quaternion-interpolated instance by root-finding
+// The bird parts are primitives of a single user geometry, not Embree
+// instances: Embree bounds a quaternion-interpolated instance by root-finding
 // on every corner of every time segment (about 0.7 ms per part at 5 time
 // steps, 5 s a frame for 1000 birds), and its motion-blur builder splits in
 // time. Here a part's bound is its box over the whole shutter (the step boxes
 // and the sag of the rotation arcs between them), the top level is a static
-// BVH rebuilt in about a millisecond, and the part's intersector interpolates
-// its transform at the ray's time exactly as Embree's instances do: rotation
-// by slerp (on the sphere, so a fast wing does not shrink), translation
+// BVH rebuilt every frame, and a part's intersector interpolates its
+// transform at the ray's time exactly as Embree's instances do: rotation by
+// slerp (on the sphere, so a fast wing does not shrink), translation
 // linearly. The ray then goes into the part's prototype scene, built once.
+//
+// A flock of WorldDesc::bird_primitives_from birds or more puts each bird in the top level
+// as one primitive instead of its 7 parts, bounded by the box of its parts'
+// boxes: 100 000 birds are 100 000 primitives, not 700 000 (issue 15: the
+// build and the bounds were a third of the update). The bird's intersector
+// is then the BVH's leaf over its parts, one ray at a time, which costs more
+// per ray than Embree's packet traversal of the parts: a large bird on
+// screen (fig5_2: 35 % slower at 16 spp) keeps its parts in the BVH, and a
+// large flock's birds are small. The choice is made once, from the number
+// of birds, so no frame depends on another; both give the same hits but
+// where two parts are hit at exactly one distance.
 struct World::Impl {
   RTCDevice device = nullptr;
   RTCScene top = nullptr;
@@ -132,17 +143,27 @@ struct World::Impl {
     int closed = 0, first_fan = 0;
   };
   std::vector<TailFans> tail_fans;
-  RTCGeometry parts = nullptr;  // the user geometry of all instances
+  RTCGeometry parts = nullptr;  // the user geometry of all birds
   unsigned parts_id = 0;
 
   // Per instance and time step, the part's transform in float, each
-  // quaternion on the same hemisphere as the step before it.
+  // quaternion on the same hemisphere as the step before it. The slerp
+  // angle between two steps is found where a ray needs it (transform_at):
+  // a frame's 2.8 million acos and sin for 100 000 birds cost more than
+  // the few rays that meet each part.
   std::vector<glm::quat> rotation;
   std::vector<glm::vec3> translation;
-  // Per instance and time segment: the slerp angle θ and 1/sin θ (θ = 0:
-  // no rotation in the segment).
-  std::vector<glm::vec2> slerp;
-  std::vector<RTCBounds> bounds;  // per instance, over the whole shutter
+  // Per bird, its parts' boxes over the whole shutter, lane = part (lane 7
+  // and the parts of a skinned bird unused: `live` says which hold one).
+  struct alignas(32) PartBoxes {
+    static constexpr int kLanes = 8;
+    float lo_x[kLanes], lo_y[kLanes], lo_z[kLanes];
+    float hi_x[kLanes], hi_y[kLanes], hi_z[kLanes];
+  };
+  static_assert(motion::kPartCount <= PartBoxes::kLanes);
+  std::vector<PartBoxes> part_boxes;
+  std::vector<unsigned char> live;  // per bird, bit p: part p has a box
+  std::vector<RTCBounds> bounds;    // per bird, the box of its parts' boxes
 
   struct Curve {
     glm::vec3 color;
@@ -205,9 +226,11 @@ struct World::Impl {
     const float f = x - static_cast<float>(s);
     const glm::quat& q0 = rotation[base + s];
     const glm::quat& q1 = rotation[base + s + 1];
-    const glm::vec2 k = slerp[static_cast<size_t>(inst) * segments + s];
-    if (k.x > 0) {
-      const float a = std::sin((1 - f) * k.x) * k.y, b = std::sin(f * k.x) * k.y;
+    // The slerp angle θ between the steps (θ = 0: no rotation in the segment).
+    const float theta = std::acos(std::min(1.0f, glm::dot(q0, q1)));
+    if (theta > 1e-6f) {
+      const float k = 1.0f / std::sin(theta);
+      const float a = std::sin((1 - f) * theta) * k, b = std::sin(f * theta) * k;
       q = glm::quat(a * q0.w + b * q1.w, a * q0.x + b * q1.x, a * q0.y + b * q1.y,
                     a * q0.z + b * q1.z);
     } else {
@@ -217,20 +240,37 @@ struct World::Impl {
     t = t0 + (translation[base + s + 1] - t0) * f;
   }
 
+  // The two ways the parts go into the top level (see above).
+  bool bird_primitives = false;
+  static void bird_bounds(const RTCBoundsFunctionArguments* args);
   static void part_bounds(const RTCBoundsFunctionArguments* args);
+  static void part_intersect(const RTCIntersectFunctionNArguments* args);
+  static void part_occluded(const RTCOccludedFunctionNArguments* args);
+
+  // Bit p set: lane i of `rays` crosses part p's box of bird `bird` between
+  // its tnear and tfar, entering it at enter[p].
+  unsigned parts_crossed(unsigned bird, RTCRayN* rays, unsigned n, unsigned i,
+                         float (&enter)[PartBoxes::kLanes]) const;
 
   // The part's prototype scene and the ray in the part's frame.
   const Prototype& local_ray(unsigned inst, RTCRayN* rays, unsigned n, unsigned i,
                              RTCRay& out) const;
 
-  static void part_intersect(const RTCIntersectFunctionNArguments* args);
+  // Lane i of the callback's rays traced into part `inst`: true where it
+  // hit (the hit then written, tfar shortened) or is blocked (tfar −∞).
+  bool hit_part(unsigned inst, const RTCIntersectFunctionNArguments* args, unsigned i) const;
+  bool part_blocks(unsigned inst, const RTCOccludedFunctionNArguments* args, unsigned i) const;
 
-  static void part_occluded(const RTCOccludedFunctionNArguments* args);
+  static void bird_intersect(const RTCIntersectFunctionNArguments* args);
 
-  // Steps, slerp angles and shutter box of instance `inst`: step(s) is its
-  // part's transform at time step s (embree_parts.cpp).
-  template <class StepAt>
-  void set_motion(unsigned inst, const StepAt& step);
+  static void bird_occluded(const RTCOccludedFunctionNArguments* args);
+
+  // Bird `bird`'s parts' steps and shutter boxes, eight parts at a time:
+  // at(part, s) is part's transform at time step s (embree_parts.cpp).
+  template <class TransformAt>
+  void set_parts(int bird, const TransformAt& at);
+  // Bird `bird`'s box from its parts' (bit p of `boxed`: part p has one).
+  void set_bird_box(int bird, unsigned boxed);
   // Bird `bird`'s parts: at(part, s) is part's transform at step s, `spread`
   // (when not NaN) its tail's fan. Skinned birds keep their steps for
   // pose_skins.
