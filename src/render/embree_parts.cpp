@@ -312,6 +312,13 @@ void World::Impl::set_parts(int bird, const TransformAt& at) {
     _mm_store_ps(box.hi_y + h, _mm_add_ps(hi[1], margin));
     _mm_store_ps(box.hi_z + h, _mm_add_ps(hi[2], margin));
   }
+  if (slerp.empty()) return;  // found where a ray needs them (a primitive per bird)
+  const int segments = time_steps - 1;
+  for (int k = 0; k < motion::kPartCount; ++k) {
+    const size_t inst = static_cast<size_t>(part_primitive(bird, k));
+    const glm::quat* q = rotation.data() + inst * time_steps;
+    for (int s = 0; s < segments; ++s) slerp[inst * segments + s] = slerp_angle(q[s], q[s + 1]);
+  }
 }
 
 void World::Impl::set_bird_box(int bird, unsigned boxed) {

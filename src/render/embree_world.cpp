@@ -232,6 +232,7 @@ World::World(const WorldDesc& desc) : impl_(std::make_unique<Impl>()) {
     w.parts = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_USER);
     w.bird_primitives = birds >= desc.bird_primitives_from;
     const bool by_bird = w.bird_primitives;
+    if (!by_bird && steps > 1) w.slerp.assign(n * (steps - 1), glm::vec2(0));
     rtcSetGeometryUserPrimitiveCount(w.parts, static_cast<unsigned>(by_bird ? birds : n));
     rtcSetGeometryUserData(w.parts, &w);
     rtcSetGeometryBoundsFunction(w.parts, by_bird ? &Impl::bird_bounds : &Impl::part_bounds,

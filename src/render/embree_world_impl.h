@@ -147,12 +147,16 @@ struct World::Impl {
   unsigned parts_id = 0;
 
   // Per instance and time step, the part's transform in float, each
-  // quaternion on the same hemisphere as the step before it. The slerp
-  // angle between two steps is found where a ray needs it (transform_at):
-  // a frame's 2.8 million acos and sin for 100 000 birds cost more than
-  // the few rays that meet each part.
+  // quaternion on the same hemisphere as the step before it.
   std::vector<glm::quat> rotation;
   std::vector<glm::vec3> translation;
+  // Per instance and time segment, the slerp angle θ and 1/sin θ (θ = 0: no
+  // turn), found when the parts are set, for worlds of parts in the BVH:
+  // there many rays meet each part (fig5_2's frame: 7 % slower found per
+  // ray). With a primitive per bird (100 000 birds) they are found where a
+  // ray needs them (transform_at) and this stays empty: a frame's 2.8
+  // million acos and sin cost more than the few rays that meet each part.
+  std::vector<glm::vec2> slerp;
   // Per bird, its parts' boxes over the whole shutter, lane = part (lane 7
   // and the parts of a skinned bird unused: `live` says which hold one).
   struct alignas(32) PartBoxes {
@@ -213,6 +217,11 @@ struct World::Impl {
 
   // The part's transform (part → world) at shutter position `time` ∈ [0, 1],
   // interpolated as Embree interpolates a quaternion-decomposed instance.
+  // θ and 1/sin θ of the slerp from q0 to q1 (1/sin θ unused when θ ≤ 1e-6).
+  static glm::vec2 slerp_angle(const glm::quat& q0, const glm::quat& q1) {
+    const float theta = std::acos(std::min(1.0f, glm::dot(q0, q1)));
+    return {theta, theta > 1e-6f ? 1.0f / std::sin(theta) : 0.0f};
+  }
   void transform_at(unsigned inst, float time, glm::quat& q, glm::vec3& t) const {
     const size_t base = static_cast<size_t>(inst) * time_steps;
     const int segments = time_steps - 1;
@@ -227,9 +236,11 @@ struct World::Impl {
     const glm::quat& q0 = rotation[base + s];
     const glm::quat& q1 = rotation[base + s + 1];
     // The slerp angle θ between the steps (θ = 0: no rotation in the segment).
-    const float theta = std::acos(std::min(1.0f, glm::dot(q0, q1)));
+    const glm::vec2 angle =
+        slerp.empty() ? slerp_angle(q0, q1) : slerp[static_cast<size_t>(inst) * segments + s];
+    const float theta = angle.x;
     if (theta > 1e-6f) {
-      const float k = 1.0f / std::sin(theta);
+      const float k = angle.y;
       const float a = std::sin((1 - f) * theta) * k, b = std::sin(f * theta) * k;
       q = glm::quat(a * q0.w + b * q1.w, a * q0.x + b * q1.x, a * q0.y + b * q1.y,
                     a * q0.z + b * q1.z);
