@@ -20,6 +20,7 @@
 #include "app/cli_error.h"
 #include "motion/flight.h"
 #include "motion/pose_batch.h"
+#include "motion/pose_rate.h"
 #include "render/renderer.h"
 
 namespace wingbeat::app {
@@ -106,37 +107,25 @@ double motion_poses_per_second(const scene::SceneDesc& flock, int birds, double 
   for (int b = 0; b < std::min<int>(birds, static_cast<int>(flock.birds.size())); ++b)
     flights.push_back(motion::plan(flock.birds[b], flock.clip));
   if (flights.empty()) return 0;
-  // This thread's CPU time, not the wall clock: one core's speed even when
-  // other processes share the cores.
-  auto cpu_seconds = [] {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-  };
+  std::vector<double> times;
+  for (int frame = 1; frame <= flock.clip.frame_count; ++frame)
+    times.push_back(flock.clip.time_of_frame(frame));
   // Batched: every bird at the frame's time in one call of a PoseBatch built
   // once for the flock, outside the timing (it copies each flight's
   // constants once; a set of flights posed frame after frame keeps one).
   const motion::PoseBatch batch(flights);
   std::vector<motion::Pose> poses(batched ? flights.size() : 0);
-  // Summed so that the compiler cannot drop the poses.
-  volatile double sink = 0;
-  double count = 0;
-  const double start = cpu_seconds();
-  do {
+  const auto pose_frame = [&](double time) {
     double sum = 0;
-    for (int frame = 1; frame <= flock.clip.frame_count; ++frame) {
-      const double time = flock.clip.time_of_frame(frame);
-      if (batched) {
-        batch.pose_all(time, poses);
-        for (const motion::Pose& p : poses) sum += p.tip_left.x;
-      } else {
-        for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
-      }
+    if (batched) {
+      batch.pose_all(time, poses);
+      for (const motion::Pose& p : poses) sum += p.tip_left.x;
+    } else {
+      for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
     }
-    sink = sink + sum;
-    count += double(flock.clip.frame_count) * double(flights.size());
-  } while (cpu_seconds() - start < min_seconds);
-  return count / (cpu_seconds() - start);
+    return sum;
+  };
+  return motion::bird_frames_per_cpu_second(times, double(flights.size()), min_seconds, pose_frame);
 }
 
 namespace {

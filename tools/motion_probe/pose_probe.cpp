@@ -4,8 +4,6 @@
 // how many lanes went to pose(), and what the tables hold. Not a test: it
 // asserts nothing and its numbers are times.
 //   pose_probe SCENE [batched|scalar|tables] [seconds] [birds]
-#include <time.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -16,19 +14,10 @@
 #include "motion/mode_choice.h"
 #include "motion/phase.h"
 #include "motion/pose_batch.h"
+#include "motion/pose_rate.h"
 #include "scene/scene.h"
 
 using namespace wingbeat;
-
-namespace {
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -83,31 +72,28 @@ int main(int argc, char** argv) {
               flights.size(), sc.clip.frame_count, motion::pose_batch_target(),
               100.0 * double(scalar) / double(lanes), double(table_bytes) * 1e-6);
   std::vector<motion::Pose> poses(flights.size());
-  volatile double sink = 0;
-  double count = 0;
-  const double start = cpu_seconds();
-  do {
+  std::vector<double> times;
+  for (int frame = 1; frame <= sc.clip.frame_count; ++frame)
+    times.push_back(sc.clip.time_of_frame(frame));
+  const auto pose_frame = [&](double time) {
     double sum = 0;
-    for (int frame = 1; frame <= sc.clip.frame_count; ++frame) {
-      const double time = sc.clip.time_of_frame(frame);
-      if (mode == "batched") {
-        batch.pose_all(time, poses);
-        for (const motion::Pose& p : poses) sum += p.tip_left.x;
-      } else if (mode == "scalar") {
-        for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
-      } else {  // the tables' reads alone: what memory costs a pose
-        for (const motion::Flight& f : flights)
-          sum += motion::sampled_at(f.bank_table, f.bank_t0, f.bank_step, time) +
-                 (f.power_table.empty()
-                      ? 0
-                      : motion::sampled_at(f.power_table, f.bank_t0, f.bank_step, time)) +
-                 motion::running_phase(f, time);
-      }
+    if (mode == "batched") {
+      batch.pose_all(time, poses);
+      for (const motion::Pose& p : poses) sum += p.tip_left.x;
+    } else if (mode == "scalar") {
+      for (const motion::Flight& f : flights) sum += motion::pose(f, time).tip_left.x;
+    } else {  // the tables' reads alone: what memory costs a pose
+      for (const motion::Flight& f : flights)
+        sum += motion::sampled_at(f.bank_table, f.bank_t0, f.bank_step, time) +
+               (f.power_table.empty()
+                    ? 0
+                    : motion::sampled_at(f.power_table, f.bank_t0, f.bank_step, time)) +
+               motion::running_phase(f, time);
     }
-    sink = sink + sum;
-    count += double(sc.clip.frame_count) * double(flights.size());
-  } while (cpu_seconds() - start < seconds);
-  std::printf("%s: %.3f M bird-frames/s (%.1f ns a pose)\n", mode.c_str(),
-              count / (cpu_seconds() - start) * 1e-6, (cpu_seconds() - start) / count * 1e9);
+    return sum;
+  };
+  const double rate =
+      motion::bird_frames_per_cpu_second(times, double(flights.size()), seconds, pose_frame);
+  std::printf("%s: %.3f M bird-frames/s (%.1f ns a pose)\n", mode.c_str(), rate * 1e-6, 1e9 / rate);
   return 0;
 }
